@@ -1,0 +1,51 @@
+#ifndef grainflow_flow_flow_parameters_h
+#define grainflow_flow_flow_parameters_h
+
+#include <deal.II/base/parameter_handler.h>
+
+namespace grainflow
+{
+  namespace flow
+  {
+    /// How the nonlinearity of eta(D, p) is iterated.
+    enum class NonlinearSolver
+    {
+      picard,
+      newton,
+      picard_then_newton
+    };
+
+    /**
+     * Subsection "Flow solver": discretisation and solver settings of
+     * FlowSolver.
+     */
+    struct FlowSolverParameters
+    {
+      /// k of the Taylor-Hood pair Q(k+1)-Q(k).
+      unsigned int pressure_degree;
+
+      NonlinearSolver nonlinear_solver;
+      double          nonlinear_tolerance;
+      unsigned int    max_nonlinear_iterations;
+      /// relative residual below which Picard hands over to Newton
+      double newton_switch_tolerance;
+      bool   line_search;
+
+      double       linear_tolerance;
+      unsigned int max_linear_iterations;
+
+      /// viscosity of the Stokes solve that gives the first iterate
+      double initial_viscosity;
+
+      /// rho_b (du/dt + u.grad u) in (R8)
+      bool inertia;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      static FlowSolverParameters
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+  } // namespace flow
+} // namespace grainflow
+
+#endif

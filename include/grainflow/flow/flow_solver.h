@@ -1,0 +1,205 @@
+#ifndef grainflow_flow_flow_solver_h
+#define grainflow_flow_flow_solver_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/lac/affine_constraints.h>
+
+#include <grainflow/core/linear_algebra.h>
+#include <grainflow/flow/flow_parameters.h>
+#include <grainflow/geometry/scene.h>
+#include <grainflow/rheology/mixture.h>
+#include <grainflow/rheology/viscosity.h>
+
+#include <vector>
+
+namespace grainflow
+{
+  namespace flow
+  {
+    /// What one nonlinear solve did.
+    struct NonlinearSolveStatistics
+    {
+      unsigned int              picard_iterations = 0;
+      unsigned int              newton_iterations = 0;
+      std::vector<unsigned int> linear_iterations;
+      double                    relative_residual = 0.;
+
+      unsigned int
+      nonlinear_iterations() const
+      {
+        return picard_iterations + newton_iterations;
+      }
+      unsigned int
+      total_linear_iterations() const;
+    };
+
+    /// Error norms against an exact solution.
+    struct FlowErrors
+    {
+      double velocity_l2;
+      double velocity_h1_seminorm;
+      double pressure_l2;
+    };
+
+    /// The flow state at one point: what profiles and diagnostics report.
+    template <int dim>
+    struct FlowPointValues
+    {
+      dealii::Tensor<1, dim> velocity;
+      double               pressure;
+      double               shear_rate;
+      double               inertial_number;
+      double               viscosity;
+      double               friction;
+    };
+
+    /**
+     * Incompressible mu(I) flow (PHYSICS.md R1-R5, R8) with Taylor-Hood
+     * Q(k+1)-Q(k) elements on a distributed mesh. The nonlinear iteration
+     * solves J(x) dx = -R(x) with J the Picard operator (frozen eta) or the
+     * consistent Newton Jacobian (d eta/dD and d eta/dp), with a backtracking
+     * line search. Linear systems: FGMRES with a block upper-triangular
+     * preconditioner, AMG on the velocity block and the 1/eta-weighted
+     * pressure mass matrix for the Schur complement.
+     *
+     * The implementation is split by topic: flow_solver.cc (setup),
+     * flow_assembly.cc, flow_solve.cc (nonlinear and linear solvers),
+     * flow_postprocess.cc (errors, point values, output fields).
+     */
+    template <int dim>
+    class FlowSolver
+    {
+    public:
+      FlowSolver(const FlowSolverParameters                        &parameters,
+                 const dealii::parallel::distributed::Triangulation<dim> &tria,
+                 const geometry::Scene<dim>                        &scene,
+                 const geometry::FlowBoundaryConditions<dim>       &conditions,
+                 const rheology::MixtureViscosity                  &viscosity,
+                 const rheology::Mixture                           &mixture,
+                 const rheology::CompositionField<dim>             &composition,
+                 dealii::ConditionalOStream                        &pcout,
+                 dealii::TimerOutput                               &timer);
+
+      /// Distribute DoFs, build constraints and matrices, set u = 0, p = 0.
+      void
+      setup();
+
+      /// Solve the steady problem (with inertia if enabled).
+      NonlinearSolveStatistics
+      solve_steady();
+
+      /**
+       * Advance the transient problem by one step of size `time_step` with
+       * BDF2 (BDF1 on the first step); needs inertia.
+       */
+      NonlinearSolveStatistics
+      solve_time_step(const double time_step);
+
+      FlowErrors
+      compute_errors(const dealii::Function<dim> &exact) const;
+
+      /// Values at arbitrary points (collective; every rank gets all).
+      std::vector<FlowPointValues<dim>>
+      point_values(const std::vector<dealii::Point<dim>> &points) const;
+
+      /// The ghosted solution (u, p).
+      const LA::MPI::BlockVector &
+      solution() const;
+      const dealii::DoFHandler<dim> &
+      dof_handler() const;
+      const dealii::FESystem<dim> &
+      finite_element() const;
+      const dealii::Mapping<dim> &
+      mapping() const;
+      dealii::types::global_dof_index
+      n_dofs() const;
+
+      /// eta, I, mu and gdot at the support points of a DataOut patch.
+      rheology::ViscosityEvaluation
+      evaluate_viscosity(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Point<dim>     &unit_point,
+        const dealii::Tensor<2, dim> &velocity_gradient,
+        const double                  pressure) const;
+
+    private:
+      /// What to assemble.
+      enum class Linearisation
+      {
+        stokes_initial, ///< constant viscosity: the first iterate
+        picard,
+        newton
+      };
+
+      void
+      setup_constraints();
+      void
+      setup_matrices();
+
+      /// Residual -R(x) into system_rhs (always) and the operator of
+      /// `linearisation` into system_matrix (if `assemble_matrix`).
+      void
+      assemble(const Linearisation linearisation, const bool assemble_matrix);
+
+      unsigned int
+      solve_linear_system(const double tolerance);
+
+      NonlinearSolveStatistics
+      solve_nonlinear();
+
+      double
+      residual_norm() const;
+
+      const FlowSolverParameters                               parameters;
+      const dealii::parallel::distributed::Triangulation<dim> &triangulation;
+      const geometry::Scene<dim>                              &scene;
+      const geometry::FlowBoundaryConditions<dim>              conditions;
+      const rheology::MixtureViscosity                        &viscosity;
+      const rheology::Mixture                                 &mixture;
+      const rheology::CompositionField<dim>                   &composition;
+      MPI_Comm                                                 mpi_communicator;
+      dealii::ConditionalOStream                              &pcout;
+      dealii::TimerOutput                                     &timer;
+
+      const dealii::FESystem<dim> fe;
+      const dealii::MappingQ<dim> mapping_q;
+      dealii::DoFHandler<dim>     dofs;
+
+      std::vector<dealii::IndexSet> owned_partitioning;
+      std::vector<dealii::IndexSet> relevant_partitioning;
+
+      /// constraints of the solution (inhomogeneous Dirichlet values)
+      dealii::AffineConstraints<double> solution_constraints;
+      /// homogeneous constraints of the updates
+      dealii::AffineConstraints<double> update_constraints;
+
+      LA::MPI::BlockSparseMatrix system_matrix;
+      LA::MPI::BlockSparseMatrix preconditioner_matrix;
+      LA::MPI::BlockVector       system_rhs;
+      /// body force and tractions alone, to scale residuals
+      LA::MPI::BlockVector load_vector;
+      LA::MPI::BlockVector       update;
+
+      /// current iterate, owned (for updates) and ghosted (for assembly)
+      LA::MPI::BlockVector current_solution;
+      LA::MPI::BlockVector ghosted_solution;
+      /// u at the two previous time levels (ghosted) for BDF2
+      LA::MPI::BlockVector old_solution;
+      LA::MPI::BlockVector older_solution;
+
+      /// BDF coefficients: du/dt ~ a0 u + a1 u_old + a2 u_older; 0 if steady
+      double bdf_coefficients[3] = {0., 0., 0.};
+      double previous_time_step  = 0.;
+      unsigned int n_time_steps  = 0;
+
+    };
+  } // namespace flow
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,84 @@
+#ifndef grainflow_geometry_boundary_conditions_h
+#define grainflow_geometry_boundary_conditions_h
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/types.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace grainflow
+{
+  namespace geometry
+  {
+    /**
+     * What a named part of the boundary is for the flow (PHYSICS.md R8,
+     * "Boundary conditions").
+     */
+    enum class BoundaryRole
+    {
+      no_slip_wall,
+      moving_wall,
+      free_surface,
+      confining_pressure_wall,
+      periodic
+    };
+
+    /// Boundary name (gmsh physical name or generator name) -> boundary id.
+    using BoundaryNames = std::map<std::string, dealii::types::boundary_id>;
+
+    /**
+     * The flow boundary conditions a scene asks for, in the form the flow
+     * solver applies them.
+     */
+    template <int dim>
+    struct FlowBoundaryConditions
+    {
+      /// Velocity prescribed on some components (no-slip, moving wall, the
+      /// tangential part of a confining wall).
+      struct Velocity
+      {
+        dealii::types::boundary_id                     boundary;
+        std::shared_ptr<const dealii::Function<dim>> velocity; // dim components
+        std::vector<bool>                              components;
+      };
+
+      /// Prescribed traction sigma n as a function of the point and the
+      /// outward normal: -p_w n for a confining pressure; a traction-free
+      /// surface needs no entry.
+      struct Traction
+      {
+        dealii::types::boundary_id boundary;
+        std::function<dealii::Tensor<1, dim>(const dealii::Point<dim> &,
+                                             const dealii::Tensor<1, dim> &)>
+          traction;
+      };
+
+      struct PeriodicPair
+      {
+        dealii::types::boundary_id first;
+        dealii::types::boundary_id second;
+        unsigned int               direction;
+      };
+
+      std::vector<Velocity>     velocity;
+      std::vector<Traction>     traction;
+      std::vector<PeriodicPair> periodic;
+    };
+
+    /**
+     * Throw an InputError naming `entry` (the mesh-file entry) unless every
+     * name in `required` is a boundary of the mesh.
+     */
+    void
+    require_boundary_names(const BoundaryNames            &names,
+                           const std::vector<std::string> &required,
+                           const std::string              &mesh_description,
+                           const std::string              &entry);
+  } // namespace geometry
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,59 @@
+#ifndef grainflow_geometry_mesh_h
+#define grainflow_geometry_mesh_h
+
+#include <deal.II/grid/tria.h>
+
+#include <grainflow/geometry/boundary_conditions.h>
+
+#include <string>
+
+namespace grainflow
+{
+  namespace geometry
+  {
+    /**
+     * Read a gmsh .msh file (format 2.2 or 4.1, ASCII) with deal.II's GridIn
+     * and return its physical names of boundary entities mapped to the
+     * boundary ids GridIn gave the faces. `entry` is the parameter that named
+     * the file, for error messages.
+     */
+    template <int dim>
+    BoundaryNames
+    read_gmsh_mesh(const std::string        &file_name,
+                   const std::string        &entry,
+                   dealii::Triangulation<dim> &triangulation);
+
+    /**
+     * A rectangle [0, width] x [0, height] of n_x by n_y cells with the
+     * boundaries named "left", "right", "bottom" (y = 0) and "top" (y = height).
+     */
+    template <int dim>
+    BoundaryNames
+    make_rectangle(const double              width,
+                   const double              height,
+                   const unsigned int        n_x,
+                   const unsigned int        n_y,
+                   dealii::Triangulation<dim> &triangulation);
+
+    /**
+     * A strip one square cell wide: [0, height/n_y] x [0, height] of n_y
+     * cells, for flows that are uniform along x and periodic in it, so that
+     * the cost scales with the resolution across the flow only.
+     */
+    template <int dim>
+    BoundaryNames
+    make_strip(const double              height,
+               const unsigned int        n_y,
+               dealii::Triangulation<dim> &triangulation);
+
+    /**
+     * The gmsh physical names of dimension `dim`-1 (boundary curves in 2D)
+     * declared in a .msh file, with their tags.
+     */
+    BoundaryNames
+    read_gmsh_physical_names(const std::string &file_name,
+                             const unsigned int boundary_dimension);
+  } // namespace geometry
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,138 @@
+#ifndef grainflow_geometry_scene_h
+#define grainflow_geometry_scene_h
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/distributed/tria.h>
+
+#include <grainflow/core/registry.h>
+#include <grainflow/geometry/boundary_conditions.h>
+#include <grainflow/rheology/mixture.h>
+#include <grainflow/rheology/viscosity.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace grainflow
+{
+  namespace geometry
+  {
+    /// A straight line along which the simulator writes a CSV profile.
+    template <int dim>
+    struct LineProfile
+    {
+      std::string        name;
+      dealii::Point<dim> start;
+      dealii::Point<dim> end;
+      unsigned int       n_points;
+    };
+
+    /// What a scene may read when it is built.
+    struct SceneContext
+    {
+      const rheology::Mixture          &mixture;
+      const rheology::MixtureViscosity &viscosity;
+      double                            gravity;
+    };
+
+    /**
+     * A scene: the domain and its mesh, the role of each boundary, the body
+     * force, and (where one exists) the exact solution to measure against.
+     * Scenes are registered by name (SceneRegistry) with their own parameter
+     * subsection inside "Scene".
+     */
+    template <int dim>
+    class Scene
+    {
+    public:
+      virtual ~Scene() = default;
+
+      /// Build the mesh at the given refinement level (periodicity is set up
+      /// before refinement) and return its boundary names. Throws InputError
+      /// for unsuitable meshes.
+      virtual BoundaryNames
+      create_mesh(dealii::parallel::distributed::Triangulation<dim> &triangulation,
+                  const unsigned int refinement_level) const = 0;
+
+      virtual FlowBoundaryConditions<dim>
+      flow_boundary_conditions(const BoundaryNames &names) const = 0;
+
+      /// Gravity vector g (points down).
+      virtual dealii::Tensor<1, dim>
+      gravity() const = 0;
+
+      /// Body force per volume; rho_b g unless the scene says otherwise.
+      virtual dealii::Tensor<1, dim>
+      body_force(const dealii::Point<dim> &point,
+                 const double              bulk_density) const;
+
+      /// Exact (u, p) with dim + 1 components, or nullptr.
+      virtual std::shared_ptr<const dealii::Function<dim>>
+      exact_flow_solution() const;
+
+      /// Lines along which profiles are written.
+      virtual std::vector<LineProfile<dim>>
+      profiles() const;
+
+      /// One line for the log.
+      virtual std::string
+      description() const = 0;
+    };
+
+    template <int dim>
+    using SceneRegistry = Registry<Scene<dim>, const SceneContext &>;
+
+    /**
+     * Declare subsection "Scene": the selector and every registered scene's
+     * own subsection.
+     */
+    template <int dim>
+    void
+    declare_scene_parameters(dealii::ParameterHandler &prm);
+
+    /// Build the scene chosen in subsection "Scene".
+    template <int dim>
+    std::unique_ptr<Scene<dim>>
+    create_scene(dealii::ParameterHandler &prm, const SceneContext &context);
+
+    /**
+     * Identify the periodic boundary pairs of `conditions` on the coarse
+     * mesh, before any refinement.
+     */
+    template <int dim>
+    void
+    add_periodicity(dealii::parallel::distributed::Triangulation<dim> &triangulation,
+                    const FlowBoundaryConditions<dim> &conditions);
+
+    /**
+     * A strip or a gmsh mesh for a scene that is uniform along x: builds the
+     * built-in strip (one square cell wide, n_cells * 2^level cells across)
+     * when `mesh_file` is empty, otherwise reads the file and refines it
+     * globally `level` times; then checks the boundary names and sets up
+     * periodicity. Returns the boundary names.
+     */
+    template <int dim>
+    BoundaryNames
+    create_periodic_strip_mesh(
+      dealii::parallel::distributed::Triangulation<dim> &triangulation,
+      const double                                       height,
+      const unsigned int                                 n_cells,
+      const unsigned int                                 level,
+      const std::string                                 &mesh_file,
+      const std::string                                 &mesh_file_entry,
+      const std::vector<std::string>                    &required_names,
+      const std::function<FlowBoundaryConditions<dim>(const BoundaryNames &)>
+        &conditions);
+
+    /// The function "velocity on these components is zero".
+    template <int dim>
+    typename FlowBoundaryConditions<dim>::Velocity
+    no_slip(const dealii::types::boundary_id boundary,
+            const std::vector<bool>         &components = {});
+  } // namespace geometry
+} // namespace grainflow
+
+#endif

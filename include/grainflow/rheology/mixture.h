@@ -1,0 +1,89 @@
+#ifndef grainflow_rheology_mixture_h
+#define grainflow_rheology_mixture_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/quadrature.h>
+#include <deal.II/grid/tria.h>
+
+#include <string>
+#include <vector>
+
+namespace grainflow
+{
+  namespace rheology
+  {
+    /// One grain species: diameter d_i and material density rho_p,i.
+    struct Species
+    {
+      double diameter;
+      double density;
+    };
+
+    /**
+     * The species of the mixture, its solids fraction f and the initial
+     * concentrations phi_i (kept a vector so that more than two species fit,
+     * DESIGN.md "What comes later").
+     */
+    struct Mixture
+    {
+      std::vector<Species> species;
+      std::vector<double>  initial_concentrations;
+      double               solids_fraction;
+
+      /// d_mix = sum_i phi_i d_i (R3).
+      double
+      diameter(const std::vector<double> &concentrations) const;
+      /// rho_mix = sum_i phi_i rho_p,i (R4).
+      double
+      density(const std::vector<double> &concentrations) const;
+      /// rho_b = f rho_mix.
+      double
+      bulk_density(const std::vector<double> &concentrations) const;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      static Mixture
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /**
+     * The mixture diameter and density (R3)-(R4) at the quadrature points of
+     * a cell: what the flow solver asks of the concentration field. The
+     * uniform field below serves while phi is not transported; the transport
+     * solver provides the field that follows phi.
+     */
+    template <int dim>
+    class CompositionField
+    {
+    public:
+      virtual ~CompositionField() = default;
+
+      virtual void
+      mixture_properties(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>                                   &quadrature,
+        std::vector<double> &diameter,
+        std::vector<double> &density) const = 0;
+    };
+
+    template <int dim>
+    class UniformComposition : public CompositionField<dim>
+    {
+    public:
+      UniformComposition(const Mixture &mixture);
+
+      void
+      mixture_properties(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>                                   &quadrature,
+        std::vector<double> &diameter,
+        std::vector<double> &density) const override;
+
+    private:
+      const double uniform_diameter;
+      const double uniform_density;
+    };
+  } // namespace rheology
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,84 @@
+#ifndef grainflow_rheology_viscosity_h
+#define grainflow_rheology_viscosity_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <grainflow/rheology/friction_law.h>
+
+#include <memory>
+#include <string>
+
+namespace grainflow
+{
+  namespace rheology
+  {
+    /**
+     * Regularisation of eta = mu(I) p / gdot (PHYSICS.md "Well-posedness and
+     * regularisation"): shear-rate floor gdot -> sqrt(gdot^2 + gdot_min^2)
+     * (Bercovier-Engelman), pressure floor p >= p_min, cap eta <= eta_max.
+     */
+    struct Regularisation
+    {
+      double minimum_shear_rate;
+      double minimum_pressure;
+      double maximum_viscosity;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      static Regularisation
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /**
+     * Everything the flow solver needs at one point: the effective viscosity
+     * and its partial derivatives, for the consistent Newton Jacobian.
+     */
+    struct ViscosityEvaluation
+    {
+      double viscosity;
+      /// d eta / d gdot_reg divided by gdot_reg: the factor of the Newton
+      /// term, finite at gdot = 0.
+      double viscosity_shear_rate_derivative_over_shear_rate;
+      double viscosity_pressure_derivative;
+      double inertial_number;
+      double friction;
+      double regularised_shear_rate;
+    };
+
+    /**
+     * The effective viscosity of the mixture (R1)-(R2):
+     * eta = mu(I) p / gdot with I = gdot d_mix / sqrt(p / rho_mix).
+     */
+    class MixtureViscosity
+    {
+    public:
+      MixtureViscosity(std::shared_ptr<const FrictionLaw> friction_law,
+                       const Regularisation              &regularisation);
+
+      /**
+       * `shear_rate` is gdot = sqrt(2 D:D) of the current velocity, `pressure`
+       * the current pressure, `diameter` and `density` the mixture d_mix (R3)
+       * and rho_mix (R4).
+       */
+      ViscosityEvaluation
+      evaluate(const double shear_rate,
+               const double pressure,
+               const double diameter,
+               const double density) const;
+
+      const FrictionLaw &
+      friction_law() const;
+
+      const Regularisation regularisation;
+
+      /// One line for the run log naming the law and active regularisation.
+      std::string
+      description() const;
+
+    private:
+      std::shared_ptr<const FrictionLaw> law;
+    };
+  } // namespace rheology
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,97 @@
+#ifndef grainflow_simulator_simulator_h
+#define grainflow_simulator_simulator_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+
+#include <grainflow/flow/flow_solver.h>
+#include <grainflow/geometry/scene.h>
+#include <grainflow/io/flow_output.h>
+#include <grainflow/rheology/mixture.h>
+#include <grainflow/rheology/viscosity.h>
+
+#include <memory>
+#include <optional>
+
+namespace grainflow
+{
+  namespace simulator
+  {
+    /// Subsection "Time stepping".
+    struct TimeSteppingParameters
+    {
+      bool   steady;
+      double end_time;
+      double time_step;
+      /// stop early when max|u_new - u_old| / max|u| per step drops below
+      double steady_state_tolerance;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      static TimeSteppingParameters
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /// Declare every section a grainflow parameter file may contain.
+    void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /// What a run did, for the log, the tests and the benchmarks.
+    struct RunSummary
+    {
+      dealii::types::global_dof_index   n_dofs = 0;
+      unsigned int                      n_cells = 0;
+      std::optional<flow::FlowErrors>   errors;
+      unsigned int                      n_flow_solves = 0;
+      unsigned int                      n_time_steps  = 0;
+      std::vector<flow::NonlinearSolveStatistics> solves;
+      double                            wall_time = 0.;
+    };
+
+    /**
+     * Owns the time loop. The constructor reads and checks every parameter
+     * and builds the mesh, so bad input is reported (InputError) before
+     * anything is written; run() solves and writes output.
+     */
+    template <int dim>
+    class Simulator
+    {
+    public:
+      Simulator(dealii::ParameterHandler &prm,
+                MPI_Comm                  communicator,
+                const bool                verbose = true);
+      ~Simulator();
+
+      RunSummary
+      run();
+
+      const flow::FlowSolver<dim> &
+      flow_solver() const;
+      const geometry::Scene<dim> &
+      scene() const;
+
+    private:
+      MPI_Comm                   communicator;
+      dealii::ConditionalOStream pcout;
+      dealii::TimerOutput        timer;
+
+      const rheology::Mixture                       mixture;
+      const std::unique_ptr<rheology::MixtureViscosity> viscosity;
+      const flow::FlowSolverParameters               flow_parameters;
+      const TimeSteppingParameters                   time_stepping;
+      const io::OutputParameters                     output_parameters;
+      const unsigned int                             refinement_level;
+      const double                                   gravity;
+
+      std::unique_ptr<geometry::Scene<dim>>                       the_scene;
+      dealii::parallel::distributed::Triangulation<dim>          triangulation;
+      geometry::BoundaryNames                                     boundary_names;
+      std::unique_ptr<rheology::CompositionField<dim>>            composition;
+      std::unique_ptr<flow::FlowSolver<dim>>                      flow;
+    };
+  } // namespace simulator
+} // namespace grainflow
+
+#endif

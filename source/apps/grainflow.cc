@@ -1,0 +1,151 @@
+// grainflow: the command-line front end. All the work is in the library.
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <grainflow/core/input_error.h>
+#include <grainflow/core/version.h>
+#include <grainflow/simulator/simulator.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+  constexpr int exit_bad_input         = 2;
+  constexpr int exit_numerical_failure = 1;
+
+  void
+  print_usage(std::ostream &out)
+  {
+    out << "grainflow " << GRAINFLOW_VERSION
+        << ": dense granular mixtures, mu(I) flow and segregation\n\n"
+           "Usage:\n"
+           "  grainflow run FILE.prm        run the scene FILE.prm describes\n"
+           "  grainflow print-parameters    every entry with its default,\n"
+           "                                range and documentation\n"
+           "  grainflow print-parameters --prm   the same as a parameter file\n"
+           "  grainflow --help | --version\n\n"
+           "Exit status: 0 success, 2 bad input (the message names file, line\n"
+           "and entry; nothing is written), 1 numerical failure.\n";
+  }
+
+  bool
+  is_root(MPI_Comm comm)
+  {
+    return dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+  }
+
+  int
+  run(const std::string &file, MPI_Comm comm)
+  {
+    auto error = [&](const std::string &message) {
+      if (is_root(comm))
+        std::cerr << "grainflow: error: " << message << std::endl;
+    };
+
+    if (!std::ifstream(file))
+      {
+        error(file + ": cannot open the parameter file");
+        return exit_bad_input;
+      }
+
+    dealii::ParameterHandler prm;
+    grainflow::simulator::declare_parameters(prm);
+    try
+      {
+        prm.parse_input(file);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        // deal.II names the line, the file and the entry
+        std::ostringstream info;
+        e.print_info(info);
+        error(info.str());
+        return exit_bad_input;
+      }
+
+    try
+      {
+        grainflow::simulator::Simulator<2> simulator(prm, comm);
+        simulator.run();
+      }
+    catch (const grainflow::InputError &e)
+      {
+        error(grainflow::format_input_error(file, e));
+        return exit_bad_input;
+      }
+    catch (const grainflow::NumericalFailure &e)
+      {
+        error(std::string("numerical failure: ") + e.what());
+        return exit_numerical_failure;
+      }
+    return 0;
+  }
+} // namespace
+
+
+
+int
+main(int argc, char **argv)
+{
+  try
+    {
+      dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+      MPI_Comm                                 comm = MPI_COMM_WORLD;
+      const std::string command = argc > 1 ? argv[1] : "--help";
+
+      if (command == "--help" || command == "-h" || command == "help")
+        {
+          if (is_root(comm))
+            print_usage(std::cout);
+          return argc > 1 ? 0 : exit_bad_input;
+        }
+      if (command == "--version")
+        {
+          if (is_root(comm))
+            std::cout << "grainflow " << GRAINFLOW_VERSION << " (deal.II "
+                      << DEAL_II_PACKAGE_VERSION << ")" << std::endl;
+          return 0;
+        }
+      if (command == "print-parameters")
+        {
+          dealii::ParameterHandler prm;
+          grainflow::simulator::declare_parameters(prm);
+          const bool as_prm = argc > 2 && std::string(argv[2]) == "--prm";
+          if (is_root(comm))
+            prm.print_parameters(
+              std::cout,
+              as_prm ? dealii::ParameterHandler::PRM :
+                       dealii::ParameterHandler::OutputStyle(
+                         dealii::ParameterHandler::Description |
+                         dealii::ParameterHandler::KeepDeclarationOrder));
+          return 0;
+        }
+      if (command == "run")
+        {
+          if (argc != 3)
+            {
+              if (is_root(comm))
+                std::cerr << "grainflow: error: usage: grainflow run FILE.prm"
+                          << std::endl;
+              return exit_bad_input;
+            }
+          return run(argv[2], comm);
+        }
+      if (is_root(comm))
+        {
+          std::cerr << "grainflow: error: unknown command '" << command
+                    << "'\n\n";
+          print_usage(std::cerr);
+        }
+      return exit_bad_input;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "grainflow: internal error: " << e.what() << std::endl;
+      return exit_numerical_failure;
+    }
+}

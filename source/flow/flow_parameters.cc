@@ -1,0 +1,99 @@
+#include <grainflow/core/input_error.h>
+#include <grainflow/flow/flow_parameters.h>
+
+namespace grainflow
+{
+  namespace flow
+  {
+    void
+    FlowSolverParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Flow solver");
+      prm.declare_entry("Pressure degree",
+                        "1",
+                        Patterns::Integer(1, 4),
+                        "k of the Taylor-Hood element Q(k+1)-Q(k).");
+      prm.declare_entry("Nonlinear solver",
+                        "Picard then Newton",
+                        Patterns::Selection("Picard|Newton|Picard then Newton"),
+                        "Iteration for eta(D, p): Picard (defect correction "
+                        "with the frozen viscosity), Newton (consistent "
+                        "Jacobian including d eta/dD and d eta/dp), or Picard "
+                        "until the switch tolerance, then Newton (as ASPECT).");
+      prm.declare_entry("Nonlinear tolerance",
+                        "1e-8",
+                        Patterns::Double(0.),
+                        "Stop when the residual norm, relative to the norm of "
+                        "the load (body force and tractions), is below this.");
+      prm.declare_entry("Maximum nonlinear iterations",
+                        "100",
+                        Patterns::Integer(1),
+                        "Give up (exit status 1) after this many iterations.");
+      prm.declare_entry("Newton switch tolerance",
+                        "1e-2",
+                        Patterns::Double(0.),
+                        "Relative residual at which 'Picard then Newton' "
+                        "switches to Newton.");
+      prm.declare_entry("Line search",
+                        "true",
+                        Patterns::Bool(),
+                        "Backtracking line search on the residual norm.");
+      prm.declare_entry("Linear solver tolerance",
+                        "1e-6",
+                        Patterns::Double(0., 1.),
+                        "FGMRES stops when the linear residual is this "
+                        "fraction of the current nonlinear residual.");
+      prm.declare_entry("Maximum linear iterations",
+                        "1000",
+                        Patterns::Integer(1),
+                        "FGMRES iteration limit per linear solve.");
+      prm.declare_entry("Initial viscosity",
+                        "1",
+                        Patterns::Double(0.),
+                        "Viscosity in Pa s of the linear Stokes solve that "
+                        "provides the first iterate.");
+      prm.declare_entry("Inertia",
+                        "false",
+                        Patterns::Bool(),
+                        "Include rho_b (du/dt + u.grad u) in the momentum "
+                        "equation (R8).");
+      prm.leave_subsection();
+    }
+
+
+
+    FlowSolverParameters
+    FlowSolverParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Flow solver");
+      FlowSolverParameters p;
+      p.pressure_degree = prm.get_integer("Pressure degree");
+      const std::string nonlinear = prm.get("Nonlinear solver");
+      p.nonlinear_solver =
+        nonlinear == "Picard" ?
+          NonlinearSolver::picard :
+          (nonlinear == "Newton" ? NonlinearSolver::newton :
+                                   NonlinearSolver::picard_then_newton);
+      p.nonlinear_tolerance      = prm.get_double("Nonlinear tolerance");
+      p.max_nonlinear_iterations = prm.get_integer("Maximum nonlinear iterations");
+      p.newton_switch_tolerance  = prm.get_double("Newton switch tolerance");
+      p.line_search              = prm.get_bool("Line search");
+      p.linear_tolerance         = prm.get_double("Linear solver tolerance");
+      p.max_linear_iterations    = prm.get_integer("Maximum linear iterations");
+      p.initial_viscosity        = prm.get_double("Initial viscosity");
+      p.inertia                  = prm.get_bool("Inertia");
+      prm.leave_subsection();
+      require_input(p.nonlinear_tolerance > 0.,
+                    "Flow solver/Nonlinear tolerance",
+                    "the tolerance must be positive");
+      require_input(p.linear_tolerance > 0.,
+                    "Flow solver/Linear solver tolerance",
+                    "the tolerance must be positive");
+      require_input(p.initial_viscosity > 0.,
+                    "Flow solver/Initial viscosity",
+                    "the initial viscosity must be positive");
+      return p;
+    }
+  } // namespace flow
+} // namespace grainflow

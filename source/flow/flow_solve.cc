@@ -1,0 +1,262 @@
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/numerics/vector_tools.h>
+#include <deal.II/dofs/dof_tools.h>
+
+#include <grainflow/core/input_error.h>
+#include <grainflow/flow/flow_solver.h>
+
+#include <cmath>
+#include <iomanip>
+
+namespace grainflow
+{
+  namespace flow
+  {
+    namespace
+    {
+      /**
+       * Block upper-triangular preconditioner for [A B^T; B 0]:
+       * z_p = -M_p(1/eta)^{-1} r_p, z_u = A~^{-1} (r_u - B^T z_p), with one
+       * AMG V-cycle for A~^{-1} and one ILU sweep for the mass matrix
+       * (FGMRES tolerates the inexact inner solves).
+       */
+      class BlockSchurPreconditioner
+      {
+      public:
+        BlockSchurPreconditioner(const LA::MPI::BlockSparseMatrix &system,
+                                 const LA::MPI::PreconditionAMG   &velocity,
+                                 const LA::MPI::PreconditionILU   &schur)
+          : system(system)
+          , velocity(velocity)
+          , schur(schur)
+        {}
+
+        void
+        vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
+        {
+          schur.vmult(dst.block(1), src.block(1));
+          dst.block(1) *= -1.;
+          LA::MPI::Vector tmp(src.block(0));
+          system.block(0, 1).vmult(tmp, dst.block(1));
+          tmp.sadd(-1., src.block(0));
+          velocity.vmult(dst.block(0), tmp);
+        }
+
+      private:
+        const LA::MPI::BlockSparseMatrix &system;
+        const LA::MPI::PreconditionAMG   &velocity;
+        const LA::MPI::PreconditionILU   &schur;
+      };
+    } // namespace
+
+
+
+    template <int dim>
+    unsigned int
+    FlowSolver<dim>::solve_linear_system(const double tolerance)
+    {
+      dealii::TimerOutput::Scope t(timer, "flow: linear solve");
+      using namespace dealii;
+
+      LA::MPI::PreconditionAMG velocity_preconditioner;
+      {
+        LA::MPI::PreconditionAMG::AdditionalData data;
+#ifdef GRAINFLOW_USE_PETSC
+        data.symmetric_operator = false;
+#else
+        std::vector<std::vector<bool>> constant_modes;
+        DoFTools::extract_constant_modes(dofs,
+                                         fe.component_mask(
+                                           FEValuesExtractors::Vector(0)),
+                                         constant_modes);
+        data.constant_modes        = constant_modes;
+        data.elliptic              = true;
+        data.higher_order_elements = fe.degree > 1;
+        data.smoother_sweeps       = 2;
+        data.aggregation_threshold = 0.02;
+#endif
+        velocity_preconditioner.initialize(system_matrix.block(0, 0), data);
+      }
+      LA::MPI::PreconditionILU schur_preconditioner;
+      schur_preconditioner.initialize(preconditioner_matrix.block(1, 1));
+
+      const BlockSchurPreconditioner preconditioner(system_matrix,
+                                                    velocity_preconditioner,
+                                                    schur_preconditioner);
+      SolverControl control(parameters.max_linear_iterations, tolerance);
+      SolverFGMRES<LA::MPI::BlockVector> solver(
+        control, SolverFGMRES<LA::MPI::BlockVector>::AdditionalData(100));
+      update = 0.;
+      try
+        {
+          solver.solve(system_matrix, update, system_rhs, preconditioner);
+        }
+      catch (const SolverControl::NoConvergence &e)
+        {
+          throw NumericalFailure(
+            "flow: the linear solver did not converge in " +
+            std::to_string(e.last_step) + " iterations (residual " +
+            std::to_string(e.last_residual) + ", wanted " +
+            std::to_string(tolerance) + ")");
+        }
+      update_constraints.distribute(update);
+      return control.last_step();
+    }
+
+
+
+    template <int dim>
+    double
+    FlowSolver<dim>::residual_norm() const
+    {
+      return system_rhs.l2_norm();
+    }
+
+
+
+    template <int dim>
+    NonlinearSolveStatistics
+    FlowSolver<dim>::solve_nonlinear()
+    {
+      using namespace dealii;
+      NonlinearSolveStatistics stats;
+
+      const bool use_picard_first =
+        parameters.nonlinear_solver != NonlinearSolver::newton;
+      const bool may_use_newton =
+        parameters.nonlinear_solver != NonlinearSolver::picard;
+      bool newton = !use_picard_first;
+
+      assemble(Linearisation::picard, false);
+      double load_scale = load_vector.l2_norm();
+      double residual   = residual_norm();
+      if (!(load_scale > 0.))
+        load_scale = residual > 0. ? residual : 1.;
+
+      for (unsigned int iteration = 0;; ++iteration)
+        {
+          const double relative = residual / load_scale;
+          stats.relative_residual = relative;
+          if (!std::isfinite(relative))
+            throw NumericalFailure("flow: the nonlinear residual is not finite");
+          if (relative < parameters.nonlinear_tolerance)
+            break;
+          if (iteration >= parameters.max_nonlinear_iterations)
+            throw NumericalFailure(
+              "flow: no convergence in " +
+              std::to_string(parameters.max_nonlinear_iterations) +
+              " nonlinear iterations (relative residual " +
+              std::to_string(relative) + ")");
+          if (!newton && may_use_newton &&
+              relative < parameters.newton_switch_tolerance)
+            newton = true;
+
+          assemble(newton ? Linearisation::newton : Linearisation::picard,
+                   true);
+          const unsigned int n_linear =
+            solve_linear_system(parameters.linear_tolerance * residual);
+          stats.linear_iterations.push_back(n_linear);
+          (newton ? stats.newton_iterations : stats.picard_iterations) += 1;
+
+          // backtracking line search on the residual norm
+          LA::MPI::BlockVector start(current_solution);
+          double               step = 1.;
+          double               new_residual = 0.;
+          for (unsigned int trial = 0;; ++trial)
+            {
+              current_solution = start;
+              current_solution.add(step, update);
+              ghosted_solution = current_solution;
+              assemble(Linearisation::picard, false);
+              new_residual = residual_norm();
+              if (!parameters.line_search || trial >= 10 ||
+                  new_residual < (1. - 1e-4 * step) * residual)
+                break;
+              step *= 0.5;
+            }
+          pcout << "      " << (newton ? "Newton" : "Picard") << " iteration "
+                << std::setw(2) << stats.nonlinear_iterations()
+                << ": relative residual " << std::scientific
+                << std::setprecision(3) << new_residual / load_scale
+                << std::defaultfloat << ", " << n_linear
+                << " linear iterations"
+                << (step < 1. ? ", step " + std::to_string(step) : "")
+                << std::endl;
+          residual = new_residual;
+        }
+      return stats;
+    }
+
+
+
+    template <int dim>
+    NonlinearSolveStatistics
+    FlowSolver<dim>::solve_steady()
+    {
+      dealii::TimerOutput::Scope t(timer, "flow: nonlinear solve");
+      bdf_coefficients[0] = bdf_coefficients[1] = bdf_coefficients[2] = 0.;
+
+      // first iterate: a linear Stokes flow with constant viscosity, which
+      // gives a pressure to evaluate mu(I) with
+      assemble(Linearisation::stokes_initial, true);
+      {
+        const double rhs_norm = residual_norm();
+        if (rhs_norm > 0.)
+          {
+            solve_linear_system(1e-8 * rhs_norm);
+            current_solution.add(1., update);
+            ghosted_solution = current_solution;
+          }
+      }
+      return solve_nonlinear();
+    }
+
+
+
+    template <int dim>
+    NonlinearSolveStatistics
+    FlowSolver<dim>::solve_time_step(const double time_step)
+    {
+      dealii::TimerOutput::Scope t(timer, "flow: nonlinear solve");
+      require_input(parameters.inertia,
+                    "Flow solver/Inertia",
+                    "transient flow needs inertia");
+      // variable-step BDF2 (BDF1 on the first step)
+      if (n_time_steps == 0)
+        {
+          bdf_coefficients[0] = 1. / time_step;
+          bdf_coefficients[1] = -1. / time_step;
+          bdf_coefficients[2] = 0.;
+          older_solution      = ghosted_solution;
+        }
+      else
+        {
+          const double omega  = time_step / previous_time_step;
+          bdf_coefficients[0] = (1. + 2. * omega) / (time_step * (1. + omega));
+          bdf_coefficients[1] = -(1. + omega) / time_step;
+          bdf_coefficients[2] = omega * omega / (time_step * (1. + omega));
+          older_solution      = old_solution;
+        }
+      old_solution = ghosted_solution;
+
+      const auto stats   = solve_nonlinear();
+      previous_time_step = time_step;
+      ++n_time_steps;
+      return stats;
+    }
+
+
+
+    template unsigned int
+    FlowSolver<2>::solve_linear_system(const double);
+    template double
+    FlowSolver<2>::residual_norm() const;
+    template NonlinearSolveStatistics
+    FlowSolver<2>::solve_nonlinear();
+    template NonlinearSolveStatistics
+    FlowSolver<2>::solve_steady();
+    template NonlinearSolveStatistics
+    FlowSolver<2>::solve_time_step(const double);
+  } // namespace flow
+} // namespace grainflow

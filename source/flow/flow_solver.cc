@@ -1,0 +1,254 @@
+#include <deal.II/base/utilities.h>
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/lac/block_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <grainflow/flow/flow_solver.h>
+
+namespace grainflow
+{
+  namespace flow
+  {
+    unsigned int
+    NonlinearSolveStatistics::total_linear_iterations() const
+    {
+      unsigned int sum = 0;
+      for (const unsigned int n : linear_iterations)
+        sum += n;
+      return sum;
+    }
+
+
+
+    template <int dim>
+    FlowSolver<dim>::FlowSolver(
+      const FlowSolverParameters                              &parameters,
+      const dealii::parallel::distributed::Triangulation<dim> &tria,
+      const geometry::Scene<dim>                              &scene,
+      const geometry::FlowBoundaryConditions<dim>             &conditions,
+      const rheology::MixtureViscosity                        &viscosity,
+      const rheology::Mixture                                 &mixture,
+      const rheology::CompositionField<dim>                   &composition,
+      dealii::ConditionalOStream                              &pcout,
+      dealii::TimerOutput                                     &timer)
+      : parameters(parameters)
+      , triangulation(tria)
+      , scene(scene)
+      , conditions(conditions)
+      , viscosity(viscosity)
+      , mixture(mixture)
+      , composition(composition)
+      , mpi_communicator(tria.get_communicator())
+      , pcout(pcout)
+      , timer(timer)
+      , fe(dealii::FE_Q<dim>(parameters.pressure_degree + 1),
+           dim,
+           dealii::FE_Q<dim>(parameters.pressure_degree),
+           1)
+      , mapping_q(parameters.pressure_degree + 1)
+      , dofs(tria)
+    {}
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::setup()
+    {
+      dealii::TimerOutput::Scope t(timer, "flow: setup");
+      using namespace dealii;
+
+      dofs.distribute_dofs(fe);
+      std::vector<unsigned int> block_component(dim + 1, 0);
+      block_component[dim] = 1;
+      DoFRenumbering::component_wise(dofs, block_component);
+
+      const std::vector<types::global_dof_index> dofs_per_block =
+        DoFTools::count_dofs_per_fe_block(dofs, block_component);
+      const types::global_dof_index n_u = dofs_per_block[0],
+                                    n_p = dofs_per_block[1];
+      owned_partitioning = {dofs.locally_owned_dofs().get_view(0, n_u),
+                            dofs.locally_owned_dofs().get_view(n_u, n_u + n_p)};
+      const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
+      relevant_partitioning = {relevant.get_view(0, n_u),
+                               relevant.get_view(n_u, n_u + n_p)};
+
+      setup_constraints();
+      setup_matrices();
+
+      current_solution.reinit(owned_partitioning, mpi_communicator);
+      update.reinit(owned_partitioning, mpi_communicator);
+      system_rhs.reinit(owned_partitioning, mpi_communicator);
+      load_vector.reinit(owned_partitioning, mpi_communicator);
+      ghosted_solution.reinit(owned_partitioning,
+                              relevant_partitioning,
+                              mpi_communicator);
+      old_solution.reinit(ghosted_solution);
+      older_solution.reinit(ghosted_solution);
+
+      // the first iterate satisfies the Dirichlet values
+      current_solution = 0.;
+      solution_constraints.distribute(current_solution);
+      ghosted_solution = current_solution;
+      n_time_steps     = 0;
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::setup_constraints()
+    {
+      using namespace dealii;
+      const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
+      for (AffineConstraints<double> *c :
+           {&solution_constraints, &update_constraints})
+        {
+          c->clear();
+          c->reinit(relevant);
+          DoFTools::make_hanging_node_constraints(dofs, *c);
+          for (const auto &pair : conditions.periodic)
+            DoFTools::make_periodicity_constraints(
+              dofs, pair.first, pair.second, pair.direction, *c);
+        }
+
+      for (const auto &bc : conditions.velocity)
+        {
+          std::vector<bool> mask(dim + 1, false);
+          for (unsigned int d = 0; d < dim; ++d)
+            mask[d] = bc.components[d];
+          // the velocity function has dim components; extend it by a
+          // pressure component for interpolation on the FESystem
+          const Functions::ZeroFunction<dim> zero(dim + 1);
+          class Extended : public Function<dim>
+          {
+          public:
+            Extended(const Function<dim> &u)
+              : Function<dim>(dim + 1)
+              , u(u)
+            {}
+            double
+            value(const Point<dim> &p, const unsigned int c) const override
+            {
+              return c < dim ? u.value(p, c) : 0.;
+            }
+
+          private:
+            const Function<dim> &u;
+          };
+          VectorTools::interpolate_boundary_values(mapping_q,
+                                                   dofs,
+                                                   bc.boundary,
+                                                   Extended(*bc.velocity),
+                                                   solution_constraints,
+                                                   ComponentMask(mask));
+          VectorTools::interpolate_boundary_values(mapping_q,
+                                                   dofs,
+                                                   bc.boundary,
+                                                   zero,
+                                                   update_constraints,
+                                                   ComponentMask(mask));
+        }
+      solution_constraints.close();
+      update_constraints.close();
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::setup_matrices()
+    {
+      using namespace dealii;
+      const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
+
+      // system: full velocity coupling (the Newton term couples components),
+      // velocity-pressure, no pressure-pressure
+      Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
+      for (unsigned int c = 0; c < dim + 1; ++c)
+        for (unsigned int d = 0; d < dim + 1; ++d)
+          coupling[c][d] =
+            (c == dim && d == dim) ? DoFTools::none : DoFTools::always;
+      {
+        system_matrix.clear();
+        BlockDynamicSparsityPattern dsp(relevant_partitioning);
+        DoFTools::make_sparsity_pattern(
+          dofs, coupling, dsp, update_constraints, false);
+        SparsityTools::distribute_sparsity_pattern(dsp,
+                                                   dofs.locally_owned_dofs(),
+                                                   mpi_communicator,
+                                                   relevant);
+        system_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+      }
+      // preconditioner: the weighted pressure mass matrix only
+      {
+        Table<2, DoFTools::Coupling> mass_coupling(dim + 1, dim + 1);
+        for (unsigned int c = 0; c < dim + 1; ++c)
+          for (unsigned int d = 0; d < dim + 1; ++d)
+            mass_coupling[c][d] =
+              (c == dim && d == dim) ? DoFTools::always : DoFTools::none;
+        preconditioner_matrix.clear();
+        BlockDynamicSparsityPattern dsp(relevant_partitioning);
+        DoFTools::make_sparsity_pattern(
+          dofs, mass_coupling, dsp, update_constraints, false);
+        SparsityTools::distribute_sparsity_pattern(dsp,
+                                                   dofs.locally_owned_dofs(),
+                                                   mpi_communicator,
+                                                   relevant);
+        preconditioner_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+      }
+    }
+
+
+
+    template <int dim>
+    const LA::MPI::BlockVector &
+    FlowSolver<dim>::solution() const
+    {
+      return ghosted_solution;
+    }
+
+
+
+    template <int dim>
+    const dealii::DoFHandler<dim> &
+    FlowSolver<dim>::dof_handler() const
+    {
+      return dofs;
+    }
+
+
+
+    template <int dim>
+    const dealii::FESystem<dim> &
+    FlowSolver<dim>::finite_element() const
+    {
+      return fe;
+    }
+
+
+
+    template <int dim>
+    const dealii::Mapping<dim> &
+    FlowSolver<dim>::mapping() const
+    {
+      return mapping_q;
+    }
+
+
+
+    template <int dim>
+    dealii::types::global_dof_index
+    FlowSolver<dim>::n_dofs() const
+    {
+      return dofs.n_dofs();
+    }
+
+
+
+    template class FlowSolver<2>;
+  } // namespace flow
+} // namespace grainflow

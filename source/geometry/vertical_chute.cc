@@ -1,0 +1,295 @@
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <grainflow/geometry/chute_scenes.h>
+#include <grainflow/geometry/mesh.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace grainflow
+{
+  namespace geometry
+  {
+    template <int dim>
+    VerticalChuteSolution<dim>::VerticalChuteSolution(
+      const rheology::FrictionLaw &law,
+      const double                 width,
+      const double                 confining_pressure,
+      const double                 diameter,
+      const double                 solids_fraction,
+      const double                 density,
+      const double                 gravity)
+      : dealii::Function<dim>(dim + 1)
+      , law(law)
+      , width(width)
+      , confining_pressure(confining_pressure)
+      , diameter(diameter)
+      , density(density)
+      , stress_gradient(solids_fraction * density * gravity /
+                        confining_pressure)
+    {}
+
+
+
+    template <int dim>
+    double
+    VerticalChuteSolution<dim>::plug_half_width() const
+    {
+      return law.static_friction() / stress_gradient;
+    }
+
+
+
+    template <int dim>
+    double
+    VerticalChuteSolution<dim>::shear_rate(const double s) const
+    {
+      const double mu = stress_gradient * s;
+      if (mu <= law.static_friction())
+        return 0.;
+      const double I = rheology::inertial_number_for_friction(law, mu);
+      return I * std::sqrt(confining_pressure / density) / diameter; // (R2)
+    }
+
+
+
+    template <int dim>
+    double
+    VerticalChuteSolution<dim>::value(const dealii::Point<dim> &p,
+                                      const unsigned int component) const
+    {
+      if (component == dim)
+        return confining_pressure;
+      if (component != 0)
+        return 0.;
+      // u(y) = -int_{|y|}^{W/2} gdot ds (zero at the walls, flowing along g),
+      // by composite Gauss quadrature; the integrand is smooth off the plug.
+      const double       a = std::max(std::abs(p[1]), plug_half_width());
+      const double       b = width / 2.;
+      const unsigned int n_panels = 32;
+      const dealii::QGauss<1> gauss(6);
+      double                  integral = 0.;
+      for (unsigned int k = 0; k < n_panels; ++k)
+        {
+          const double left = a + (b - a) * k / n_panels;
+          const double h    = (b - a) / n_panels;
+          for (unsigned int q = 0; q < gauss.size(); ++q)
+            integral +=
+              gauss.weight(q) * h * shear_rate(left + h * gauss.point(q)[0]);
+        }
+      return -integral;
+    }
+
+
+
+    template <int dim>
+    dealii::Tensor<1, dim>
+    VerticalChuteSolution<dim>::gradient(const dealii::Point<dim> &p,
+                                         const unsigned int component) const
+    {
+      dealii::Tensor<1, dim> grad;
+      if (component == 0)
+        grad[1] = (p[1] >= 0. ? 1. : -1.) * shear_rate(std::abs(p[1]));
+      return grad;
+    }
+
+
+
+    namespace
+    {
+      template <int dim>
+      class VerticalChute : public Scene<dim>
+      {
+      public:
+        VerticalChute(dealii::ParameterHandler &prm,
+                      const SceneContext       &context)
+          : width(prm.get_double("Width"))
+          , n_cells(prm.get_integer("Cells across width"))
+          , mesh_file(prm.get("Mesh file"))
+          , gravity_magnitude(context.gravity)
+          , solids_fraction(context.mixture.solids_fraction)
+          , diameter(context.mixture.diameter(
+              context.mixture.initial_concentrations))
+          , density(
+              context.mixture.density(context.mixture.initial_concentrations))
+          , law(context.viscosity.friction_law())
+        {
+          require_input(width > 0.,
+                        "Scene/Vertical chute/Width",
+                        "the width must be positive");
+          const double weight = solids_fraction * density * gravity_magnitude;
+          confining_pressure  = prm.get_double("Confining pressure");
+          if (confining_pressure == 0.)
+            {
+              require_input(law.static_friction() > 0.,
+                            "Scene/Vertical chute/Confining pressure",
+                            "the default (plug half-width W/3) needs a law "
+                            "with static friction; set the pressure");
+              confining_pressure =
+                weight * (width / 3.) / law.static_friction();
+            }
+          // steady flow needs the wall friction below the largest mu of the law
+          const double wall_friction =
+            weight * width / 2. / confining_pressure;
+          bool steady = true;
+          try
+            {
+              rheology::inertial_number_for_friction(law, wall_friction);
+            }
+          catch (const std::domain_error &)
+            {
+              steady = false;
+            }
+          require_input(steady,
+                        "Scene/Vertical chute/Confining pressure",
+                        "rho_b g W/2 / p_w = " + std::to_string(wall_friction) +
+                          " exceeds the friction the law can reach: no "
+                          "steady flow (F2 needs rho_b g W/2 < mu_2 p_w)");
+        }
+
+        BoundaryNames
+        create_mesh(
+          dealii::parallel::distributed::Triangulation<dim> &triangulation,
+          const unsigned int level) const override
+        {
+          auto names = create_periodic_strip_mesh<dim>(
+            triangulation,
+            width,
+            n_cells,
+            level,
+            mesh_file,
+            "Scene/Vertical chute/Mesh file",
+            {"left", "right", "bottom", "top"},
+            [this](const BoundaryNames &names) {
+              return flow_boundary_conditions(names);
+            });
+          dealii::Tensor<1, dim> shift;
+          shift[1] = -width / 2.;
+          dealii::GridTools::shift(shift, triangulation);
+          return names;
+        }
+
+        FlowBoundaryConditions<dim>
+        flow_boundary_conditions(const BoundaryNames &names) const override
+        {
+          // One wall fixed, the other confining: no slip along it, normal
+          // stress p_w across it, which sets the pressure level and removes
+          // the rigid motion across the channel.
+          FlowBoundaryConditions<dim> conditions;
+          conditions.velocity.push_back(no_slip<dim>(names.at("bottom")));
+          conditions.velocity.push_back(
+            no_slip<dim>(names.at("top"), {true, false}));
+          const double p_w = confining_pressure;
+          conditions.traction.push_back(
+            {names.at("top"),
+             [p_w](const dealii::Point<dim> &,
+                   const dealii::Tensor<1, dim> &normal) {
+               return -p_w * normal;
+             }});
+          conditions.periodic.push_back(
+            {names.at("left"), names.at("right"), 0});
+          return conditions;
+        }
+
+        dealii::Tensor<1, dim>
+        gravity() const override
+        {
+          dealii::Tensor<1, dim> g;
+          g[0] = -gravity_magnitude;
+          return g;
+        }
+
+        std::shared_ptr<const dealii::Function<dim>>
+        exact_flow_solution() const override
+        {
+          return std::make_shared<VerticalChuteSolution<dim>>(
+            law,
+            width,
+            confining_pressure,
+            diameter,
+            solids_fraction,
+            density,
+            gravity_magnitude);
+        }
+
+        std::vector<LineProfile<dim>>
+        profiles() const override
+        {
+          return {{"width", {0., -width / 2.}, {0., width / 2.}, 101}};
+        }
+
+        std::string
+        description() const override
+        {
+          std::ostringstream s;
+          s << "vertical chute (F2): W = " << width
+            << " m, p_w = " << confining_pressure << " Pa, plug half-width "
+            << VerticalChuteSolution<dim>(law,
+                                          width,
+                                          confining_pressure,
+                                          diameter,
+                                          solids_fraction,
+                                          density,
+                                          gravity_magnitude)
+                 .plug_half_width()
+            << " m";
+          return s.str();
+        }
+
+      private:
+        const double                 width;
+        const unsigned int           n_cells;
+        const std::string            mesh_file;
+        const double                 gravity_magnitude, solids_fraction, diameter,
+          density;
+        const rheology::FrictionLaw &law;
+        double                       confining_pressure;
+      };
+
+
+
+      void
+      declare_vertical_chute_parameters(dealii::ParameterHandler &prm)
+      {
+        using namespace dealii;
+        prm.declare_entry("Width",
+                          "0.05",
+                          Patterns::Double(0.),
+                          "Distance W between the walls, in m (seed 001: 50 "
+                          "mm).");
+        prm.declare_entry("Confining pressure",
+                          "0",
+                          Patterns::Double(0.),
+                          "Normal stress p_w the walls exert, in Pa; 0 "
+                          "selects the p_w for which the plug half-width is "
+                          "W/3 (VALIDATION.md F2).");
+        prm.declare_entry("Cells across width",
+                          "8",
+                          Patterns::Integer(1),
+                          "Cells across the width of the built-in strip at "
+                          "refinement level 0 (doubled per level).");
+        prm.declare_entry("Mesh file",
+                          "",
+                          Patterns::Anything(),
+                          "A gmsh mesh of the strip [0, w] x [0, W] with "
+                          "boundary physical names bottom, top, left, right; "
+                          "empty for the built-in strip.");
+      }
+
+      const bool registered = [] {
+        SceneRegistry<2>::add(
+          "vertical chute",
+          "flow down a vertical channel under confining pressure (F2).",
+          &declare_vertical_chute_parameters,
+          [](dealii::ParameterHandler &prm, const SceneContext &context)
+            -> std::unique_ptr<Scene<2>> {
+            return std::make_unique<VerticalChute<2>>(prm, context);
+          });
+        return true;
+      }();
+    } // namespace
+
+    template class VerticalChuteSolution<2>;
+  } // namespace geometry
+} // namespace grainflow

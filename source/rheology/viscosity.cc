@@ -1,0 +1,130 @@
+#include <grainflow/core/input_error.h>
+#include <grainflow/rheology/viscosity.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace grainflow
+{
+  namespace rheology
+  {
+    void
+    Regularisation::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Regularisation");
+      prm.declare_entry("Minimum shear rate",
+                        "1e-3",
+                        dealii::Patterns::Double(0.),
+                        "gdot_min of the shear-rate floor gdot -> sqrt(gdot^2 "
+                        "+ gdot_min^2) (Bercovier & Engelman 1980), in 1/s. "
+                        "Must be positive unless the flow never stops.");
+      prm.declare_entry("Minimum pressure",
+                        "1e-3",
+                        dealii::Patterns::Double(0.),
+                        "p_min of the pressure floor p >= p_min used in eta "
+                        "and I (R1)-(R2), in Pa.");
+      prm.declare_entry("Maximum viscosity",
+                        "1e8",
+                        dealii::Patterns::Double(0.),
+                        "Cap eta <= eta_max on the effective viscosity, in "
+                        "Pa s.");
+      prm.leave_subsection();
+    }
+
+
+
+    Regularisation
+    Regularisation::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Regularisation");
+      Regularisation r;
+      r.minimum_shear_rate = prm.get_double("Minimum shear rate");
+      r.minimum_pressure   = prm.get_double("Minimum pressure");
+      r.maximum_viscosity  = prm.get_double("Maximum viscosity");
+      prm.leave_subsection();
+      require_input(r.maximum_viscosity > 0.,
+                    "Rheology/Regularisation/Maximum viscosity",
+                    "the viscosity cap must be positive");
+      require_input(r.minimum_shear_rate > 0. || r.maximum_viscosity < 1e300,
+                    "Rheology/Regularisation/Minimum shear rate",
+                    "without a shear-rate floor the viscosity is unbounded");
+      return r;
+    }
+
+
+
+    MixtureViscosity::MixtureViscosity(
+      std::shared_ptr<const FrictionLaw> friction_law,
+      const Regularisation              &regularisation)
+      : regularisation(regularisation)
+      , law(std::move(friction_law))
+    {}
+
+
+
+    ViscosityEvaluation
+    MixtureViscosity::evaluate(const double shear_rate,
+                               const double pressure,
+                               const double diameter,
+                               const double density) const
+    {
+      const double gdot_min = regularisation.minimum_shear_rate;
+      const double gdot_reg =
+        std::sqrt(shear_rate * shear_rate + gdot_min * gdot_min);
+      const bool   pressure_floored = pressure < regularisation.minimum_pressure;
+      const double p =
+        pressure_floored ? regularisation.minimum_pressure : pressure;
+
+      ViscosityEvaluation result;
+      result.regularised_shear_rate = gdot_reg;
+      result.inertial_number = gdot_reg * diameter / std::sqrt(p / density); // (R2)
+      result.friction        = law->friction(result.inertial_number);
+      result.viscosity       = result.friction * p / gdot_reg; // (R1)
+
+      if (result.viscosity > regularisation.maximum_viscosity)
+        {
+          result.viscosity = regularisation.maximum_viscosity;
+          result.viscosity_shear_rate_derivative_over_shear_rate = 0.;
+          result.viscosity_pressure_derivative                   = 0.;
+          return result;
+        }
+
+      // nu = I mu'(I)/mu; with dI/dgdot = I/gdot and dI/dp = -I/(2p):
+      // d eta/d gdot_reg = eta (nu - 1)/gdot_reg, d eta/dp = eta (1 - nu/2)/p
+      const double nu = (result.friction > 0.) ?
+                          result.inertial_number *
+                            law->friction_derivative(result.inertial_number) /
+                            result.friction :
+                          0.;
+      result.viscosity_shear_rate_derivative_over_shear_rate =
+        result.viscosity * (nu - 1.) / (gdot_reg * gdot_reg);
+      result.viscosity_pressure_derivative =
+        pressure_floored ? 0. : result.viscosity * (1. - nu / 2.) / p;
+      return result;
+    }
+
+
+
+    const FrictionLaw &
+    MixtureViscosity::friction_law() const
+    {
+      return *law;
+    }
+
+
+
+    std::string
+    MixtureViscosity::description() const
+    {
+      std::ostringstream s;
+      s << "friction law '" << law->name() << "'";
+      if (const auto *pr =
+            dynamic_cast<const PartiallyRegularisedFrictionLaw *>(law.get()))
+        s << " (I_1 = " << pr->transition_inertial_number() << ")";
+      s << "; regularisation: gdot_min = " << regularisation.minimum_shear_rate
+        << " 1/s, p_min = " << regularisation.minimum_pressure
+        << " Pa, eta_max = " << regularisation.maximum_viscosity << " Pa s";
+      return s.str();
+    }
+  } // namespace rheology
+} // namespace grainflow

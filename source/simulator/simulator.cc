@@ -1,0 +1,287 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <grainflow/core/input_error.h>
+#include <grainflow/io/atomic_file.h>
+#include <grainflow/simulator/simulator.h>
+
+#include <iomanip>
+#include <iostream>
+
+namespace grainflow
+{
+  namespace simulator
+  {
+    void
+    TimeSteppingParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Time stepping");
+      prm.declare_entry("Steady",
+                        "true",
+                        Patterns::Bool(),
+                        "Solve the steady equations (R8) once instead of "
+                        "stepping in time.");
+      prm.declare_entry("End time",
+                        "1",
+                        Patterns::Double(0.),
+                        "Final time of a transient run, in s.");
+      prm.declare_entry("Time step",
+                        "1e-3",
+                        Patterns::Double(0.),
+                        "Time step of BDF2, in s.");
+      prm.declare_entry("Steady-state tolerance",
+                        "0",
+                        Patterns::Double(0.),
+                        "Stop a transient run early when max|u_new - u_old| / "
+                        "max|u| over a step falls below this (0: never).");
+      prm.leave_subsection();
+    }
+
+
+
+    TimeSteppingParameters
+    TimeSteppingParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Time stepping");
+      TimeSteppingParameters p;
+      p.steady                 = prm.get_bool("Steady");
+      p.end_time               = prm.get_double("End time");
+      p.time_step              = prm.get_double("Time step");
+      p.steady_state_tolerance = prm.get_double("Steady-state tolerance");
+      prm.leave_subsection();
+      require_input(p.steady || p.time_step > 0.,
+                    "Time stepping/Time step",
+                    "the time step must be positive");
+      return p;
+    }
+
+
+
+    void
+    declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.declare_entry("Gravity",
+                        "9.81",
+                        Patterns::Double(0.),
+                        "Magnitude of the gravitational acceleration, m/s^2; "
+                        "its direction is set by the scene.");
+      rheology::Mixture::declare_parameters(prm);
+      prm.enter_subsection("Rheology");
+      rheology::declare_friction_law_parameters(prm);
+      rheology::Regularisation::declare_parameters(prm);
+      prm.leave_subsection();
+      geometry::declare_scene_parameters<2>(prm);
+      flow::FlowSolverParameters::declare_parameters(prm);
+      TimeSteppingParameters::declare_parameters(prm);
+      io::OutputParameters::declare_parameters(prm);
+    }
+
+
+
+    namespace
+    {
+      std::unique_ptr<rheology::MixtureViscosity>
+      create_viscosity(dealii::ParameterHandler &prm)
+      {
+        prm.enter_subsection("Rheology");
+        std::shared_ptr<const rheology::FrictionLaw> law =
+          rheology::create_friction_law(prm);
+        const auto regularisation = rheology::Regularisation::parse_parameters(prm);
+        prm.leave_subsection();
+        return std::make_unique<rheology::MixtureViscosity>(law, regularisation);
+      }
+
+      unsigned int
+      refinement_level_of(dealii::ParameterHandler &prm)
+      {
+        prm.enter_subsection("Scene");
+        const unsigned int level = prm.get_integer("Refinement level");
+        prm.leave_subsection();
+        return level;
+      }
+    } // namespace
+
+
+
+    template <int dim>
+    Simulator<dim>::Simulator(dealii::ParameterHandler &prm,
+                              MPI_Comm                  communicator,
+                              const bool                verbose)
+      : communicator(communicator)
+      , pcout(std::cout,
+              verbose &&
+                dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      , timer(communicator,
+              pcout,
+              verbose ? dealii::TimerOutput::summary :
+                        dealii::TimerOutput::never,
+              dealii::TimerOutput::wall_times)
+      , mixture(rheology::Mixture::parse_parameters(prm))
+      , viscosity(create_viscosity(prm))
+      , flow_parameters(flow::FlowSolverParameters::parse_parameters(prm))
+      , time_stepping(TimeSteppingParameters::parse_parameters(prm))
+      , output_parameters(io::OutputParameters::parse_parameters(prm))
+      , refinement_level(refinement_level_of(prm))
+      , gravity(prm.get_double("Gravity"))
+      , triangulation(communicator)
+    {
+      the_scene = geometry::create_scene<dim>(
+        prm, geometry::SceneContext{mixture, *viscosity, gravity});
+      {
+        dealii::TimerOutput::Scope t(timer, "mesh");
+        boundary_names = the_scene->create_mesh(triangulation, refinement_level);
+      }
+      composition =
+        std::make_unique<rheology::UniformComposition<dim>>(mixture);
+    }
+
+
+
+    template <int dim>
+    Simulator<dim>::~Simulator() = default;
+
+
+
+    template <int dim>
+    RunSummary
+    Simulator<dim>::run()
+    {
+      using namespace dealii;
+      const Timer wall_clock(communicator);
+      RunSummary  summary;
+
+      // all input is checked: from here on the run may write
+      if (Utilities::MPI::this_mpi_process(communicator) == 0)
+        io::create_directories(output_parameters.directory);
+      MPI_Barrier(communicator);
+
+      const auto conditions = the_scene->flow_boundary_conditions(boundary_names);
+      flow = std::make_unique<flow::FlowSolver<dim>>(flow_parameters,
+                                                     triangulation,
+                                                     *the_scene,
+                                                     conditions,
+                                                     *viscosity,
+                                                     mixture,
+                                                     *composition,
+                                                     pcout,
+                                                     timer);
+      flow->setup();
+      summary.n_dofs  = flow->n_dofs();
+      summary.n_cells = triangulation.n_global_active_cells();
+
+      pcout << "grainflow: " << the_scene->description() << '\n'
+            << "  rheology: " << viscosity->description() << '\n'
+            << "  flow: Taylor-Hood Q" << flow_parameters.pressure_degree + 1
+            << "-Q" << flow_parameters.pressure_degree << ", "
+            << summary.n_cells << " cells, " << summary.n_dofs << " DoFs on "
+            << Utilities::MPI::n_mpi_processes(communicator) << " rank(s), "
+            << (flow_parameters.inertia ? "with" : "without") << " inertia, "
+            << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n'
+            << "  segregation: off (uniform mixture: d_mix = "
+            << mixture.diameter(mixture.initial_concentrations)
+            << " m, rho_mix = "
+            << mixture.density(mixture.initial_concentrations)
+            << " kg/m^3), so the flow is solved "
+            << (time_stepping.steady ? "once" : "once per time step") << '\n'
+            << "  output: " << output_parameters.directory << std::endl;
+
+      io::FlowOutput<dim> output(output_parameters, communicator);
+      if (time_stepping.steady)
+        {
+          summary.solves.push_back(flow->solve_steady());
+          summary.n_flow_solves = 1;
+          output.write_fields(*flow, 0., 0);
+          output.write_profiles(*flow, *the_scene, 0);
+        }
+      else
+        {
+          output.write_fields(*flow, 0., 0);
+          double       time = 0.;
+          unsigned int step = 0;
+          const double dt   = time_stepping.time_step;
+          while (time < time_stepping.end_time * (1. - 1e-12))
+            {
+              const double this_dt = std::min(dt, time_stepping.end_time - time);
+              LA::MPI::BlockVector previous(flow->solution());
+              summary.solves.push_back(flow->solve_time_step(this_dt));
+              ++summary.n_flow_solves;
+              time += this_dt;
+              ++step;
+
+              previous.block(0) -= flow->solution().block(0);
+              const double change =
+                previous.block(0).linfty_norm() /
+                std::max(flow->solution().block(0).linfty_norm(), 1e-300);
+              const double elapsed = wall_clock.wall_time();
+              const double eta =
+                elapsed / time * (time_stepping.end_time - time);
+              pcout << "  step " << step << ", t = " << time
+                    << " s: " << summary.solves.back().nonlinear_iterations()
+                    << " nonlinear, "
+                    << summary.solves.back().total_linear_iterations()
+                    << " linear iterations, change " << std::scientific
+                    << std::setprecision(2) << change << std::defaultfloat
+                    << ", ETA " << std::setprecision(3) << eta << " s"
+                    << std::endl;
+              if (step % output_parameters.interval == 0)
+                output.write_fields(*flow, time, step);
+              if (change < time_stepping.steady_state_tolerance)
+                {
+                  pcout << "  steady state reached" << std::endl;
+                  break;
+                }
+            }
+          summary.n_time_steps = step;
+          if (step % output_parameters.interval != 0)
+            output.write_fields(*flow, time, step);
+          output.write_profiles(*flow, *the_scene, step);
+        }
+
+      if (const auto exact = the_scene->exact_flow_solution())
+        {
+          summary.errors = flow->compute_errors(*exact);
+          pcout << "  errors against the exact solution: ||u - u_h||_L2 = "
+                << summary.errors->velocity_l2
+                << ", |u - u_h|_H1 = " << summary.errors->velocity_h1_seminorm
+                << ", ||p - p_h||_L2 = " << summary.errors->pressure_l2
+                << std::endl;
+        }
+      unsigned int nonlinear = 0, linear = 0;
+      for (const auto &s : summary.solves)
+        {
+          nonlinear += s.nonlinear_iterations();
+          linear += s.total_linear_iterations();
+        }
+      summary.wall_time = wall_clock.wall_time();
+      pcout << "  work: " << summary.n_flow_solves << " flow solve(s), "
+            << nonlinear << " nonlinear and " << linear
+            << " linear iterations, " << summary.wall_time << " s wall"
+            << std::endl;
+      return summary;
+    }
+
+
+
+    template <int dim>
+    const flow::FlowSolver<dim> &
+    Simulator<dim>::flow_solver() const
+    {
+      return *flow;
+    }
+
+
+
+    template <int dim>
+    const geometry::Scene<dim> &
+    Simulator<dim>::scene() const
+    {
+      return *the_scene;
+    }
+
+
+
+    template class Simulator<2>;
+  } // namespace simulator
+} // namespace grainflow
