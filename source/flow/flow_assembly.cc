@@ -86,6 +86,7 @@ namespace grainflow
         dealii::Vector<double>                       rhs;
         dealii::Vector<double>                       load;
         std::vector<dealii::types::global_dof_index> dof_indices;
+        double                                       max_shear_rate = 0.;
       };
     } // namespace
 
@@ -130,6 +131,7 @@ namespace grainflow
         copy.rhs.reinit(n_dofs);
         copy.load.reinit(n_dofs);
         copy.dof_indices.resize(n_dofs);
+        copy.max_shear_rate = 0.;
         cell->get_dof_indices(copy.dof_indices);
 
         auto &fe_values = scratch.fe_values;
@@ -157,6 +159,7 @@ namespace grainflow
             const SymmetricTensor<2, dim> strain_rate =
               symmetrize(scratch.velocity_gradient[q]); // D(u)
             const double shear_rate = std::sqrt(2. * strain_rate * strain_rate);
+            copy.max_shear_rate = std::max(copy.max_shear_rate, shear_rate);
             const double bulk_density =
               mixture.solids_fraction * scratch.density[q];
 
@@ -167,7 +170,7 @@ namespace grainflow
                 eval.viscosity = parameters.initial_viscosity;
               }
             else
-              eval = viscosity.evaluate(shear_rate,
+              eval = active_viscosity->evaluate(shear_rate,
                                         scratch.pressure[q],
                                         scratch.diameter[q],
                                         scratch.density[q]);
@@ -283,7 +286,9 @@ namespace grainflow
                 }
       };
 
-      auto copier = [&](const AssemblyCopy &copy) {
+      double local_max_shear_rate = 0.;
+      auto   copier = [&](const AssemblyCopy &copy) {
+        local_max_shear_rate = std::max(local_max_shear_rate, copy.max_shear_rate);
         if (assemble_matrix)
           {
             update_constraints.distribute_local_to_global(copy.matrix,
@@ -320,6 +325,7 @@ namespace grainflow
         }
       system_rhs.compress(VectorOperation::add);
       load_vector.compress(VectorOperation::add);
+      max_shear_rate = Utilities::MPI::max(local_max_shear_rate, mpi_communicator);
     }
 
 

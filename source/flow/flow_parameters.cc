@@ -48,6 +48,20 @@ namespace grainflow
                         "1000",
                         Patterns::Integer(1),
                         "FGMRES iteration limit per linear solve.");
+      prm.declare_entry("Regularisation continuation",
+                        "true",
+                        Patterns::Bool(),
+                        "Steady solves start with a shear-rate floor of a "
+                        "tenth of the largest shear rate of the first iterate "
+                        "and reduce it by the continuation factor per stage "
+                        "down to the requested gdot_min: Newton's method "
+                        "converges from each stage to the next where it "
+                        "would not from a Stokes flow when plugs are stiff.");
+      prm.declare_entry("Continuation factor",
+                        "10",
+                        Patterns::Double(1.),
+                        "Ratio of the shear-rate floors of successive "
+                        "continuation stages.");
       prm.declare_entry("Initial viscosity",
                         "1",
                         Patterns::Double(0.),
@@ -82,6 +96,8 @@ namespace grainflow
       p.linear_tolerance         = prm.get_double("Linear solver tolerance");
       p.max_linear_iterations    = prm.get_integer("Maximum linear iterations");
       p.initial_viscosity        = prm.get_double("Initial viscosity");
+      p.continuation             = prm.get_bool("Regularisation continuation");
+      p.continuation_factor      = prm.get_double("Continuation factor");
       p.inertia                  = prm.get_bool("Inertia");
       prm.leave_subsection();
       require_input(p.nonlinear_tolerance > 0.,
@@ -93,6 +109,9 @@ namespace grainflow
       require_input(p.initial_viscosity > 0.,
                     "Flow solver/Initial viscosity",
                     "the initial viscosity must be positive");
+      require_input(p.continuation_factor > 1.,
+                    "Flow solver/Continuation factor",
+                    "the continuation factor must exceed 1");
       return p;
     }
   } // namespace flow

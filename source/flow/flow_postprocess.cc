@@ -60,7 +60,7 @@ namespace grainflow
                                      density);
       const auto   D          = dealii::symmetrize(velocity_gradient);
       const double shear_rate = std::sqrt(2. * D * D);
-      return viscosity.evaluate(shear_rate, pressure, diameter[0], density[0]);
+      return active_viscosity->evaluate(shear_rate, pressure, diameter[0], density[0]);
     }
 
 

@@ -116,14 +116,16 @@ namespace grainflow
 
 
     template <int dim>
-    NonlinearSolveStatistics
-    FlowSolver<dim>::solve_nonlinear()
+    void
+    FlowSolver<dim>::solve_nonlinear(const double              tolerance,
+                                     const bool                allow_picard,
+                                     NonlinearSolveStatistics &stats)
     {
       using namespace dealii;
-      NonlinearSolveStatistics stats;
-
       const bool use_picard_first =
-        parameters.nonlinear_solver != NonlinearSolver::newton;
+        parameters.nonlinear_solver == NonlinearSolver::picard ||
+        (allow_picard &&
+         parameters.nonlinear_solver == NonlinearSolver::picard_then_newton);
       const bool may_use_newton =
         parameters.nonlinear_solver != NonlinearSolver::picard;
       bool newton = !use_picard_first;
@@ -140,7 +142,7 @@ namespace grainflow
           stats.relative_residual = relative;
           if (!std::isfinite(relative))
             throw NumericalFailure("flow: the nonlinear residual is not finite");
-          if (relative < parameters.nonlinear_tolerance)
+          if (relative < tolerance)
             break;
           if (iteration >= parameters.max_nonlinear_iterations)
             throw NumericalFailure(
@@ -160,9 +162,9 @@ namespace grainflow
           (newton ? stats.newton_iterations : stats.picard_iterations) += 1;
 
           // backtracking line search on the residual norm
-          LA::MPI::BlockVector start(current_solution);
-          double               step = 1.;
-          double               new_residual = 0.;
+          const LA::MPI::BlockVector start(current_solution);
+          double                     step         = 1.;
+          double                     new_residual = 0.;
           for (unsigned int trial = 0;; ++trial)
             {
               current_solution = start;
@@ -185,7 +187,6 @@ namespace grainflow
                 << std::endl;
           residual = new_residual;
         }
-      return stats;
     }
 
 
@@ -196,6 +197,7 @@ namespace grainflow
     {
       dealii::TimerOutput::Scope t(timer, "flow: nonlinear solve");
       bdf_coefficients[0] = bdf_coefficients[1] = bdf_coefficients[2] = 0.;
+      NonlinearSolveStatistics stats;
 
       // first iterate: a linear Stokes flow with constant viscosity, which
       // gives a pressure to evaluate mu(I) with
@@ -209,7 +211,37 @@ namespace grainflow
             ghosted_solution = current_solution;
           }
       }
-      return solve_nonlinear();
+
+      // continuation in the shear-rate floor: stages from a tenth of the
+      // largest shear rate of the first iterate down to the requested floor
+      const rheology::Regularisation target = viscosity.regularisation;
+      if (parameters.continuation)
+        {
+          assemble(Linearisation::stokes_initial, false);
+          for (double floor = 0.1 * max_shear_rate;
+               floor > target.minimum_shear_rate;
+               floor /= parameters.continuation_factor)
+            {
+              rheology::Regularisation stage = target;
+              stage.minimum_shear_rate       = floor;
+              continuation_viscosity = std::make_unique<rheology::MixtureViscosity>(
+                viscosity.shared_friction_law(), stage);
+              active_viscosity = continuation_viscosity.get();
+              pcout << "    continuation stage " << stats.continuation_stages
+                    << ": gdot_min = " << floor << " 1/s" << std::endl;
+              // Picard only from the Stokes iterate; later stages start close
+              // to their solution, where Newton converges and Picard stalls
+              solve_nonlinear(std::max(parameters.nonlinear_tolerance, 1e-4),
+                              stats.continuation_stages == 1,
+                              stats);
+              ++stats.continuation_stages;
+            }
+          active_viscosity = &viscosity;
+        }
+      solve_nonlinear(parameters.nonlinear_tolerance,
+                      stats.continuation_stages == 1,
+                      stats);
+      return stats;
     }
 
 
@@ -240,7 +272,8 @@ namespace grainflow
         }
       old_solution = ghosted_solution;
 
-      const auto stats   = solve_nonlinear();
+      NonlinearSolveStatistics stats;
+      solve_nonlinear(parameters.nonlinear_tolerance, n_time_steps == 0, stats);
       previous_time_step = time_step;
       ++n_time_steps;
       return stats;
@@ -252,8 +285,10 @@ namespace grainflow
     FlowSolver<2>::solve_linear_system(const double);
     template double
     FlowSolver<2>::residual_norm() const;
-    template NonlinearSolveStatistics
-    FlowSolver<2>::solve_nonlinear();
+    template void
+    FlowSolver<2>::solve_nonlinear(const double,
+                                   const bool,
+                                   NonlinearSolveStatistics &);
     template NonlinearSolveStatistics
     FlowSolver<2>::solve_steady();
     template NonlinearSolveStatistics

@@ -50,6 +50,7 @@ namespace grainflow
            1)
       , mapping_q(parameters.pressure_degree + 1)
       , dofs(tria)
+      , active_viscosity(&viscosity)
     {}
 
 

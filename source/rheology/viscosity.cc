@@ -113,6 +113,14 @@ namespace grainflow
 
 
 
+    std::shared_ptr<const FrictionLaw>
+    MixtureViscosity::shared_friction_law() const
+    {
+      return law;
+    }
+
+
+
     std::string
     MixtureViscosity::description() const
     {

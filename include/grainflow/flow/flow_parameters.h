@@ -34,6 +34,10 @@ namespace grainflow
       double       linear_tolerance;
       unsigned int max_linear_iterations;
 
+      /// continuation in the shear-rate floor gdot_min for steady solves
+      bool   continuation;
+      double continuation_factor;
+
       /// viscosity of the Stokes solve that gives the first iterate
       double initial_viscosity;
 

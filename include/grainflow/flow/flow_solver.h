@@ -26,6 +26,8 @@ namespace grainflow
     struct NonlinearSolveStatistics
     {
       unsigned int              picard_iterations = 0;
+      /// stages of the shear-rate-floor continuation (1: none)
+      unsigned int              continuation_stages = 1;
       unsigned int              newton_iterations = 0;
       std::vector<unsigned int> linear_iterations;
       double                    relative_residual = 0.;
@@ -150,8 +152,12 @@ namespace grainflow
       unsigned int
       solve_linear_system(const double tolerance);
 
-      NonlinearSolveStatistics
-      solve_nonlinear();
+      /// Iterate to the relative residual `tolerance`, adding to `stats`;
+      /// Picard iterations only if `allow_picard` (and the parameters ask).
+      void
+      solve_nonlinear(const double              tolerance,
+                      const bool                allow_picard,
+                      NonlinearSolveStatistics &stats);
 
       double
       residual_norm() const;
@@ -195,6 +201,13 @@ namespace grainflow
 
       /// BDF coefficients: du/dt ~ a0 u + a1 u_old + a2 u_older; 0 if steady
       double bdf_coefficients[3] = {0., 0., 0.};
+
+      /// The viscosity the assembly uses: `viscosity`, or during the
+      /// continuation of a steady solve one with a larger shear-rate floor.
+      const rheology::MixtureViscosity            *active_viscosity;
+      std::unique_ptr<rheology::MixtureViscosity> continuation_viscosity;
+      /// max gdot over the quadrature points at the last assembly
+      double max_shear_rate = 0.;
       double previous_time_step  = 0.;
       unsigned int n_time_steps  = 0;
 

@@ -68,6 +68,8 @@ namespace grainflow
 
       const FrictionLaw &
       friction_law() const;
+      std::shared_ptr<const FrictionLaw>
+      shared_friction_law() const;
 
       const Regularisation regularisation;
 
