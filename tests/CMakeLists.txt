@@ -1,1 +1,72 @@
-# tests added below
+# grainflow tests. Labels: unit, regression, convergence, mpi, bad_input,
+# format, slow. The README command runs everything but `slow`.
+find_package(GTest REQUIRED)
+
+set(GRAINFLOW_TEST_DATA ${CMAKE_SOURCE_DIR}/tests)
+set(MPIEXEC_ROOT_FLAGS --allow-run-as-root --oversubscribe)
+
+function(grainflow_gtest name)
+  add_executable(${name} ${ARGN} ${CMAKE_SOURCE_DIR}/tests/common/test_main.cc)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+  target_link_libraries(${name} grainflow GTest::gtest)
+  target_compile_definitions(${name} PRIVATE
+    GRAINFLOW_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    GRAINFLOW_TEST_OUTPUT="${CMAKE_BINARY_DIR}/tests/output")
+  deal_ii_setup_target(${name})
+endfunction()
+
+grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc)
+add_test(NAME unit COMMAND unit_tests)
+set_tests_properties(unit PROPERTIES LABELS unit)
+
+grainflow_gtest(flow_regression_tests regression/test_flow.cc
+  common/run_case.cc)
+foreach(_case F1 F2 F3 F4)
+  add_test(NAME regression_${_case}
+    COMMAND flow_regression_tests --gtest_filter=${_case}*)
+  set_tests_properties(regression_${_case} PROPERTIES
+    LABELS "regression;convergence")
+endforeach()
+
+grainflow_gtest(flow_mpi_tests mpi/test_parallel.cc common/run_case.cc)
+add_test(NAME mpi_F5
+  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_ROOT_FLAGS} -np 2
+    $<TARGET_FILE:flow_mpi_tests>)
+set_tests_properties(mpi_F5 PROPERTIES LABELS mpi PROCESSORS 2)
+
+# Bad input: exit status 2, a message naming file/line/entry, nothing written.
+file(GLOB _bad_inputs ${CMAKE_SOURCE_DIR}/tests/bad_input/*.prm)
+foreach(_prm ${_bad_inputs})
+  get_filename_component(_name ${_prm} NAME_WE)
+  add_test(NAME bad_input_${_name}
+    COMMAND ${CMAKE_COMMAND}
+      -DGRAINFLOW=$<TARGET_FILE:grainflow-app>
+      -DPRM=${_prm}
+      -DWORKDIR=${CMAKE_BINARY_DIR}/tests/bad_input/${_name}
+      -P ${CMAKE_SOURCE_DIR}/tests/bad_input/check_bad_input.cmake)
+  set_tests_properties(bad_input_${_name} PROPERTIES LABELS bad_input)
+endforeach()
+add_test(NAME bad_input_missing_parameter_file
+  COMMAND ${CMAKE_COMMAND}
+    -DGRAINFLOW=$<TARGET_FILE:grainflow-app>
+    -DPRM=${CMAKE_SOURCE_DIR}/tests/bad_input/does_not_exist.prm
+    -DEXPECT=cannot\ open\ the\ parameter\ file
+    -DWORKDIR=${CMAKE_BINARY_DIR}/tests/bad_input/missing_parameter_file
+    -P ${CMAKE_SOURCE_DIR}/tests/bad_input/check_bad_input.cmake)
+set_tests_properties(bad_input_missing_parameter_file PROPERTIES LABELS bad_input)
+
+# The command line: --version, --help and print-parameters answer with 0.
+add_test(NAME cli_print_parameters
+  COMMAND ${CMAKE_COMMAND} -DGRAINFLOW=$<TARGET_FILE:grainflow-app>
+    -P ${CMAKE_SOURCE_DIR}/tests/bad_input/check_cli.cmake)
+set_tests_properties(cli_print_parameters PROPERTIES LABELS unit)
+
+# Formatting (deal.II style, .clang-format).
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME format
+    COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT}
+      -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+      -P ${CMAKE_SOURCE_DIR}/tests/check_format.cmake)
+  set_tests_properties(format PROPERTIES LABELS format)
+endif()
