@@ -3,6 +3,7 @@
 find_package(GTest REQUIRED)
 
 set(GRAINFLOW_TEST_DATA ${CMAKE_SOURCE_DIR}/tests)
+find_program(GRAINFLOW_MPIEXEC NAMES mpirun mpiexec REQUIRED)
 set(MPIEXEC_ROOT_FLAGS --allow-run-as-root --oversubscribe)
 
 function(grainflow_gtest name)
@@ -30,7 +31,7 @@ endforeach()
 
 grainflow_gtest(flow_mpi_tests mpi/test_parallel.cc common/run_case.cc)
 add_test(NAME mpi_F5
-  COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_ROOT_FLAGS} -np 2
+  COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
     $<TARGET_FILE:flow_mpi_tests>)
 set_tests_properties(mpi_F5 PROPERTIES LABELS mpi PROCESSORS 2)
 

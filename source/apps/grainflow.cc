@@ -41,47 +41,48 @@ namespace
   int
   run(const std::string &file, MPI_Comm comm)
   {
-    auto error = [&](const std::string &message) {
+    auto error = [&](const std::string &message)
+    {
       if (is_root(comm))
         std::cerr << "grainflow: error: " << message << std::endl;
     };
 
     if (!std::ifstream(file))
-      {
-        error(file + ": cannot open the parameter file");
-        return exit_bad_input;
-      }
+    {
+      error(file + ": cannot open the parameter file");
+      return exit_bad_input;
+    }
 
     dealii::ParameterHandler prm;
     grainflow::simulator::declare_parameters(prm);
     try
-      {
-        prm.parse_input(file);
-      }
+    {
+      prm.parse_input(file);
+    }
     catch (const dealii::ExceptionBase &e)
-      {
-        // deal.II names the line, the file and the entry
-        std::ostringstream info;
-        e.print_info(info);
-        error(info.str());
-        return exit_bad_input;
-      }
+    {
+      // deal.II names the line, the file and the entry
+      std::ostringstream info;
+      e.print_info(info);
+      error(info.str());
+      return exit_bad_input;
+    }
 
     try
-      {
-        grainflow::simulator::Simulator<2> simulator(prm, comm);
-        simulator.run();
-      }
+    {
+      grainflow::simulator::Simulator<2> simulator(prm, comm);
+      simulator.run();
+    }
     catch (const grainflow::InputError &e)
-      {
-        error(grainflow::format_input_error(file, e));
-        return exit_bad_input;
-      }
+    {
+      error(grainflow::format_input_error(file, e));
+      return exit_bad_input;
+    }
     catch (const grainflow::NumericalFailure &e)
-      {
-        error(std::string("numerical failure: ") + e.what());
-        return exit_numerical_failure;
-      }
+    {
+      error(std::string("numerical failure: ") + e.what());
+      return exit_numerical_failure;
+    }
     return 0;
   }
 } // namespace
@@ -92,60 +93,59 @@ int
 main(int argc, char **argv)
 {
   try
-    {
-      dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-      MPI_Comm                                 comm = MPI_COMM_WORLD;
-      const std::string command = argc > 1 ? argv[1] : "--help";
+  {
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+    MPI_Comm                                 comm = MPI_COMM_WORLD;
+    const std::string command = argc > 1 ? argv[1] : "--help";
 
-      if (command == "--help" || command == "-h" || command == "help")
-        {
-          if (is_root(comm))
-            print_usage(std::cout);
-          return argc > 1 ? 0 : exit_bad_input;
-        }
-      if (command == "--version")
-        {
-          if (is_root(comm))
-            std::cout << "grainflow " << GRAINFLOW_VERSION << " (deal.II "
-                      << DEAL_II_PACKAGE_VERSION << ")" << std::endl;
-          return 0;
-        }
-      if (command == "print-parameters")
-        {
-          dealii::ParameterHandler prm;
-          grainflow::simulator::declare_parameters(prm);
-          const bool as_prm = argc > 2 && std::string(argv[2]) == "--prm";
-          if (is_root(comm))
-            prm.print_parameters(
-              std::cout,
-              as_prm ? dealii::ParameterHandler::PRM :
-                       dealii::ParameterHandler::OutputStyle(
-                         dealii::ParameterHandler::Description |
-                         dealii::ParameterHandler::KeepDeclarationOrder));
-          return 0;
-        }
-      if (command == "run")
-        {
-          if (argc != 3)
-            {
-              if (is_root(comm))
-                std::cerr << "grainflow: error: usage: grainflow run FILE.prm"
-                          << std::endl;
-              return exit_bad_input;
-            }
-          return run(argv[2], comm);
-        }
-      if (is_root(comm))
-        {
-          std::cerr << "grainflow: error: unknown command '" << command
-                    << "'\n\n";
-          print_usage(std::cerr);
-        }
-      return exit_bad_input;
-    }
-  catch (const std::exception &e)
+    if (command == "--help" || command == "-h" || command == "help")
     {
-      std::cerr << "grainflow: internal error: " << e.what() << std::endl;
-      return exit_numerical_failure;
+      if (is_root(comm))
+        print_usage(std::cout);
+      return argc > 1 ? 0 : exit_bad_input;
     }
+    if (command == "--version")
+    {
+      if (is_root(comm))
+        std::cout << "grainflow " << GRAINFLOW_VERSION << " (deal.II "
+                  << DEAL_II_PACKAGE_VERSION << ")" << std::endl;
+      return 0;
+    }
+    if (command == "print-parameters")
+    {
+      dealii::ParameterHandler prm;
+      grainflow::simulator::declare_parameters(prm);
+      const bool as_prm = argc > 2 && std::string(argv[2]) == "--prm";
+      if (is_root(comm))
+        prm.print_parameters(
+          std::cout,
+          as_prm ? dealii::ParameterHandler::PRM
+                 : dealii::ParameterHandler::OutputStyle(
+                   dealii::ParameterHandler::Description
+                   | dealii::ParameterHandler::KeepDeclarationOrder));
+      return 0;
+    }
+    if (command == "run")
+    {
+      if (argc != 3)
+      {
+        if (is_root(comm))
+          std::cerr << "grainflow: error: usage: grainflow run FILE.prm"
+                    << std::endl;
+        return exit_bad_input;
+      }
+      return run(argv[2], comm);
+    }
+    if (is_root(comm))
+    {
+      std::cerr << "grainflow: error: unknown command '" << command << "'\n\n";
+      print_usage(std::cerr);
+    }
+    return exit_bad_input;
+  }
+  catch (const std::exception &e)
+  {
+    std::cerr << "grainflow: internal error: " << e.what() << std::endl;
+    return exit_numerical_failure;
+  }
 }

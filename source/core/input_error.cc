@@ -7,9 +7,10 @@
 namespace grainflow
 {
   InputError::InputError(const std::string &entry, const std::string &message)
-    : std::runtime_error(message)
-    , entry(entry)
-  {}
+      : std::runtime_error(message)
+      , entry(entry)
+  {
+  }
 
 
 
@@ -43,17 +44,17 @@ namespace grainflow
       std::string result;
       bool        blank = false;
       for (const char c : trim(s))
+      {
+        if (c == ' ' || c == '\t')
+          blank = true;
+        else
         {
-          if (c == ' ' || c == '\t')
-            blank = true;
-          else
-            {
-              if (blank && !result.empty())
-                result += ' ';
-              result += c;
-              blank = false;
-            }
+          if (blank && !result.empty())
+            result += ' ';
+          result += c;
+          blank = false;
         }
+      }
       return result;
     }
   } // namespace
@@ -78,33 +79,33 @@ namespace grainflow
     std::string              line;
     unsigned int             line_number = 0;
     while (std::getline(in, line))
+    {
+      ++line_number;
+      const auto        comment = line.find('#');
+      const std::string text    = normalise(
+        comment == std::string::npos ? line : line.substr(0, comment));
+      if (text.rfind("subsection ", 0) == 0)
+        sections.push_back(normalise(text.substr(11)));
+      else if (text == "end")
       {
-        ++line_number;
-        const auto comment = line.find('#');
-        const std::string text =
-          normalise(comment == std::string::npos ? line : line.substr(0, comment));
-        if (text.rfind("subsection ", 0) == 0)
-          sections.push_back(normalise(text.substr(11)));
-        else if (text == "end")
-          {
-            if (!sections.empty())
-              sections.pop_back();
-          }
-        else if (text.rfind("set ", 0) == 0)
-          {
-            const auto equal = text.find('=');
-            if (equal == std::string::npos)
-              continue;
-            const std::string name = normalise(text.substr(4, equal - 4));
-            if (sections.size() + 1 != path.size() || name != path.back())
-              continue;
-            bool same = true;
-            for (unsigned int i = 0; i < sections.size(); ++i)
-              same = same && (sections[i] == path[i]);
-            if (same)
-              return line_number;
-          }
+        if (!sections.empty())
+          sections.pop_back();
       }
+      else if (text.rfind("set ", 0) == 0)
+      {
+        const auto equal = text.find('=');
+        if (equal == std::string::npos)
+          continue;
+        const std::string name = normalise(text.substr(4, equal - 4));
+        if (sections.size() + 1 != path.size() || name != path.back())
+          continue;
+        bool same = true;
+        for (unsigned int i = 0; i < sections.size(); ++i)
+          same = same && (sections[i] == path[i]);
+        if (same)
+          return line_number;
+      }
+    }
     return 0;
   }
 
@@ -116,14 +117,14 @@ namespace grainflow
     std::ostringstream out;
     out << parameter_file;
     if (!error.entry.empty())
-      {
-        const unsigned int line = line_of_entry(parameter_file, error.entry);
-        if (line > 0)
-          out << ':' << line;
-        out << ": entry '" << error.entry << "'";
-        if (line == 0)
-          out << " (default value)";
-      }
+    {
+      const unsigned int line = line_of_entry(parameter_file, error.entry);
+      if (line > 0)
+        out << ':' << line;
+      out << ": entry '" << error.entry << "'";
+      if (line == 0)
+        out << " (default value)";
+    }
     out << ": " << error.what();
     return out.str();
   }

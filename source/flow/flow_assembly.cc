@@ -13,35 +13,35 @@ namespace grainflow
       template <int dim>
       struct AssemblyScratch
       {
-        AssemblyScratch(const dealii::Mapping<dim>       &mapping,
-                        const dealii::FiniteElement<dim> &fe,
-                        const dealii::Quadrature<dim>    &quadrature,
+        AssemblyScratch(const dealii::Mapping<dim>        &mapping,
+                        const dealii::FiniteElement<dim>  &fe,
+                        const dealii::Quadrature<dim>     &quadrature,
                         const dealii::Quadrature<dim - 1> &face_quadrature)
-          : fe_values(mapping,
-                      fe,
-                      quadrature,
-                      dealii::update_values | dealii::update_gradients |
-                        dealii::update_quadrature_points |
-                        dealii::update_JxW_values)
-          , face_values(mapping,
+            : fe_values(mapping,
                         fe,
-                        face_quadrature,
-                        dealii::update_values | dealii::update_normal_vectors |
-                          dealii::update_quadrature_points |
-                          dealii::update_JxW_values)
+                        quadrature,
+                        dealii::update_values | dealii::update_gradients
+                          | dealii::update_quadrature_points
+                          | dealii::update_JxW_values)
+            , face_values(mapping,
+                          fe,
+                          face_quadrature,
+                          dealii::update_values | dealii::update_normal_vectors
+                            | dealii::update_quadrature_points
+                            | dealii::update_JxW_values)
         {
           resize(quadrature.size(), fe.n_dofs_per_cell());
         }
 
         AssemblyScratch(const AssemblyScratch &other)
-          : fe_values(other.fe_values.get_mapping(),
-                      other.fe_values.get_fe(),
-                      other.fe_values.get_quadrature(),
-                      other.fe_values.get_update_flags())
-          , face_values(other.face_values.get_mapping(),
-                        other.face_values.get_fe(),
-                        other.face_values.get_quadrature(),
-                        other.face_values.get_update_flags())
+            : fe_values(other.fe_values.get_mapping(),
+                        other.fe_values.get_fe(),
+                        other.fe_values.get_quadrature(),
+                        other.fe_values.get_update_flags())
+            , face_values(other.face_values.get_mapping(),
+                          other.face_values.get_fe(),
+                          other.face_values.get_quadrature(),
+                          other.face_values.get_update_flags())
         {
           resize(other.fe_values.get_quadrature().size(),
                  other.fe_values.get_fe().n_dofs_per_cell());
@@ -67,8 +67,8 @@ namespace grainflow
         dealii::FEValues<dim>     fe_values;
         dealii::FEFaceValues<dim> face_values;
 
-        std::vector<dealii::Tensor<2, dim>>          velocity_gradient;
-        std::vector<dealii::Tensor<1, dim>>          velocity, old_velocity,
+        std::vector<dealii::Tensor<2, dim>> velocity_gradient;
+        std::vector<dealii::Tensor<1, dim>> velocity, old_velocity,
           older_velocity;
         std::vector<double>                          pressure;
         std::vector<double>                          diameter, density;
@@ -101,17 +101,17 @@ namespace grainflow
       using namespace dealii;
 
       if (assemble_matrix)
-        {
-          system_matrix         = 0.;
-          preconditioner_matrix = 0.;
-        }
+      {
+        system_matrix         = 0.;
+        preconditioner_matrix = 0.;
+      }
       system_rhs  = 0.;
       load_vector = 0.;
 
       const FEValuesExtractors::Vector velocities(0);
       const FEValuesExtractors::Scalar pressure_extractor(dim);
-      const QGauss<dim>     quadrature(fe.degree + 1);
-      const QGauss<dim - 1> face_quadrature(fe.degree + 1);
+      const QGauss<dim>                quadrature(fe.degree + 1);
+      const QGauss<dim - 1>            face_quadrature(fe.degree + 1);
 
       const bool   newton   = linearisation == Linearisation::newton;
       const bool   inertia  = parameters.inertia;
@@ -120,10 +120,11 @@ namespace grainflow
       const double a2       = bdf_coefficients[2];
       const bool   unsteady = a0 != 0.;
 
-      auto cell_worker = [&](const typename DoFHandler<dim>::active_cell_iterator
-                               &cell,
-                             AssemblyScratch<dim> &scratch,
-                             AssemblyCopy         &copy) {
+      auto cell_worker
+        = [&](const typename DoFHandler<dim>::active_cell_iterator &cell,
+              AssemblyScratch<dim>                                 &scratch,
+              AssemblyCopy                                         &copy)
+      {
         const unsigned int n_dofs = fe.n_dofs_per_cell();
         const unsigned int n_q    = quadrature.size();
         copy.matrix.reinit(n_dofs, n_dofs);
@@ -143,163 +144,161 @@ namespace grainflow
         fe_values[pressure_extractor].get_function_values(ghosted_solution,
                                                           scratch.pressure);
         if (unsteady)
-          {
-            fe_values[velocities].get_function_values(old_solution,
-                                                      scratch.old_velocity);
-            fe_values[velocities].get_function_values(older_solution,
-                                                      scratch.older_velocity);
-          }
+        {
+          fe_values[velocities].get_function_values(old_solution,
+                                                    scratch.old_velocity);
+          fe_values[velocities].get_function_values(older_solution,
+                                                    scratch.older_velocity);
+        }
         composition.mixture_properties(cell,
                                        quadrature,
                                        scratch.diameter,
                                        scratch.density);
 
         for (unsigned int q = 0; q < n_q; ++q)
+        {
+          const SymmetricTensor<2, dim> strain_rate
+            = symmetrize(scratch.velocity_gradient[q]); // D(u)
+          const double shear_rate = std::sqrt(2. * strain_rate * strain_rate);
+          copy.max_shear_rate     = std::max(copy.max_shear_rate, shear_rate);
+          const double bulk_density
+            = mixture.solids_fraction * scratch.density[q];
+
+          rheology::ViscosityEvaluation eval;
+          if (linearisation == Linearisation::stokes_initial)
           {
-            const SymmetricTensor<2, dim> strain_rate =
-              symmetrize(scratch.velocity_gradient[q]); // D(u)
-            const double shear_rate = std::sqrt(2. * strain_rate * strain_rate);
-            copy.max_shear_rate = std::max(copy.max_shear_rate, shear_rate);
-            const double bulk_density =
-              mixture.solids_fraction * scratch.density[q];
-
-            rheology::ViscosityEvaluation eval;
-            if (linearisation == Linearisation::stokes_initial)
-              {
-                eval           = {};
-                eval.viscosity = parameters.initial_viscosity;
-              }
-            else
-              eval = active_viscosity->evaluate(shear_rate,
-                                        scratch.pressure[q],
-                                        scratch.diameter[q],
-                                        scratch.density[q]);
-            const double eta = eval.viscosity;
-
-            const Tensor<1, dim> force =
-              scene.body_force(fe_values.quadrature_point(q), bulk_density);
-            // rho_b (du/dt + u.grad u): the inertia of (R8)
-            Tensor<1, dim> acceleration;
-            if (inertia)
-              {
-                acceleration = scratch.velocity_gradient[q] * scratch.velocity[q];
-                if (unsteady)
-                  acceleration += a0 * scratch.velocity[q] +
-                                  a1 * scratch.old_velocity[q] +
-                                  a2 * scratch.older_velocity[q];
-              }
-            const double div_u = trace(scratch.velocity_gradient[q]);
-
-            for (unsigned int k = 0; k < n_dofs; ++k)
-              {
-                scratch.phi_u[k] = fe_values[velocities].value(k, q);
-                scratch.grad_phi_u[k] = fe_values[velocities].gradient(k, q);
-                scratch.sym_grad_phi_u[k] =
-                  fe_values[velocities].symmetric_gradient(k, q);
-                scratch.div_phi_u[k] = fe_values[velocities].divergence(k, q);
-                scratch.phi_p[k] = fe_values[pressure_extractor].value(k, q);
-              }
-
-            const double JxW = fe_values.JxW(q);
-            for (unsigned int i = 0; i < n_dofs; ++i)
-              {
-                // -R: the residual of (R8) and of div u = 0, with sigma =
-                // -p I + 2 eta D (R1)
-                copy.rhs(i) -=
-                  (2. * eta * (strain_rate * scratch.sym_grad_phi_u[i]) -
-                   scratch.pressure[q] * scratch.div_phi_u[i] -
-                   force * scratch.phi_u[i] +
-                   bulk_density * acceleration * scratch.phi_u[i] -
-                   scratch.phi_p[i] * div_u) *
-                  JxW;
-                copy.load(i) += force * scratch.phi_u[i] * JxW;
-              }
-
-            if (!assemble_matrix)
-              continue;
-
-            // Newton: d(2 eta D) = 2 eta D(du) + 2 (d eta) D with
-            // d eta = (eta'/gdot) 2 D:D(du) + (d eta/dp) dp
-            const double shear_factor =
-              newton ? 4. * eval.viscosity_shear_rate_derivative_over_shear_rate :
-                       0.;
-            const double pressure_factor =
-              newton ? 2. * eval.viscosity_pressure_derivative : 0.;
-            for (unsigned int j = 0; j < n_dofs; ++j)
-              {
-                const double D_dot_phi_j =
-                  strain_rate * scratch.sym_grad_phi_u[j];
-                Tensor<1, dim> inertia_j;
-                if (inertia)
-                  {
-                    inertia_j = scratch.grad_phi_u[j] * scratch.velocity[q];
-                    if (newton)
-                      inertia_j +=
-                        scratch.velocity_gradient[q] * scratch.phi_u[j];
-                    if (unsteady)
-                      inertia_j += a0 * scratch.phi_u[j];
-                  }
-                for (unsigned int i = 0; i < n_dofs; ++i)
-                  {
-                    const double D_dot_phi_i =
-                      strain_rate * scratch.sym_grad_phi_u[i];
-                    copy.matrix(i, j) +=
-                      (2. * eta *
-                         (scratch.sym_grad_phi_u[j] * scratch.sym_grad_phi_u[i]) +
-                       shear_factor * D_dot_phi_j * D_dot_phi_i +
-                       pressure_factor * scratch.phi_p[j] * D_dot_phi_i -
-                       scratch.phi_p[j] * scratch.div_phi_u[i] -
-                       scratch.phi_p[i] * scratch.div_phi_u[j] +
-                       bulk_density * inertia_j * scratch.phi_u[i]) *
-                      JxW;
-                    // Schur complement approximation -M_p(1/eta)
-                    copy.preconditioner(i, j) +=
-                      scratch.phi_p[i] * scratch.phi_p[j] / eta * JxW;
-                  }
-              }
+            eval           = {};
+            eval.viscosity = parameters.initial_viscosity;
           }
+          else
+            eval = active_viscosity->evaluate(shear_rate,
+                                              scratch.pressure[q],
+                                              scratch.diameter[q],
+                                              scratch.density[q]);
+          const double eta = eval.viscosity;
+
+          const Tensor<1, dim> force
+            = scene.body_force(fe_values.quadrature_point(q), bulk_density);
+          // rho_b (du/dt + u.grad u): the inertia of (R8)
+          Tensor<1, dim> acceleration;
+          if (inertia)
+          {
+            acceleration = scratch.velocity_gradient[q] * scratch.velocity[q];
+            if (unsteady)
+              acceleration += a0 * scratch.velocity[q]
+                              + a1 * scratch.old_velocity[q]
+                              + a2 * scratch.older_velocity[q];
+          }
+          const double div_u = trace(scratch.velocity_gradient[q]);
+
+          for (unsigned int k = 0; k < n_dofs; ++k)
+          {
+            scratch.phi_u[k]      = fe_values[velocities].value(k, q);
+            scratch.grad_phi_u[k] = fe_values[velocities].gradient(k, q);
+            scratch.sym_grad_phi_u[k]
+              = fe_values[velocities].symmetric_gradient(k, q);
+            scratch.div_phi_u[k] = fe_values[velocities].divergence(k, q);
+            scratch.phi_p[k]     = fe_values[pressure_extractor].value(k, q);
+          }
+
+          const double JxW = fe_values.JxW(q);
+          for (unsigned int i = 0; i < n_dofs; ++i)
+          {
+            // -R: the residual of (R8) and of div u = 0, with sigma =
+            // -p I + 2 eta D (R1)
+            copy.rhs(i) -= (2. * eta * (strain_rate * scratch.sym_grad_phi_u[i])
+                            - scratch.pressure[q] * scratch.div_phi_u[i]
+                            - force * scratch.phi_u[i]
+                            + bulk_density * acceleration * scratch.phi_u[i]
+                            - scratch.phi_p[i] * div_u)
+                           * JxW;
+            copy.load(i) += force * scratch.phi_u[i] * JxW;
+          }
+
+          if (!assemble_matrix)
+            continue;
+
+          // Newton: d(2 eta D) = 2 eta D(du) + 2 (d eta) D with
+          // d eta = (eta'/gdot) 2 D:D(du) + (d eta/dp) dp
+          const double shear_factor
+            = newton ? 4. * eval.viscosity_shear_rate_derivative_over_shear_rate
+                     : 0.;
+          const double pressure_factor
+            = newton ? 2. * eval.viscosity_pressure_derivative : 0.;
+          for (unsigned int j = 0; j < n_dofs; ++j)
+          {
+            const double D_dot_phi_j = strain_rate * scratch.sym_grad_phi_u[j];
+            Tensor<1, dim> inertia_j;
+            if (inertia)
+            {
+              inertia_j = scratch.grad_phi_u[j] * scratch.velocity[q];
+              if (newton)
+                inertia_j += scratch.velocity_gradient[q] * scratch.phi_u[j];
+              if (unsteady)
+                inertia_j += a0 * scratch.phi_u[j];
+            }
+            for (unsigned int i = 0; i < n_dofs; ++i)
+            {
+              const double D_dot_phi_i
+                = strain_rate * scratch.sym_grad_phi_u[i];
+              copy.matrix(i, j)
+                += (2. * eta
+                      * (scratch.sym_grad_phi_u[j] * scratch.sym_grad_phi_u[i])
+                    + shear_factor * D_dot_phi_j * D_dot_phi_i
+                    + pressure_factor * scratch.phi_p[j] * D_dot_phi_i
+                    - scratch.phi_p[j] * scratch.div_phi_u[i]
+                    - scratch.phi_p[i] * scratch.div_phi_u[j]
+                    + bulk_density * inertia_j * scratch.phi_u[i])
+                   * JxW;
+              // Schur complement approximation -M_p(1/eta)
+              copy.preconditioner(i, j)
+                += scratch.phi_p[i] * scratch.phi_p[j] / eta * JxW;
+            }
+          }
+        }
 
         // prescribed tractions (confining pressure, manufactured stress)
         for (const auto f : cell->face_indices())
           if (cell->at_boundary(f))
             for (const auto &traction : conditions.traction)
               if (cell->face(f)->boundary_id() == traction.boundary)
+              {
+                scratch.face_values.reinit(cell, f);
+                for (unsigned int q = 0;
+                     q < scratch.face_values.n_quadrature_points;
+                     ++q)
                 {
-                  scratch.face_values.reinit(cell, f);
-                  for (unsigned int q = 0;
-                       q < scratch.face_values.n_quadrature_points;
-                       ++q)
-                    {
-                      const Tensor<1, dim> t = traction.traction(
-                        scratch.face_values.quadrature_point(q),
-                        scratch.face_values.normal_vector(q));
-                      for (unsigned int i = 0; i < n_dofs; ++i)
-                        {
-                          const double contribution =
-                            t *
-                            scratch.face_values[velocities].value(i, q) *
-                            scratch.face_values.JxW(q);
-                          copy.rhs(i) += contribution;
-                          copy.load(i) += contribution;
-                        }
-                    }
+                  const Tensor<1, dim> t
+                    = traction.traction(scratch.face_values.quadrature_point(q),
+                                        scratch.face_values.normal_vector(q));
+                  for (unsigned int i = 0; i < n_dofs; ++i)
+                  {
+                    const double contribution
+                      = t * scratch.face_values[velocities].value(i, q)
+                        * scratch.face_values.JxW(q);
+                    copy.rhs(i) += contribution;
+                    copy.load(i) += contribution;
+                  }
                 }
+              }
       };
 
       double local_max_shear_rate = 0.;
-      auto   copier = [&](const AssemblyCopy &copy) {
-        local_max_shear_rate = std::max(local_max_shear_rate, copy.max_shear_rate);
+      auto   copier               = [&](const AssemblyCopy &copy)
+      {
+        local_max_shear_rate
+          = std::max(local_max_shear_rate, copy.max_shear_rate);
         if (assemble_matrix)
-          {
-            update_constraints.distribute_local_to_global(copy.matrix,
-                                                          copy.rhs,
-                                                          copy.dof_indices,
-                                                          system_matrix,
-                                                          system_rhs);
-            update_constraints.distribute_local_to_global(copy.preconditioner,
-                                                          copy.dof_indices,
-                                                          preconditioner_matrix);
-          }
+        {
+          update_constraints.distribute_local_to_global(copy.matrix,
+                                                        copy.rhs,
+                                                        copy.dof_indices,
+                                                        system_matrix,
+                                                        system_rhs);
+          update_constraints.distribute_local_to_global(copy.preconditioner,
+                                                        copy.dof_indices,
+                                                        preconditioner_matrix);
+        }
         else
           update_constraints.distribute_local_to_global(copy.rhs,
                                                         copy.dof_indices,
@@ -319,13 +318,14 @@ namespace grainflow
         MeshWorker::assemble_own_cells);
 
       if (assemble_matrix)
-        {
-          system_matrix.compress(VectorOperation::add);
-          preconditioner_matrix.compress(VectorOperation::add);
-        }
+      {
+        system_matrix.compress(VectorOperation::add);
+        preconditioner_matrix.compress(VectorOperation::add);
+      }
       system_rhs.compress(VectorOperation::add);
       load_vector.compress(VectorOperation::add);
-      max_shear_rate = Utilities::MPI::max(local_max_shear_rate, mpi_communicator);
+      max_shear_rate
+        = Utilities::MPI::max(local_max_shear_rate, mpi_communicator);
     }
 
 

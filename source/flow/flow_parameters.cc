@@ -82,23 +82,24 @@ namespace grainflow
     {
       prm.enter_subsection("Flow solver");
       FlowSolverParameters p;
-      p.pressure_degree = prm.get_integer("Pressure degree");
+      p.pressure_degree           = prm.get_integer("Pressure degree");
       const std::string nonlinear = prm.get("Nonlinear solver");
-      p.nonlinear_solver =
-        nonlinear == "Picard" ?
-          NonlinearSolver::picard :
-          (nonlinear == "Newton" ? NonlinearSolver::newton :
-                                   NonlinearSolver::picard_then_newton);
-      p.nonlinear_tolerance      = prm.get_double("Nonlinear tolerance");
-      p.max_nonlinear_iterations = prm.get_integer("Maximum nonlinear iterations");
-      p.newton_switch_tolerance  = prm.get_double("Newton switch tolerance");
-      p.line_search              = prm.get_bool("Line search");
-      p.linear_tolerance         = prm.get_double("Linear solver tolerance");
-      p.max_linear_iterations    = prm.get_integer("Maximum linear iterations");
-      p.initial_viscosity        = prm.get_double("Initial viscosity");
-      p.continuation             = prm.get_bool("Regularisation continuation");
-      p.continuation_factor      = prm.get_double("Continuation factor");
-      p.inertia                  = prm.get_bool("Inertia");
+      p.nonlinear_solver
+        = nonlinear == "Picard"
+            ? NonlinearSolver::picard
+            : (nonlinear == "Newton" ? NonlinearSolver::newton
+                                     : NonlinearSolver::picard_then_newton);
+      p.nonlinear_tolerance = prm.get_double("Nonlinear tolerance");
+      p.max_nonlinear_iterations
+        = prm.get_integer("Maximum nonlinear iterations");
+      p.newton_switch_tolerance = prm.get_double("Newton switch tolerance");
+      p.line_search             = prm.get_bool("Line search");
+      p.linear_tolerance        = prm.get_double("Linear solver tolerance");
+      p.max_linear_iterations   = prm.get_integer("Maximum linear iterations");
+      p.initial_viscosity       = prm.get_double("Initial viscosity");
+      p.continuation            = prm.get_bool("Regularisation continuation");
+      p.continuation_factor     = prm.get_double("Continuation factor");
+      p.inertia                 = prm.get_bool("Inertia");
       prm.leave_subsection();
       require_input(p.nonlinear_tolerance > 0.,
                     "Flow solver/Nonlinear tolerance",

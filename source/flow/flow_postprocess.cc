@@ -18,14 +18,15 @@ namespace grainflow
     FlowSolver<dim>::compute_errors(const dealii::Function<dim> &exact) const
     {
       using namespace dealii;
-      const QGauss<dim> quadrature(fe.degree + 2);
+      const QGauss<dim>                  quadrature(fe.degree + 2);
       const ComponentSelectFunction<dim> velocity_mask(std::make_pair(0, dim),
                                                        dim + 1);
       const ComponentSelectFunction<dim> pressure_mask(dim, dim + 1);
       Vector<float> cellwise(triangulation.n_active_cells());
 
-      auto norm = [&](const VectorTools::NormType      type,
-                      const ComponentSelectFunction<dim> &mask) {
+      auto norm = [&](const VectorTools::NormType         type,
+                      const ComponentSelectFunction<dim> &mask)
+      {
         VectorTools::integrate_difference(mapping_q,
                                           dofs,
                                           ghosted_solution,
@@ -34,9 +35,7 @@ namespace grainflow
                                           quadrature,
                                           type,
                                           &mask);
-        return VectorTools::compute_global_error(triangulation,
-                                                 cellwise,
-                                                 type);
+        return VectorTools::compute_global_error(triangulation, cellwise, type);
       };
       return {norm(VectorTools::L2_norm, velocity_mask),
               norm(VectorTools::H1_seminorm, velocity_mask),
@@ -60,7 +59,10 @@ namespace grainflow
                                      density);
       const auto   D          = dealii::symmetrize(velocity_gradient);
       const double shear_rate = std::sqrt(2. * D * D);
-      return active_viscosity->evaluate(shear_rate, pressure, diameter[0], density[0]);
+      return active_viscosity->evaluate(shear_rate,
+                                        pressure,
+                                        diameter[0],
+                                        density[0]);
     }
 
 
@@ -71,58 +73,59 @@ namespace grainflow
       const std::vector<dealii::Point<dim>> &points) const
     {
       using namespace dealii;
-      const unsigned int my_rank =
-        Utilities::MPI::this_mpi_process(mpi_communicator);
-      const unsigned int n_values = dim + 5;
-      std::vector<double>       values(points.size() * n_values, 0.);
-      std::vector<unsigned int> owner(points.size(),
+      const unsigned int my_rank
+        = Utilities::MPI::this_mpi_process(mpi_communicator);
+      const unsigned int               n_values = dim + 5;
+      std::vector<double>              values(points.size() * n_values, 0.);
+      std::vector<unsigned int>        owner(points.size(),
                                       std::numeric_limits<unsigned int>::max());
       std::vector<std::vector<double>> local(points.size());
 
       for (unsigned int k = 0; k < points.size(); ++k)
+      {
+        std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>
+          found;
+        try
         {
-          std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>
-            found;
-          try
-            {
-              found = GridTools::find_active_cell_around_point(mapping_q,
-                                                               dofs,
-                                                               points[k]);
-            }
-          catch (...)
-            {
-              continue;
-            }
-          if (found.first.state() != IteratorState::valid ||
-              !found.first->is_locally_owned())
-            continue;
-          const Point<dim> unit =
-            GeometryInfo<dim>::project_to_unit_cell(found.second);
-          FEValues<dim> fe_values(mapping_q,
-                                  fe,
-                                  Quadrature<dim>(unit),
-                                  update_values | update_gradients);
-          fe_values.reinit(found.first);
-          std::vector<Tensor<1, dim>> u(1);
-          std::vector<Tensor<2, dim>> grad_u(1);
-          std::vector<double>         p(1);
-          fe_values[FEValuesExtractors::Vector(0)].get_function_values(
-            ghosted_solution, u);
-          fe_values[FEValuesExtractors::Vector(0)].get_function_gradients(
-            ghosted_solution, grad_u);
-          fe_values[FEValuesExtractors::Scalar(dim)].get_function_values(
-            ghosted_solution, p);
-          const auto eval = evaluate_viscosity(found.first, unit, grad_u[0], p[0]);
-          const auto D    = symmetrize(grad_u[0]);
-          local[k]        = {std::sqrt(2. * D * D),
-                      eval.inertial_number,
-                      eval.viscosity,
-                      eval.friction,
-                      p[0]};
-          for (unsigned int d = 0; d < dim; ++d)
-            local[k].push_back(u[0][d]);
-          owner[k] = my_rank;
+          found = GridTools::find_active_cell_around_point(mapping_q,
+                                                           dofs,
+                                                           points[k]);
         }
+        catch (...)
+        {
+          continue;
+        }
+        if (found.first.state() != IteratorState::valid
+            || !found.first->is_locally_owned())
+          continue;
+        const Point<dim> unit
+          = GeometryInfo<dim>::project_to_unit_cell(found.second);
+        FEValues<dim> fe_values(mapping_q,
+                                fe,
+                                Quadrature<dim>(unit),
+                                update_values | update_gradients);
+        fe_values.reinit(found.first);
+        std::vector<Tensor<1, dim>> u(1);
+        std::vector<Tensor<2, dim>> grad_u(1);
+        std::vector<double>         p(1);
+        fe_values[FEValuesExtractors::Vector(0)]
+          .get_function_values(ghosted_solution, u);
+        fe_values[FEValuesExtractors::Vector(0)]
+          .get_function_gradients(ghosted_solution, grad_u);
+        fe_values[FEValuesExtractors::Scalar(dim)]
+          .get_function_values(ghosted_solution, p);
+        const auto eval
+          = evaluate_viscosity(found.first, unit, grad_u[0], p[0]);
+        const auto D = symmetrize(grad_u[0]);
+        local[k]     = {std::sqrt(2. * D * D),
+                        eval.inertial_number,
+                        eval.viscosity,
+                        eval.friction,
+                        p[0]};
+        for (unsigned int d = 0; d < dim; ++d)
+          local[k].push_back(u[0][d]);
+        owner[k] = my_rank;
+      }
 
       // a point on a partition boundary belongs to the lowest owning rank
       MPI_Allreduce(MPI_IN_PLACE,
@@ -145,18 +148,18 @@ namespace grainflow
 
       std::vector<FlowPointValues<dim>> result(points.size());
       for (unsigned int k = 0; k < points.size(); ++k)
-        {
-          AssertThrow(owner[k] != std::numeric_limits<unsigned int>::max(),
-                      ExcMessage("a profile point lies outside the mesh"));
-          const double *v          = &values[k * n_values];
-          result[k].shear_rate      = v[0];
-          result[k].inertial_number = v[1];
-          result[k].viscosity       = v[2];
-          result[k].friction        = v[3];
-          result[k].pressure        = v[4];
-          for (unsigned int d = 0; d < dim; ++d)
-            result[k].velocity[d] = v[5 + d];
-        }
+      {
+        AssertThrow(owner[k] != std::numeric_limits<unsigned int>::max(),
+                    ExcMessage("a profile point lies outside the mesh"));
+        const double *v           = &values[k * n_values];
+        result[k].shear_rate      = v[0];
+        result[k].inertial_number = v[1];
+        result[k].viscosity       = v[2];
+        result[k].friction        = v[3];
+        result[k].pressure        = v[4];
+        for (unsigned int d = 0; d < dim; ++d)
+          result[k].velocity[d] = v[5 + d];
+      }
       return result;
     }
 

@@ -1,7 +1,7 @@
+#include <deal.II/dofs/dof_tools.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/numerics/vector_tools.h>
-#include <deal.II/dofs/dof_tools.h>
 
 #include <grainflow/core/input_error.h>
 #include <grainflow/flow/flow_solver.h>
@@ -27,10 +27,11 @@ namespace grainflow
         BlockSchurPreconditioner(const LA::MPI::BlockSparseMatrix &system,
                                  const LA::MPI::PreconditionAMG   &velocity,
                                  const LA::MPI::PreconditionILU   &schur)
-          : system(system)
-          , velocity(velocity)
-          , schur(schur)
-        {}
+            : system(system)
+            , velocity(velocity)
+            , schur(schur)
+        {
+        }
 
         void
         vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
@@ -86,20 +87,21 @@ namespace grainflow
                                                     schur_preconditioner);
       SolverControl control(parameters.max_linear_iterations, tolerance);
       SolverFGMRES<LA::MPI::BlockVector> solver(
-        control, SolverFGMRES<LA::MPI::BlockVector>::AdditionalData(100));
+        control,
+        SolverFGMRES<LA::MPI::BlockVector>::AdditionalData(100));
       update = 0.;
       try
-        {
-          solver.solve(system_matrix, update, system_rhs, preconditioner);
-        }
+      {
+        solver.solve(system_matrix, update, system_rhs, preconditioner);
+      }
       catch (const SolverControl::NoConvergence &e)
-        {
-          throw NumericalFailure(
-            "flow: the linear solver did not converge in " +
-            std::to_string(e.last_step) + " iterations (residual " +
-            std::to_string(e.last_residual) + ", wanted " +
-            std::to_string(tolerance) + ")");
-        }
+      {
+        throw NumericalFailure("flow: the linear solver did not converge in "
+                               + std::to_string(e.last_step)
+                               + " iterations (residual "
+                               + std::to_string(e.last_residual) + ", wanted "
+                               + std::to_string(tolerance) + ")");
+      }
       update_constraints.distribute(update);
       return control.last_step();
     }
@@ -122,12 +124,13 @@ namespace grainflow
                                      NonlinearSolveStatistics &stats)
     {
       using namespace dealii;
-      const bool use_picard_first =
-        parameters.nonlinear_solver == NonlinearSolver::picard ||
-        (allow_picard &&
-         parameters.nonlinear_solver == NonlinearSolver::picard_then_newton);
-      const bool may_use_newton =
-        parameters.nonlinear_solver != NonlinearSolver::picard;
+      const bool use_picard_first
+        = parameters.nonlinear_solver == NonlinearSolver::picard
+          || (allow_picard
+              && parameters.nonlinear_solver
+                   == NonlinearSolver::picard_then_newton);
+      const bool may_use_newton
+        = parameters.nonlinear_solver != NonlinearSolver::picard;
       bool newton = !use_picard_first;
 
       assemble(Linearisation::picard, false);
@@ -137,56 +140,54 @@ namespace grainflow
         load_scale = residual > 0. ? residual : 1.;
 
       for (unsigned int iteration = 0;; ++iteration)
+      {
+        const double relative   = residual / load_scale;
+        stats.relative_residual = relative;
+        if (!std::isfinite(relative))
+          throw NumericalFailure("flow: the nonlinear residual is not finite");
+        if (relative < tolerance)
+          break;
+        if (iteration >= parameters.max_nonlinear_iterations)
+          throw NumericalFailure(
+            "flow: no convergence in "
+            + std::to_string(parameters.max_nonlinear_iterations)
+            + " nonlinear iterations (relative residual "
+            + std::to_string(relative) + ")");
+        if (!newton && may_use_newton
+            && relative < parameters.newton_switch_tolerance)
+          newton = true;
+
+        assemble(newton ? Linearisation::newton : Linearisation::picard, true);
+        const unsigned int n_linear
+          = solve_linear_system(parameters.linear_tolerance * residual);
+        stats.linear_iterations.push_back(n_linear);
+        (newton ? stats.newton_iterations : stats.picard_iterations) += 1;
+
+        // backtracking line search on the residual norm
+        const LA::MPI::BlockVector start(current_solution);
+        double                     step         = 1.;
+        double                     new_residual = 0.;
+        for (unsigned int trial = 0;; ++trial)
         {
-          const double relative = residual / load_scale;
-          stats.relative_residual = relative;
-          if (!std::isfinite(relative))
-            throw NumericalFailure("flow: the nonlinear residual is not finite");
-          if (relative < tolerance)
+          current_solution = start;
+          current_solution.add(step, update);
+          ghosted_solution = current_solution;
+          assemble(Linearisation::picard, false);
+          new_residual = residual_norm();
+          if (!parameters.line_search || trial >= 10
+              || new_residual < (1. - 1e-4 * step) * residual)
             break;
-          if (iteration >= parameters.max_nonlinear_iterations)
-            throw NumericalFailure(
-              "flow: no convergence in " +
-              std::to_string(parameters.max_nonlinear_iterations) +
-              " nonlinear iterations (relative residual " +
-              std::to_string(relative) + ")");
-          if (!newton && may_use_newton &&
-              relative < parameters.newton_switch_tolerance)
-            newton = true;
-
-          assemble(newton ? Linearisation::newton : Linearisation::picard,
-                   true);
-          const unsigned int n_linear =
-            solve_linear_system(parameters.linear_tolerance * residual);
-          stats.linear_iterations.push_back(n_linear);
-          (newton ? stats.newton_iterations : stats.picard_iterations) += 1;
-
-          // backtracking line search on the residual norm
-          const LA::MPI::BlockVector start(current_solution);
-          double                     step         = 1.;
-          double                     new_residual = 0.;
-          for (unsigned int trial = 0;; ++trial)
-            {
-              current_solution = start;
-              current_solution.add(step, update);
-              ghosted_solution = current_solution;
-              assemble(Linearisation::picard, false);
-              new_residual = residual_norm();
-              if (!parameters.line_search || trial >= 10 ||
-                  new_residual < (1. - 1e-4 * step) * residual)
-                break;
-              step *= 0.5;
-            }
-          pcout << "      " << (newton ? "Newton" : "Picard") << " iteration "
-                << std::setw(2) << stats.nonlinear_iterations()
-                << ": relative residual " << std::scientific
-                << std::setprecision(3) << new_residual / load_scale
-                << std::defaultfloat << ", " << n_linear
-                << " linear iterations"
-                << (step < 1. ? ", step " + std::to_string(step) : "")
-                << std::endl;
-          residual = new_residual;
+          step *= 0.5;
         }
+        pcout << "      " << (newton ? "Newton" : "Picard") << " iteration "
+              << std::setw(2) << stats.nonlinear_iterations()
+              << ": relative residual " << std::scientific
+              << std::setprecision(3) << new_residual / load_scale
+              << std::defaultfloat << ", " << n_linear << " linear iterations"
+              << (step < 1. ? ", step " + std::to_string(step) : "")
+              << std::endl;
+        residual = new_residual;
+      }
     }
 
 
@@ -205,39 +206,40 @@ namespace grainflow
       {
         const double rhs_norm = residual_norm();
         if (rhs_norm > 0.)
-          {
-            solve_linear_system(1e-8 * rhs_norm);
-            current_solution.add(1., update);
-            ghosted_solution = current_solution;
-          }
+        {
+          solve_linear_system(1e-8 * rhs_norm);
+          current_solution.add(1., update);
+          ghosted_solution = current_solution;
+        }
       }
 
       // continuation in the shear-rate floor: stages from a tenth of the
       // largest shear rate of the first iterate down to the requested floor
       const rheology::Regularisation target = viscosity.regularisation;
       if (parameters.continuation)
+      {
+        assemble(Linearisation::stokes_initial, false);
+        for (double floor = 0.1 * max_shear_rate;
+             floor > target.minimum_shear_rate;
+             floor /= parameters.continuation_factor)
         {
-          assemble(Linearisation::stokes_initial, false);
-          for (double floor = 0.1 * max_shear_rate;
-               floor > target.minimum_shear_rate;
-               floor /= parameters.continuation_factor)
-            {
-              rheology::Regularisation stage = target;
-              stage.minimum_shear_rate       = floor;
-              continuation_viscosity = std::make_unique<rheology::MixtureViscosity>(
-                viscosity.shared_friction_law(), stage);
-              active_viscosity = continuation_viscosity.get();
-              pcout << "    continuation stage " << stats.continuation_stages
-                    << ": gdot_min = " << floor << " 1/s" << std::endl;
-              // Picard only from the Stokes iterate; later stages start close
-              // to their solution, where Newton converges and Picard stalls
-              solve_nonlinear(std::max(parameters.nonlinear_tolerance, 1e-4),
-                              stats.continuation_stages == 1,
-                              stats);
-              ++stats.continuation_stages;
-            }
-          active_viscosity = &viscosity;
+          rheology::Regularisation stage = target;
+          stage.minimum_shear_rate       = floor;
+          continuation_viscosity = std::make_unique<rheology::MixtureViscosity>(
+            viscosity.shared_friction_law(),
+            stage);
+          active_viscosity = continuation_viscosity.get();
+          pcout << "    continuation stage " << stats.continuation_stages
+                << ": gdot_min = " << floor << " 1/s" << std::endl;
+          // Picard only from the Stokes iterate; later stages start close
+          // to their solution, where Newton converges and Picard stalls
+          solve_nonlinear(std::max(parameters.nonlinear_tolerance, 1e-4),
+                          stats.continuation_stages == 1,
+                          stats);
+          ++stats.continuation_stages;
         }
+        active_viscosity = &viscosity;
+      }
       solve_nonlinear(parameters.nonlinear_tolerance,
                       stats.continuation_stages == 1,
                       stats);
@@ -256,20 +258,20 @@ namespace grainflow
                     "transient flow needs inertia");
       // variable-step BDF2 (BDF1 on the first step)
       if (n_time_steps == 0)
-        {
-          bdf_coefficients[0] = 1. / time_step;
-          bdf_coefficients[1] = -1. / time_step;
-          bdf_coefficients[2] = 0.;
-          older_solution      = ghosted_solution;
-        }
+      {
+        bdf_coefficients[0] = 1. / time_step;
+        bdf_coefficients[1] = -1. / time_step;
+        bdf_coefficients[2] = 0.;
+        older_solution      = ghosted_solution;
+      }
       else
-        {
-          const double omega  = time_step / previous_time_step;
-          bdf_coefficients[0] = (1. + 2. * omega) / (time_step * (1. + omega));
-          bdf_coefficients[1] = -(1. + omega) / time_step;
-          bdf_coefficients[2] = omega * omega / (time_step * (1. + omega));
-          older_solution      = old_solution;
-        }
+      {
+        const double omega  = time_step / previous_time_step;
+        bdf_coefficients[0] = (1. + 2. * omega) / (time_step * (1. + omega));
+        bdf_coefficients[1] = -(1. + omega) / time_step;
+        bdf_coefficients[2] = omega * omega / (time_step * (1. + omega));
+        older_solution      = old_solution;
+      }
       old_solution = ghosted_solution;
 
       NonlinearSolveStatistics stats;

@@ -34,24 +34,25 @@ namespace grainflow
       const rheology::CompositionField<dim>                   &composition,
       dealii::ConditionalOStream                              &pcout,
       dealii::TimerOutput                                     &timer)
-      : parameters(parameters)
-      , triangulation(tria)
-      , scene(scene)
-      , conditions(conditions)
-      , viscosity(viscosity)
-      , mixture(mixture)
-      , composition(composition)
-      , mpi_communicator(tria.get_communicator())
-      , pcout(pcout)
-      , timer(timer)
-      , fe(dealii::FE_Q<dim>(parameters.pressure_degree + 1),
-           dim,
-           dealii::FE_Q<dim>(parameters.pressure_degree),
-           1)
-      , mapping_q(parameters.pressure_degree + 1)
-      , dofs(tria)
-      , active_viscosity(&viscosity)
-    {}
+        : parameters(parameters)
+        , triangulation(tria)
+        , scene(scene)
+        , conditions(conditions)
+        , viscosity(viscosity)
+        , mixture(mixture)
+        , composition(composition)
+        , mpi_communicator(tria.get_communicator())
+        , pcout(pcout)
+        , timer(timer)
+        , fe(dealii::FE_Q<dim>(parameters.pressure_degree + 1),
+             dim,
+             dealii::FE_Q<dim>(parameters.pressure_degree),
+             1)
+        , mapping_q(parameters.pressure_degree + 1)
+        , dofs(tria)
+        , active_viscosity(&viscosity)
+    {
+    }
 
 
 
@@ -67,15 +68,15 @@ namespace grainflow
       block_component[dim] = 1;
       DoFRenumbering::component_wise(dofs, block_component);
 
-      const std::vector<types::global_dof_index> dofs_per_block =
-        DoFTools::count_dofs_per_fe_block(dofs, block_component);
+      const std::vector<types::global_dof_index> dofs_per_block
+        = DoFTools::count_dofs_per_fe_block(dofs, block_component);
       const types::global_dof_index n_u = dofs_per_block[0],
                                     n_p = dofs_per_block[1];
-      owned_partitioning = {dofs.locally_owned_dofs().get_view(0, n_u),
-                            dofs.locally_owned_dofs().get_view(n_u, n_u + n_p)};
+      owned_partitioning      = {dofs.locally_owned_dofs().get_view(0, n_u),
+                                 dofs.locally_owned_dofs().get_view(n_u, n_u + n_p)};
       const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
-      relevant_partitioning = {relevant.get_view(0, n_u),
-                               relevant.get_view(n_u, n_u + n_p)};
+      relevant_partitioning
+        = {relevant.get_view(0, n_u), relevant.get_view(n_u, n_u + n_p)};
 
       setup_constraints();
       setup_matrices();
@@ -107,52 +108,56 @@ namespace grainflow
       const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
       for (AffineConstraints<double> *c :
            {&solution_constraints, &update_constraints})
-        {
-          c->clear();
-          c->reinit(relevant);
-          DoFTools::make_hanging_node_constraints(dofs, *c);
-          for (const auto &pair : conditions.periodic)
-            DoFTools::make_periodicity_constraints(
-              dofs, pair.first, pair.second, pair.direction, *c);
-        }
+      {
+        c->clear();
+        c->reinit(relevant);
+        DoFTools::make_hanging_node_constraints(dofs, *c);
+        for (const auto &pair : conditions.periodic)
+          DoFTools::make_periodicity_constraints(dofs,
+                                                 pair.first,
+                                                 pair.second,
+                                                 pair.direction,
+                                                 *c);
+      }
 
       for (const auto &bc : conditions.velocity)
+      {
+        std::vector<bool> mask(dim + 1, false);
+        for (unsigned int d = 0; d < dim; ++d)
+          mask[d] = bc.components[d];
+        // the velocity function has dim components; extend it by a
+        // pressure component for interpolation on the FESystem
+        const Functions::ZeroFunction<dim> zero(dim + 1);
+        class Extended : public Function<dim>
         {
-          std::vector<bool> mask(dim + 1, false);
-          for (unsigned int d = 0; d < dim; ++d)
-            mask[d] = bc.components[d];
-          // the velocity function has dim components; extend it by a
-          // pressure component for interpolation on the FESystem
-          const Functions::ZeroFunction<dim> zero(dim + 1);
-          class Extended : public Function<dim>
-          {
-          public:
-            Extended(const Function<dim> &u)
+        public:
+          Extended(const Function<dim> &u)
               : Function<dim>(dim + 1)
               , u(u)
-            {}
-            double
-            value(const Point<dim> &p, const unsigned int c) const override
-            {
-              return c < dim ? u.value(p, c) : 0.;
-            }
+          {
+          }
+          double
+          value(const Point<dim> &p, const unsigned int c) const override
+          {
+            return c < dim ? u.value(p, c) : 0.;
+          }
 
-          private:
-            const Function<dim> &u;
-          };
-          VectorTools::interpolate_boundary_values(mapping_q,
-                                                   dofs,
-                                                   bc.boundary,
-                                                   Extended(*bc.velocity),
-                                                   solution_constraints,
-                                                   ComponentMask(mask));
-          VectorTools::interpolate_boundary_values(mapping_q,
-                                                   dofs,
-                                                   bc.boundary,
-                                                   zero,
-                                                   update_constraints,
-                                                   ComponentMask(mask));
-        }
+        private:
+          const Function<dim> &u;
+        };
+        VectorTools::interpolate_boundary_values(mapping_q,
+                                                 dofs,
+                                                 bc.boundary,
+                                                 Extended(*bc.velocity),
+                                                 solution_constraints,
+                                                 ComponentMask(mask));
+        VectorTools::interpolate_boundary_values(mapping_q,
+                                                 dofs,
+                                                 bc.boundary,
+                                                 zero,
+                                                 update_constraints,
+                                                 ComponentMask(mask));
+      }
       solution_constraints.close();
       update_constraints.close();
     }
@@ -171,13 +176,16 @@ namespace grainflow
       Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
       for (unsigned int c = 0; c < dim + 1; ++c)
         for (unsigned int d = 0; d < dim + 1; ++d)
-          coupling[c][d] =
-            (c == dim && d == dim) ? DoFTools::none : DoFTools::always;
+          coupling[c][d]
+            = (c == dim && d == dim) ? DoFTools::none : DoFTools::always;
       {
         system_matrix.clear();
         BlockDynamicSparsityPattern dsp(relevant_partitioning);
-        DoFTools::make_sparsity_pattern(
-          dofs, coupling, dsp, update_constraints, false);
+        DoFTools::make_sparsity_pattern(dofs,
+                                        coupling,
+                                        dsp,
+                                        update_constraints,
+                                        false);
         SparsityTools::distribute_sparsity_pattern(dsp,
                                                    dofs.locally_owned_dofs(),
                                                    mpi_communicator,
@@ -189,12 +197,15 @@ namespace grainflow
         Table<2, DoFTools::Coupling> mass_coupling(dim + 1, dim + 1);
         for (unsigned int c = 0; c < dim + 1; ++c)
           for (unsigned int d = 0; d < dim + 1; ++d)
-            mass_coupling[c][d] =
-              (c == dim && d == dim) ? DoFTools::always : DoFTools::none;
+            mass_coupling[c][d]
+              = (c == dim && d == dim) ? DoFTools::always : DoFTools::none;
         preconditioner_matrix.clear();
         BlockDynamicSparsityPattern dsp(relevant_partitioning);
-        DoFTools::make_sparsity_pattern(
-          dofs, mass_coupling, dsp, update_constraints, false);
+        DoFTools::make_sparsity_pattern(dofs,
+                                        mass_coupling,
+                                        dsp,
+                                        update_constraints,
+                                        false);
         SparsityTools::distribute_sparsity_pattern(dsp,
                                                    dofs.locally_owned_dofs(),
                                                    mpi_communicator,

@@ -21,26 +21,27 @@ namespace grainflow
       const double solids_fraction,
       const double density,
       const double gravity)
-      : dealii::Function<dim>(dim + 1)
-      , angle(angle)
-      , depth(depth)
-      , inertial_number(inertial_number)
-      , diameter(diameter)
-      , solids_fraction(solids_fraction)
-      , density(density)
-      , gravity(gravity)
-    {}
+        : dealii::Function<dim>(dim + 1)
+        , angle(angle)
+        , depth(depth)
+        , inertial_number(inertial_number)
+        , diameter(diameter)
+        , solids_fraction(solids_fraction)
+        , density(density)
+        , gravity(gravity)
+    {
+    }
 
 
 
     template <int dim>
     double
     InclinedChuteSolution<dim>::value(const dealii::Point<dim> &p,
-                                      const unsigned int component) const
+                                      const unsigned int        component) const
     {
       const double g_n   = solids_fraction * gravity * std::cos(angle);
       const double below = std::max(depth - p[1], 0.); // h - y
-      if (component == 0) // F1 velocity
+      if (component == 0)                              // F1 velocity
         return 2. / 3. * inertial_number / diameter * std::sqrt(g_n)
                * (std::pow(depth, 1.5) - std::pow(below, 1.5));
       if (component == dim) // lithostatic pressure
@@ -55,7 +56,7 @@ namespace grainflow
     InclinedChuteSolution<dim>::gradient(const dealii::Point<dim> &p,
                                          const unsigned int component) const
     {
-      const double           g_n   = solids_fraction * gravity * std::cos(angle);
+      const double           g_n = solids_fraction * gravity * std::cos(angle);
       const double           below = std::max(depth - p[1], 0.);
       dealii::Tensor<1, dim> grad;
       if (component == 0)
@@ -75,38 +76,39 @@ namespace grainflow
       public:
         InclinedChute(dealii::ParameterHandler &prm,
                       const SceneContext       &context)
-          : angle(prm.get_double("Inclination angle") * PI / 180.)
-          , depth(prm.get_double("Depth"))
-          , n_cells(prm.get_integer("Cells across depth"))
-          , mesh_file(prm.get("Mesh file"))
-          , gravity_magnitude(context.gravity)
-          , solids_fraction(context.mixture.solids_fraction)
-          , diameter(context.mixture.diameter(
-              context.mixture.initial_concentrations))
-          , density(
-              context.mixture.density(context.mixture.initial_concentrations))
+            : angle(prm.get_double("Inclination angle") * PI / 180.)
+            , depth(prm.get_double("Depth"))
+            , n_cells(prm.get_integer("Cells across depth"))
+            , mesh_file(prm.get("Mesh file"))
+            , gravity_magnitude(context.gravity)
+            , solids_fraction(context.mixture.solids_fraction)
+            , diameter(context.mixture.diameter(
+                context.mixture.initial_concentrations))
+            , density(
+                context.mixture.density(context.mixture.initial_concentrations))
         {
           require_input(depth > 0.,
                         "Scene/Inclined chute/Depth",
                         "the depth must be positive");
-          const auto  &law = context.viscosity.friction_law();
+          const auto  &law       = context.viscosity.friction_law();
           const double tan_angle = std::tan(angle);
           try
-            {
-              inertial_number =
-                rheology::inertial_number_for_friction(law, tan_angle);
-            }
+          {
+            inertial_number
+              = rheology::inertial_number_for_friction(law, tan_angle);
+          }
           catch (const std::domain_error &)
-            {
-              inertial_number = -1.;
-            }
+          {
+            inertial_number = -1.;
+          }
           require_input(inertial_number > 0.,
                         "Scene/Inclined chute/Inclination angle",
-                        "tan(angle) = " + std::to_string(tan_angle) +
-                          " admits no steady flow: it must lie strictly "
-                          "between mu(0) and the largest friction of the '" +
-                          law.name() + "' law (F1 needs mu_s < tan(theta) < "
-                                       "mu_2)");
+                        "tan(angle) = " + std::to_string(tan_angle)
+                          + " admits no steady flow: it must lie strictly "
+                            "between mu(0) and the largest friction of the '"
+                          + law.name()
+                          + "' law (F1 needs mu_s < tan(theta) < "
+                            "mu_2)");
         }
 
         BoundaryNames
@@ -122,7 +124,8 @@ namespace grainflow
             mesh_file,
             "Scene/Inclined chute/Mesh file",
             {"left", "right", "bottom", "top"},
-            [this](const BoundaryNames &names) {
+            [this](const BoundaryNames &names)
+            {
               return flow_boundary_conditions(names);
             });
         }
@@ -181,8 +184,8 @@ namespace grainflow
         const double       angle, depth;
         const unsigned int n_cells;
         const std::string  mesh_file;
-        const double       gravity_magnitude, solids_fraction, diameter, density;
-        double             inertial_number;
+        const double gravity_magnitude, solids_fraction, diameter, density;
+        double       inertial_number;
       };
 
 
@@ -213,13 +216,15 @@ namespace grainflow
                           "built-in strip one cell wide.");
       }
 
-      const bool registered = [] {
+      const bool registered = []
+      {
         SceneRegistry<2>::add(
           "inclined chute",
           "steady flow down a rough incline, periodic strip (F1).",
           &declare_inclined_chute_parameters,
-          [](dealii::ParameterHandler &prm, const SceneContext &context)
-            -> std::unique_ptr<Scene<2>> {
+          [](dealii::ParameterHandler &prm,
+             const SceneContext       &context) -> std::unique_ptr<Scene<2>>
+          {
             return std::make_unique<InclinedChute<2>>(prm, context);
           });
         return true;

@@ -24,12 +24,15 @@ namespace grainflow
       class ManufacturedFlowSolution : public dealii::Function<dim>
       {
       public:
-        ManufacturedFlowSolution(const double L, const double U, const double P0)
-          : dealii::Function<dim>(dim + 1)
-          , k(PI / L)
-          , U(U)
-          , P0(P0)
-        {}
+        ManufacturedFlowSolution(const double L,
+                                 const double U,
+                                 const double P0)
+            : dealii::Function<dim>(dim + 1)
+            , k(PI / L)
+            , U(U)
+            , P0(P0)
+        {
+        }
 
         double
         value(const dealii::Point<dim> &x,
@@ -37,14 +40,14 @@ namespace grainflow
         {
           const double X = k * x[0], Y = k * x[1];
           switch (component)
-            {
-              case 0:
-                return U * std::sin(X) * std::cos(Y);
-              case 1:
-                return -U * std::cos(X) * std::sin(Y);
-              default:
-                return P0 * (2. + std::sin(X) * std::sin(Y));
-            }
+          {
+            case 0:
+              return U * std::sin(X) * std::cos(Y);
+            case 1:
+              return -U * std::cos(X) * std::sin(Y);
+            default:
+              return P0 * (2. + std::sin(X) * std::sin(Y));
+          }
         }
 
         dealii::Tensor<1, dim>
@@ -56,19 +59,19 @@ namespace grainflow
                        cY = std::cos(Y);
           dealii::Tensor<1, dim> g;
           switch (component)
-            {
-              case 0:
-                g[0] = U * k * cX * cY;
-                g[1] = -U * k * sX * sY;
-                break;
-              case 1:
-                g[0] = U * k * sX * sY;
-                g[1] = -U * k * cX * cY;
-                break;
-              default:
-                g[0] = P0 * k * cX * sY;
-                g[1] = P0 * k * sX * cY;
-            }
+          {
+            case 0:
+              g[0] = U * k * cX * cY;
+              g[1] = -U * k * sX * sY;
+              break;
+            case 1:
+              g[0] = U * k * sX * sY;
+              g[1] = -U * k * cX * cY;
+              break;
+            default:
+              g[0] = P0 * k * cX * sY;
+              g[1] = P0 * k * sX * cY;
+          }
           return g;
         }
 
@@ -99,23 +102,23 @@ namespace grainflow
       public:
         ManufacturedFlow(dealii::ParameterHandler &prm,
                          const SceneContext       &context)
-          : size(prm.get_double("Size"))
-          , n_cells(prm.get_integer("Cells per side"))
-          , solution(std::make_shared<ManufacturedFlowSolution<dim>>(
-              size,
-              prm.get_double("Velocity amplitude"),
-              prm.get_double("Pressure scale")))
-          , viscosity(context.viscosity)
-          , diameter(context.mixture.diameter(
-              context.mixture.initial_concentrations))
-          , density(
-              context.mixture.density(context.mixture.initial_concentrations))
+            : size(prm.get_double("Size"))
+            , n_cells(prm.get_integer("Cells per side"))
+            , solution(std::make_shared<ManufacturedFlowSolution<dim>>(
+                size,
+                prm.get_double("Velocity amplitude"),
+                prm.get_double("Pressure scale")))
+            , viscosity(context.viscosity)
+            , diameter(context.mixture.diameter(
+                context.mixture.initial_concentrations))
+            , density(
+                context.mixture.density(context.mixture.initial_concentrations))
         {
           require_input(size > 0.,
                         "Scene/Manufactured flow/Size",
                         "the size must be positive");
-          require_input(prm.get_double("Pressure scale") >
-                          viscosity.regularisation.minimum_pressure,
+          require_input(prm.get_double("Pressure scale")
+                          > viscosity.regularisation.minimum_pressure,
                         "Scene/Manufactured flow/Pressure scale",
                         "the pressure must stay above the pressure floor");
         }
@@ -142,7 +145,8 @@ namespace grainflow
           conditions.traction.push_back(
             {names.at("top"),
              [this](const dealii::Point<dim>     &x,
-                    const dealii::Tensor<1, dim> &normal) {
+                    const dealii::Tensor<1, dim> &normal)
+             {
                return exact_stress(x) * normal;
              }});
           return conditions;
@@ -162,18 +166,19 @@ namespace grainflow
           const auto   grad_c = solution->strain_gradient(x);
           const double p      = solution->value(x, dim);
           const auto   grad_p = solution->gradient(x, dim);
-          const auto   eval =
-            viscosity.evaluate(2. * std::abs(c), p, diameter, density);
+          const auto   eval
+            = viscosity.evaluate(2. * std::abs(c), p, diameter, density);
           // grad eta = (d eta/d gdot_reg / gdot_reg) grad(gdot^2)/2
           //            + d eta/dp grad p, with gdot^2 = 4 c^2
-          const dealii::Tensor<1, dim> grad_eta =
-            eval.viscosity_shear_rate_derivative_over_shear_rate * 4. * c *
-              grad_c +
-            eval.viscosity_pressure_derivative * grad_p;
+          const dealii::Tensor<1, dim> grad_eta
+            = eval.viscosity_shear_rate_derivative_over_shear_rate * 4. * c
+                * grad_c
+              + eval.viscosity_pressure_derivative * grad_p;
           dealii::Tensor<1, dim> div_stress;
-          div_stress[0] = 2. * eval.viscosity * grad_c[0] + 2. * c * grad_eta[0];
-          div_stress[1] =
-            -2. * eval.viscosity * grad_c[1] - 2. * c * grad_eta[1];
+          div_stress[0]
+            = 2. * eval.viscosity * grad_c[0] + 2. * c * grad_eta[0];
+          div_stress[1]
+            = -2. * eval.viscosity * grad_c[1] - 2. * c * grad_eta[1];
           return grad_p - div_stress;
         }
 
@@ -196,9 +201,10 @@ namespace grainflow
         {
         public:
           ExactVelocity(std::shared_ptr<const ManufacturedFlowSolution<dim>> s)
-            : dealii::Function<dim>(dim)
-            , s(std::move(s))
-          {}
+              : dealii::Function<dim>(dim)
+              , s(std::move(s))
+          {
+          }
           double
           value(const dealii::Point<dim> &x,
                 const unsigned int        component) const override
@@ -215,19 +221,20 @@ namespace grainflow
         {
           const double c = solution->strain(x);
           const double p = solution->value(x, dim);
-          const double eta =
-            viscosity.evaluate(2. * std::abs(c), p, diameter, density).viscosity;
+          const double eta
+            = viscosity.evaluate(2. * std::abs(c), p, diameter, density)
+                .viscosity;
           dealii::Tensor<2, dim> sigma;
           sigma[0][0] = -p + 2. * eta * c;
           sigma[1][1] = -p - 2. * eta * c;
           return sigma;
         }
 
-        const double                                          size;
-        const unsigned int                                    n_cells;
+        const double                                         size;
+        const unsigned int                                   n_cells;
         std::shared_ptr<const ManufacturedFlowSolution<dim>> solution;
-        const rheology::MixtureViscosity                     &viscosity;
-        const double                                          diameter, density;
+        const rheology::MixtureViscosity                    &viscosity;
+        const double                                         diameter, density;
       };
 
 
@@ -255,18 +262,20 @@ namespace grainflow
                           "Y), in Pa.");
       }
 
-      const bool registered = [] {
+      const bool registered = []
+      {
         SceneRegistry<2>::add(
           "manufactured flow",
           "smooth manufactured mu(I) flow on a square with its body force "
           "(F3).",
           &declare_manufactured_flow_parameters,
-          [](dealii::ParameterHandler &prm, const SceneContext &context)
-            -> std::unique_ptr<Scene<2>> {
+          [](dealii::ParameterHandler &prm,
+             const SceneContext       &context) -> std::unique_ptr<Scene<2>>
+          {
             return std::make_unique<ManufacturedFlow<2>>(prm, context);
           });
         return true;
       }();
     } // namespace
-  } // namespace geometry
+  }   // namespace geometry
 } // namespace grainflow

@@ -28,10 +28,10 @@ namespace grainflow
       for (const auto &[name, id] : names)
         present += (present.empty() ? "'" : ", '") + name + "'";
       throw InputError(entry,
-                       mesh_description + " lacks the boundary name(s) " +
-                         missing + " the scene needs (it has " +
-                         (present.empty() ? "none" : present) +
-                         "); give them as gmsh physical names");
+                       mesh_description + " lacks the boundary name(s) "
+                         + missing + " the scene needs (it has "
+                         + (present.empty() ? "none" : present)
+                         + "); give them as gmsh physical names");
     }
 
 
@@ -45,24 +45,24 @@ namespace grainflow
       BoundaryNames names;
       while (std::getline(in, line))
         if (line.rfind("$PhysicalNames", 0) == 0)
+        {
+          unsigned int n = 0;
+          in >> n;
+          for (unsigned int i = 0; i < n; ++i)
           {
-            unsigned int n = 0;
-            in >> n;
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                unsigned int entity_dimension, tag;
-                in >> entity_dimension >> tag;
-                std::getline(in, line);
-                const auto first = line.find('"');
-                const auto last  = line.rfind('"');
-                if (first == std::string::npos || last <= first)
-                  continue;
-                if (entity_dimension == boundary_dimension)
-                  names[line.substr(first + 1, last - first - 1)] =
-                    static_cast<dealii::types::boundary_id>(tag);
-              }
-            break;
+            unsigned int entity_dimension, tag;
+            in >> entity_dimension >> tag;
+            std::getline(in, line);
+            const auto first = line.find('"');
+            const auto last  = line.rfind('"');
+            if (first == std::string::npos || last <= first)
+              continue;
+            if (entity_dimension == boundary_dimension)
+              names[line.substr(first + 1, last - first - 1)]
+                = static_cast<dealii::types::boundary_id>(tag);
           }
+          break;
+        }
       return names;
     }
 
@@ -81,17 +81,17 @@ namespace grainflow
       dealii::GridIn<dim> grid_in;
       grid_in.attach_triangulation(triangulation);
       try
-        {
-          grid_in.read_msh(in);
-        }
+      {
+        grid_in.read_msh(in);
+      }
       catch (const dealii::ExceptionBase &e)
-        {
-          std::ostringstream info;
-          e.print_info(info);
-          throw InputError(entry,
-                           "cannot read gmsh mesh '" + file_name +
-                             "': " + info.str());
-        }
+      {
+        std::ostringstream info;
+        e.print_info(info);
+        throw InputError(entry,
+                         "cannot read gmsh mesh '" + file_name
+                           + "': " + info.str());
+      }
 
       // Keep only names whose tag is actually carried by a boundary face.
       std::set<dealii::types::boundary_id> ids;
@@ -99,7 +99,8 @@ namespace grainflow
         if (face->at_boundary())
           ids.insert(face->boundary_id());
       BoundaryNames names;
-      for (const auto &[name, id] : read_gmsh_physical_names(file_name, dim - 1))
+      for (const auto &[name, id] :
+           read_gmsh_physical_names(file_name, dim - 1))
         if (ids.count(id))
           names[name] = id;
       return names;

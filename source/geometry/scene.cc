@@ -40,12 +40,11 @@ namespace grainflow
     declare_scene_parameters(dealii::ParameterHandler &prm)
     {
       prm.enter_subsection("Scene");
-      prm.declare_entry("Name",
-                        "inclined chute",
-                        dealii::Patterns::Selection(
-                          SceneRegistry<dim>::pattern()),
-                        "The scene to run. " +
-                          SceneRegistry<dim>::descriptions());
+      prm.declare_entry(
+        "Name",
+        "inclined chute",
+        dealii::Patterns::Selection(SceneRegistry<dim>::pattern()),
+        "The scene to run. " + SceneRegistry<dim>::descriptions());
       prm.declare_entry("Refinement level",
                         "0",
                         dealii::Patterns::Integer(0, 20),
@@ -110,17 +109,17 @@ namespace grainflow
       if (mesh_file.empty())
         names = make_strip(height, n_cells << level, triangulation);
       else
-        {
-          // Read into a serial mesh first so that a bad file is reported
-          // before the distributed mesh is touched.
-          dealii::Triangulation<dim> serial;
-          names = read_gmsh_mesh(mesh_file, mesh_file_entry, serial);
-          require_boundary_names(names,
-                                 required_names,
-                                 "mesh '" + mesh_file + "'",
-                                 mesh_file_entry);
-          triangulation.copy_triangulation(serial);
-        }
+      {
+        // Read into a serial mesh first so that a bad file is reported
+        // before the distributed mesh is touched.
+        dealii::Triangulation<dim> serial;
+        names = read_gmsh_mesh(mesh_file, mesh_file_entry, serial);
+        require_boundary_names(names,
+                               required_names,
+                               "mesh '" + mesh_file + "'",
+                               mesh_file_entry);
+        triangulation.copy_triangulation(serial);
+      }
       require_boundary_names(names,
                              required_names,
                              "the mesh",

@@ -20,15 +20,16 @@ namespace grainflow
       const double                 solids_fraction,
       const double                 density,
       const double                 gravity)
-      : dealii::Function<dim>(dim + 1)
-      , law(law)
-      , width(width)
-      , confining_pressure(confining_pressure)
-      , diameter(diameter)
-      , density(density)
-      , stress_gradient(solids_fraction * density * gravity /
-                        confining_pressure)
-    {}
+        : dealii::Function<dim>(dim + 1)
+        , law(law)
+        , width(width)
+        , confining_pressure(confining_pressure)
+        , diameter(diameter)
+        , density(density)
+        , stress_gradient(solids_fraction * density * gravity
+                          / confining_pressure)
+    {
+    }
 
 
 
@@ -57,7 +58,7 @@ namespace grainflow
     template <int dim>
     double
     VerticalChuteSolution<dim>::value(const dealii::Point<dim> &p,
-                                      const unsigned int component) const
+                                      const unsigned int        component) const
     {
       if (component == dim)
         return confining_pressure;
@@ -65,19 +66,19 @@ namespace grainflow
         return 0.;
       // u(y) = -int_{|y|}^{W/2} gdot ds (zero at the walls, flowing along g),
       // by composite Gauss quadrature; the integrand is smooth off the plug.
-      const double       a = std::max(std::abs(p[1]), plug_half_width());
-      const double       b = width / 2.;
-      const unsigned int n_panels = 32;
+      const double            a = std::max(std::abs(p[1]), plug_half_width());
+      const double            b = width / 2.;
+      const unsigned int      n_panels = 32;
       const dealii::QGauss<1> gauss(6);
       double                  integral = 0.;
       for (unsigned int k = 0; k < n_panels; ++k)
-        {
-          const double left = a + (b - a) * k / n_panels;
-          const double h    = (b - a) / n_panels;
-          for (unsigned int q = 0; q < gauss.size(); ++q)
-            integral +=
-              gauss.weight(q) * h * shear_rate(left + h * gauss.point(q)[0]);
-        }
+      {
+        const double left = a + (b - a) * k / n_panels;
+        const double h    = (b - a) / n_panels;
+        for (unsigned int q = 0; q < gauss.size(); ++q)
+          integral
+            += gauss.weight(q) * h * shear_rate(left + h * gauss.point(q)[0]);
+      }
       return -integral;
     }
 
@@ -104,16 +105,16 @@ namespace grainflow
       public:
         VerticalChute(dealii::ParameterHandler &prm,
                       const SceneContext       &context)
-          : width(prm.get_double("Width"))
-          , n_cells(prm.get_integer("Cells across width"))
-          , mesh_file(prm.get("Mesh file"))
-          , gravity_magnitude(context.gravity)
-          , solids_fraction(context.mixture.solids_fraction)
-          , diameter(context.mixture.diameter(
-              context.mixture.initial_concentrations))
-          , density(
-              context.mixture.density(context.mixture.initial_concentrations))
-          , law(context.viscosity.friction_law())
+            : width(prm.get_double("Width"))
+            , n_cells(prm.get_integer("Cells across width"))
+            , mesh_file(prm.get("Mesh file"))
+            , gravity_magnitude(context.gravity)
+            , solids_fraction(context.mixture.solids_fraction)
+            , diameter(context.mixture.diameter(
+                context.mixture.initial_concentrations))
+            , density(
+                context.mixture.density(context.mixture.initial_concentrations))
+            , law(context.viscosity.friction_law())
         {
           require_input(width > 0.,
                         "Scene/Vertical chute/Width",
@@ -121,31 +122,29 @@ namespace grainflow
           const double weight = solids_fraction * density * gravity_magnitude;
           confining_pressure  = prm.get_double("Confining pressure");
           if (confining_pressure == 0.)
-            {
-              require_input(law.static_friction() > 0.,
-                            "Scene/Vertical chute/Confining pressure",
-                            "the default (plug half-width W/3) needs a law "
-                            "with static friction; set the pressure");
-              confining_pressure =
-                weight * (width / 3.) / law.static_friction();
-            }
+          {
+            require_input(law.static_friction() > 0.,
+                          "Scene/Vertical chute/Confining pressure",
+                          "the default (plug half-width W/3) needs a law "
+                          "with static friction; set the pressure");
+            confining_pressure = weight * (width / 3.) / law.static_friction();
+          }
           // steady flow needs the wall friction below the largest mu of the law
-          const double wall_friction =
-            weight * width / 2. / confining_pressure;
-          bool steady = true;
+          const double wall_friction = weight * width / 2. / confining_pressure;
+          bool         steady        = true;
           try
-            {
-              rheology::inertial_number_for_friction(law, wall_friction);
-            }
+          {
+            rheology::inertial_number_for_friction(law, wall_friction);
+          }
           catch (const std::domain_error &)
-            {
-              steady = false;
-            }
+          {
+            steady = false;
+          }
           require_input(steady,
                         "Scene/Vertical chute/Confining pressure",
-                        "rho_b g W/2 / p_w = " + std::to_string(wall_friction) +
-                          " exceeds the friction the law can reach: no "
-                          "steady flow (F2 needs rho_b g W/2 < mu_2 p_w)");
+                        "rho_b g W/2 / p_w = " + std::to_string(wall_friction)
+                          + " exceeds the friction the law can reach: no "
+                            "steady flow (F2 needs rho_b g W/2 < mu_2 p_w)");
         }
 
         BoundaryNames
@@ -161,7 +160,8 @@ namespace grainflow
             mesh_file,
             "Scene/Vertical chute/Mesh file",
             {"left", "right", "bottom", "top"},
-            [this](const BoundaryNames &names) {
+            [this](const BoundaryNames &names)
+            {
               return flow_boundary_conditions(names);
             });
           dealii::Tensor<1, dim> shift;
@@ -184,7 +184,8 @@ namespace grainflow
           conditions.traction.push_back(
             {names.at("top"),
              [p_w](const dealii::Point<dim> &,
-                   const dealii::Tensor<1, dim> &normal) {
+                   const dealii::Tensor<1, dim> &normal)
+             {
                return -p_w * normal;
              }});
           conditions.periodic.push_back(
@@ -238,11 +239,10 @@ namespace grainflow
         }
 
       private:
-        const double                 width;
-        const unsigned int           n_cells;
-        const std::string            mesh_file;
-        const double                 gravity_magnitude, solids_fraction, diameter,
-          density;
+        const double       width;
+        const unsigned int n_cells;
+        const std::string  mesh_file;
+        const double gravity_magnitude, solids_fraction, diameter, density;
         const rheology::FrictionLaw &law;
         double                       confining_pressure;
       };
@@ -277,13 +277,15 @@ namespace grainflow
                           "empty for the built-in strip.");
       }
 
-      const bool registered = [] {
+      const bool registered = []
+      {
         SceneRegistry<2>::add(
           "vertical chute",
           "flow down a vertical channel under confining pressure (F2).",
           &declare_vertical_chute_parameters,
-          [](dealii::ParameterHandler &prm, const SceneContext &context)
-            -> std::unique_ptr<Scene<2>> {
+          [](dealii::ParameterHandler &prm,
+             const SceneContext       &context) -> std::unique_ptr<Scene<2>>
+          {
             return std::make_unique<VerticalChute<2>>(prm, context);
           });
         return true;

@@ -21,8 +21,8 @@ namespace grainflow
     commit_temporary(const std::string &path)
     {
       if (std::rename(temporary_name(path).c_str(), path.c_str()) != 0)
-        throw std::runtime_error("cannot rename '" + temporary_name(path) +
-                                 "' to '" + path + "'");
+        throw std::runtime_error("cannot rename '" + temporary_name(path)
+                                 + "' to '" + path + "'");
     }
 
 
@@ -34,13 +34,13 @@ namespace grainflow
       {
         std::ofstream out(temporary_name(path));
         if (!out)
-          throw std::runtime_error("cannot write '" + temporary_name(path) +
-                                   "'");
+          throw std::runtime_error("cannot write '" + temporary_name(path)
+                                   + "'");
         writer(out);
         out.flush();
         if (!out)
-          throw std::runtime_error("writing '" + temporary_name(path) +
-                                   "' failed");
+          throw std::runtime_error("writing '" + temporary_name(path)
+                                   + "' failed");
       }
       commit_temporary(path);
     }

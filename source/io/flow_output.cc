@@ -66,8 +66,9 @@ namespace grainflow
       {
       public:
         explicit RheologyPostprocessor(const flow::FlowSolver<dim> &solver)
-          : solver(solver)
-        {}
+            : solver(solver)
+        {
+        }
 
         void
         evaluate_vector_field(
@@ -76,22 +77,26 @@ namespace grainflow
         {
           const auto cell = inputs.template get_cell<dim>();
           for (unsigned int q = 0; q < inputs.evaluation_points.size(); ++q)
-            {
-              dealii::Tensor<2, dim> grad_u;
-              for (unsigned int d = 0; d < dim; ++d)
-                grad_u[d] = inputs.solution_gradients[q][d];
-              const dealii::Point<dim> unit =
-                dealii::GeometryInfo<dim>::project_to_unit_cell(
-                  solver.mapping().transform_real_to_unit_cell(
-                    cell, inputs.evaluation_points[q]));
-              const auto eval = solver.evaluate_viscosity(
-                cell, unit, grad_u, inputs.solution_values[q][dim]);
-              const auto D    = dealii::symmetrize(grad_u);
-              computed[q](0)  = std::sqrt(2. * D * D);
-              computed[q](1)  = eval.inertial_number;
-              computed[q](2)  = eval.viscosity;
-              computed[q](3)  = eval.friction;
-            }
+          {
+            dealii::Tensor<2, dim> grad_u;
+            for (unsigned int d = 0; d < dim; ++d)
+              grad_u[d] = inputs.solution_gradients[q][d];
+            const dealii::Point<dim> unit
+              = dealii::GeometryInfo<dim>::project_to_unit_cell(
+                solver.mapping().transform_real_to_unit_cell(
+                  cell,
+                  inputs.evaluation_points[q]));
+            const auto eval
+              = solver.evaluate_viscosity(cell,
+                                          unit,
+                                          grad_u,
+                                          inputs.solution_values[q][dim]);
+            const auto D   = dealii::symmetrize(grad_u);
+            computed[q](0) = std::sqrt(2. * D * D);
+            computed[q](1) = eval.inertial_number;
+            computed[q](2) = eval.viscosity;
+            computed[q](3) = eval.friction;
+          }
         }
 
         std::vector<std::string>
@@ -103,8 +108,8 @@ namespace grainflow
         dealii::UpdateFlags
         get_needed_update_flags() const override
         {
-          return dealii::update_values | dealii::update_gradients |
-                 dealii::update_quadrature_points;
+          return dealii::update_values | dealii::update_gradients
+                 | dealii::update_quadrature_points;
         }
 
       private:
@@ -117,9 +122,10 @@ namespace grainflow
     template <int dim>
     FlowOutput<dim>::FlowOutput(const OutputParameters &parameters,
                                 MPI_Comm                communicator)
-      : parameters(parameters)
-      , communicator(communicator)
-    {}
+        : parameters(parameters)
+        , communicator(communicator)
+    {
+    }
 
 
 
@@ -136,9 +142,11 @@ namespace grainflow
       std::vector<std::string> names(dim, "velocity");
       names.emplace_back("pressure");
       std::vector<DataComponentInterpretation::DataComponentInterpretation>
-        interpretation(dim,
-                       DataComponentInterpretation::component_is_part_of_vector);
-      interpretation.push_back(DataComponentInterpretation::component_is_scalar);
+        interpretation(
+          dim,
+          DataComponentInterpretation::component_is_part_of_vector);
+      interpretation.push_back(
+        DataComponentInterpretation::component_is_scalar);
 
       const RheologyPostprocessor<dim> rheology(solver);
       DataOut<dim>                     data_out;
@@ -148,7 +156,8 @@ namespace grainflow
                                DataOut<dim>::type_dof_data,
                                interpretation);
       data_out.add_data_vector(solver.solution(), rheology);
-      Vector<float> subdomain(solver.dof_handler().get_triangulation().n_active_cells());
+      Vector<float> subdomain(
+        solver.dof_handler().get_triangulation().n_active_cells());
       const auto &tria = solver.dof_handler().get_triangulation();
       for (unsigned int i = 0; i < subdomain.size(); ++i)
         subdomain(i) = tria.locally_owned_subdomain();
@@ -159,55 +168,60 @@ namespace grainflow
                              DataOut<dim>::curved_inner_cells);
 
       const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
-      const unsigned int n_ranks =
-        Utilities::MPI::n_mpi_processes(communicator);
-      const std::string stem =
-        "flow-" + Utilities::int_to_string(index, 5);
-      const std::string dir = parameters.directory + "/";
+      const unsigned int n_ranks
+        = Utilities::MPI::n_mpi_processes(communicator);
+      const std::string stem = "flow-" + Utilities::int_to_string(index, 5);
+      const std::string dir  = parameters.directory + "/";
 
       if (parameters.write_vtu)
+      {
+        const std::string piece
+          = stem + "." + Utilities::int_to_string(rank, 4) + ".vtu";
+        write_atomically(dir + piece,
+                         [&](std::ostream &out)
+                         {
+                           data_out.write_vtu(out);
+                         });
+        if (rank == 0)
         {
-          const std::string piece =
-            stem + "." + Utilities::int_to_string(rank, 4) + ".vtu";
-          write_atomically(dir + piece, [&](std::ostream &out) {
-            data_out.write_vtu(out);
-          });
-          if (rank == 0)
-            {
-              std::vector<std::string> pieces;
-              for (unsigned int r = 0; r < n_ranks; ++r)
-                pieces.push_back(stem + "." + Utilities::int_to_string(r, 4) +
-                                 ".vtu");
-              write_atomically(dir + stem + ".pvtu", [&](std::ostream &out) {
-                data_out.write_pvtu_record(out, pieces);
-              });
-              pvd_records.emplace_back(time, stem + ".pvtu");
-              write_atomically(dir + "flow.pvd", [&](std::ostream &out) {
-                DataOutBase::write_pvd_record(out, pvd_records);
-              });
-            }
+          std::vector<std::string> pieces;
+          for (unsigned int r = 0; r < n_ranks; ++r)
+            pieces.push_back(stem + "." + Utilities::int_to_string(r, 4)
+                             + ".vtu");
+          write_atomically(dir + stem + ".pvtu",
+                           [&](std::ostream &out)
+                           {
+                             data_out.write_pvtu_record(out, pieces);
+                           });
+          pvd_records.emplace_back(time, stem + ".pvtu");
+          write_atomically(dir + "flow.pvd",
+                           [&](std::ostream &out)
+                           {
+                             DataOutBase::write_pvd_record(out, pvd_records);
+                           });
         }
+      }
 
       if (parameters.write_hdf5)
+      {
+        DataOutBase::DataOutFilter filter(
+          DataOutBase::DataOutFilterFlags(true, true));
+        data_out.write_filtered_data(filter);
+        const std::string h5 = stem + ".h5";
+        data_out.write_hdf5_parallel(filter,
+                                     temporary_name(dir + h5),
+                                     communicator);
+        xdmf_entries.push_back(
+          data_out.create_xdmf_entry(filter, h5, time, communicator));
+        data_out.write_xdmf_file(xdmf_entries,
+                                 temporary_name(dir + "flow.xdmf"),
+                                 communicator);
+        if (rank == 0)
         {
-          DataOutBase::DataOutFilter filter(
-            DataOutBase::DataOutFilterFlags(true, true));
-          data_out.write_filtered_data(filter);
-          const std::string h5 = stem + ".h5";
-          data_out.write_hdf5_parallel(filter,
-                                       temporary_name(dir + h5),
-                                       communicator);
-          xdmf_entries.push_back(
-            data_out.create_xdmf_entry(filter, h5, time, communicator));
-          data_out.write_xdmf_file(xdmf_entries,
-                                   temporary_name(dir + "flow.xdmf"),
-                                   communicator);
-          if (rank == 0)
-            {
-              commit_temporary(dir + h5);
-              commit_temporary(dir + "flow.xdmf");
-            }
+          commit_temporary(dir + h5);
+          commit_temporary(dir + "flow.xdmf");
         }
+      }
     }
 
 
@@ -223,50 +237,53 @@ namespace grainflow
         return;
       const auto exact = scene.exact_flow_solution();
       for (const auto &profile : scene.profiles())
-        {
-          std::vector<Point<dim>> points;
-          for (unsigned int k = 0; k < profile.n_points; ++k)
-            points.push_back(profile.start +
-                             (profile.end - profile.start) *
-                               (double(k) / (profile.n_points - 1)));
-          const auto values = solver.point_values(points);
-          if (Utilities::MPI::this_mpi_process(communicator) != 0)
-            continue;
-          const std::string file = parameters.directory + "/profile-" +
-                                   profile.name + "-" +
-                                   Utilities::int_to_string(index, 5) + ".csv";
-          write_atomically(file, [&](std::ostream &out) {
-            out << "distance";
-            for (unsigned int d = 0; d < dim; ++d)
-              out << ",x" << d;
-            for (unsigned int d = 0; d < dim; ++d)
-              out << ",u" << d;
-            out << ",p,shear_rate,inertial_number,viscosity,mu";
-            if (exact)
-              {
-                for (unsigned int d = 0; d < dim; ++d)
-                  out << ",u" << d << "_exact";
-                out << ",p_exact";
-              }
-            out << "\n" << std::setprecision(10);
-            for (unsigned int k = 0; k < points.size(); ++k)
-              {
-                out << points[k].distance(profile.start);
-                for (unsigned int d = 0; d < dim; ++d)
-                  out << ',' << points[k][d];
-                for (unsigned int d = 0; d < dim; ++d)
-                  out << ',' << values[k].velocity[d];
-                out << ',' << values[k].pressure << ','
-                    << values[k].shear_rate << ','
-                    << values[k].inertial_number << ','
-                    << values[k].viscosity << ',' << values[k].friction;
-                if (exact)
-                  for (unsigned int c = 0; c <= dim; ++c)
-                    out << ',' << exact->value(points[k], c);
-                out << '\n';
-              }
-          });
-        }
+      {
+        std::vector<Point<dim>> points;
+        for (unsigned int k = 0; k < profile.n_points; ++k)
+          points.push_back(profile.start
+                           + (profile.end - profile.start)
+                               * (double(k) / (profile.n_points - 1)));
+        const auto values = solver.point_values(points);
+        if (Utilities::MPI::this_mpi_process(communicator) != 0)
+          continue;
+        const std::string file = parameters.directory + "/profile-"
+                                 + profile.name + "-"
+                                 + Utilities::int_to_string(index, 5) + ".csv";
+        write_atomically(file,
+                         [&](std::ostream &out)
+                         {
+                           out << "distance";
+                           for (unsigned int d = 0; d < dim; ++d)
+                             out << ",x" << d;
+                           for (unsigned int d = 0; d < dim; ++d)
+                             out << ",u" << d;
+                           out << ",p,shear_rate,inertial_number,viscosity,mu";
+                           if (exact)
+                           {
+                             for (unsigned int d = 0; d < dim; ++d)
+                               out << ",u" << d << "_exact";
+                             out << ",p_exact";
+                           }
+                           out << "\n" << std::setprecision(10);
+                           for (unsigned int k = 0; k < points.size(); ++k)
+                           {
+                             out << points[k].distance(profile.start);
+                             for (unsigned int d = 0; d < dim; ++d)
+                               out << ',' << points[k][d];
+                             for (unsigned int d = 0; d < dim; ++d)
+                               out << ',' << values[k].velocity[d];
+                             out << ',' << values[k].pressure << ','
+                                 << values[k].shear_rate << ','
+                                 << values[k].inertial_number << ','
+                                 << values[k].viscosity << ','
+                                 << values[k].friction;
+                             if (exact)
+                               for (unsigned int c = 0; c <= dim; ++c)
+                                 out << ',' << exact->value(points[k], c);
+                             out << '\n';
+                           }
+                         });
+      }
     }
 
 

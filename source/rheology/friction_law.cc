@@ -11,16 +11,16 @@ namespace grainflow
 {
   namespace rheology
   {
-    using FrictionLawRegistry =
-      Registry<FrictionLaw, double, double, double>;
+    using FrictionLawRegistry = Registry<FrictionLaw, double, double, double>;
 
     JopFrictionLaw::JopFrictionLaw(const double mu_s,
                                    const double mu_2,
                                    const double I_0)
-      : mu_s(mu_s)
-      , mu_2(mu_2)
-      , I_0(I_0)
-    {}
+        : mu_s(mu_s)
+        , mu_2(mu_2)
+        , I_0(I_0)
+    {
+    }
 
 
 
@@ -62,18 +62,19 @@ namespace grainflow
       const double mu_2,
       const double I_0,
       const double mu_inf)
-      : mu_s(mu_s)
-      , mu_2(mu_2)
-      , I_0(I_0)
-      , mu_inf(mu_inf)
+        : mu_s(mu_s)
+        , mu_2(mu_2)
+        , I_0(I_0)
+        , mu_inf(mu_inf)
     {
       // I_1 is the lower well-posed bound (R7) of the I >= I_1 branch alone.
       class UpperBranch : public FrictionLaw
       {
       public:
         explicit UpperBranch(const PartiallyRegularisedFrictionLaw &law)
-          : law(law)
-        {}
+            : law(law)
+        {
+        }
         double
         friction(const double I) const override
         {
@@ -202,13 +203,13 @@ namespace grainflow
       {
         const bool positive_at_a = well_posedness_criterion(law, a) > 0.;
         for (unsigned int i = 0; i < 200 && b / a - 1. > 1e-14; ++i)
-          {
-            const double m = std::sqrt(a * b);
-            if ((well_posedness_criterion(law, m) > 0.) == positive_at_a)
-              a = m;
-            else
-              b = m;
-          }
+        {
+          const double m = std::sqrt(a * b);
+          if ((well_posedness_criterion(law, m) > 0.) == positive_at_a)
+            a = m;
+          else
+            b = m;
+        }
         return std::sqrt(a * b);
       }
     } // namespace
@@ -224,12 +225,12 @@ namespace grainflow
       std::vector<double> I(n + 1), C(n + 1);
       unsigned int        argmin = 0;
       for (unsigned int i = 0; i <= n; ++i)
-        {
-          I[i] = I_min * std::pow(I_max / I_min, double(i) / n);
-          C[i] = well_posedness_criterion(law, I[i]);
-          if (C[i] < C[argmin])
-            argmin = i;
-        }
+      {
+        I[i] = I_min * std::pow(I_max / I_min, double(i) / n);
+        C[i] = well_posedness_criterion(law, I[i]);
+        if (C[i] < C[argmin])
+          argmin = i;
+      }
       if (C[argmin] >= 0.)
         return {0., 0.};
 
@@ -241,8 +242,8 @@ namespace grainflow
         ++high;
 
       const double I_low = (low == 0) ? I[0] : bisect(law, I[low - 1], I[low]);
-      const double I_high =
-        (high == n) ? I[n] : bisect(law, I[high], I[high + 1]);
+      const double I_high
+        = (high == n) ? I[n] : bisect(law, I[high], I[high + 1]);
       return {I_low, I_high};
     }
 
@@ -255,17 +256,17 @@ namespace grainflow
     {
       double a = 0., b = I_max;
       if (!(law.friction(a) <= friction && friction <= law.friction(b)))
-        throw std::domain_error("no inertial number gives friction " +
-                                std::to_string(friction) + " under the " +
-                                law.name() + " law");
+        throw std::domain_error("no inertial number gives friction "
+                                + std::to_string(friction) + " under the "
+                                + law.name() + " law");
       for (unsigned int i = 0; i < 200 && b - a > 1e-16 * (1. + b); ++i)
-        {
-          const double m = 0.5 * (a + b);
-          if (law.friction(m) < friction)
-            a = m;
-          else
-            b = m;
-        }
+      {
+        const double m = 0.5 * (a + b);
+        if (law.friction(m) < friction)
+          a = m;
+        else
+          b = m;
+      }
       return 0.5 * (a + b);
     }
 
@@ -279,8 +280,8 @@ namespace grainflow
                         "Jop",
                         dealii::Patterns::Selection(
                           FrictionLawRegistry::pattern()),
-                        "Which mu(I) law closes the stress. " +
-                          FrictionLawRegistry::descriptions());
+                        "Which mu(I) law closes the stress. "
+                          + FrictionLawRegistry::descriptions());
       prm.declare_entry("mu_s",
                         "0.3819",
                         Double(0., 10.),
@@ -309,9 +310,9 @@ namespace grainflow
       const double I_0  = prm.get_double("I_0");
       require_input(mu_2 > mu_s,
                     "Rheology/mu_2",
-                    "mu_2 = " + std::to_string(mu_2) +
-                      " must be larger than mu_s = " + std::to_string(mu_s) +
-                      " for the friction law (R5) to increase with I");
+                    "mu_2 = " + std::to_string(mu_2)
+                      + " must be larger than mu_s = " + std::to_string(mu_s)
+                      + " for the friction law (R5) to increase with I");
       return FrictionLawRegistry::create(prm.get("Friction law"),
                                          "Rheology/Friction law",
                                          prm,
@@ -324,25 +325,31 @@ namespace grainflow
 
     namespace
     {
-      const bool jop_registered = [] {
+      const bool jop_registered = []
+      {
         FrictionLawRegistry::add(
           "Jop",
           "mu(I) of Jop, Forterre & Pouliquen (2006), (R5); ill posed "
           "outside the window of (R7).",
-          [](dealii::ParameterHandler &) {},
+          [](dealii::ParameterHandler &)
+          {
+          },
           [](dealii::ParameterHandler &, double mu_s, double mu_2, double I_0)
-            -> std::unique_ptr<FrictionLaw> {
+            -> std::unique_ptr<FrictionLaw>
+          {
             return std::make_unique<JopFrictionLaw>(mu_s, mu_2, I_0);
           });
         return true;
       }();
 
-      const bool partially_regularised_registered = [] {
+      const bool partially_regularised_registered = []
+      {
         FrictionLawRegistry::add(
           "partially regularised",
           "Barker & Gray (2017): (R5) with mu_inf above I_1, "
           "sqrt(alpha/ln(A/I)) below the lower well-posed bound I_1 of (R7).",
-          [](dealii::ParameterHandler &prm) {
+          [](dealii::ParameterHandler &prm)
+          {
             prm.declare_entry(
               "mu_inf",
               "0",
@@ -354,12 +361,16 @@ namespace grainflow
           [](dealii::ParameterHandler &prm,
              double                    mu_s,
              double                    mu_2,
-             double                    I_0) -> std::unique_ptr<FrictionLaw> {
+             double                    I_0) -> std::unique_ptr<FrictionLaw>
+          {
             return std::make_unique<PartiallyRegularisedFrictionLaw>(
-              mu_s, mu_2, I_0, prm.get_double("mu_inf"));
+              mu_s,
+              mu_2,
+              I_0,
+              prm.get_double("mu_inf"));
           });
         return true;
       }();
     } // namespace
-  } // namespace rheology
+  }   // namespace rheology
 } // namespace grainflow

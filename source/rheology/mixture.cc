@@ -75,7 +75,7 @@ namespace grainflow
       prm.enter_subsection("Mixture");
       Mixture mixture;
       mixture.solids_fraction = prm.get_double("Solids fraction");
-      const auto d = Utilities::string_to_double(
+      const auto d            = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Particle diameters")));
       const auto rho = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Particle densities")));
@@ -91,31 +91,31 @@ namespace grainflow
                     "at least one species is needed");
       require_input(rho.size() == d.size(),
                     "Mixture/Particle densities",
-                    "give one density per species (" +
-                      std::to_string(d.size()) + " diameters, " +
-                      std::to_string(rho.size()) + " densities)");
+                    "give one density per species (" + std::to_string(d.size())
+                      + " diameters, " + std::to_string(rho.size())
+                      + " densities)");
       require_input(mixture.initial_concentrations.size() == d.size(),
                     "Mixture/Initial concentrations",
                     "give one concentration per species");
       for (unsigned int i = 0; i < d.size(); ++i)
-        {
-          require_input(d[i] > 0. && std::isfinite(d[i]),
-                        "Mixture/Particle diameters",
-                        "particle diameters must be positive, got " +
-                          std::to_string(d[i]));
-          require_input(rho[i] > 0. && std::isfinite(rho[i]),
-                        "Mixture/Particle densities",
-                        "particle densities must be positive, got " +
-                          std::to_string(rho[i]));
-          mixture.species.push_back(Species{d[i], rho[i]});
-        }
+      {
+        require_input(d[i] > 0. && std::isfinite(d[i]),
+                      "Mixture/Particle diameters",
+                      "particle diameters must be positive, got "
+                        + std::to_string(d[i]));
+        require_input(rho[i] > 0. && std::isfinite(rho[i]),
+                      "Mixture/Particle densities",
+                      "particle densities must be positive, got "
+                        + std::to_string(rho[i]));
+        mixture.species.push_back(Species{d[i], rho[i]});
+      }
       const double sum = std::accumulate(mixture.initial_concentrations.begin(),
                                          mixture.initial_concentrations.end(),
                                          0.);
       require_input(std::abs(sum - 1.) < 1e-12,
                     "Mixture/Initial concentrations",
-                    "the concentrations must sum to 1, they sum to " +
-                      std::to_string(sum));
+                    "the concentrations must sum to 1, they sum to "
+                      + std::to_string(sum));
       return mixture;
     }
 
@@ -123,9 +123,10 @@ namespace grainflow
 
     template <int dim>
     UniformComposition<dim>::UniformComposition(const Mixture &mixture)
-      : uniform_diameter(mixture.diameter(mixture.initial_concentrations))
-      , uniform_density(mixture.density(mixture.initial_concentrations))
-    {}
+        : uniform_diameter(mixture.diameter(mixture.initial_concentrations))
+        , uniform_density(mixture.density(mixture.initial_concentrations))
+    {
+    }
 
 
 

@@ -56,9 +56,10 @@ namespace grainflow
     MixtureViscosity::MixtureViscosity(
       std::shared_ptr<const FrictionLaw> friction_law,
       const Regularisation              &regularisation)
-      : regularisation(regularisation)
-      , law(std::move(friction_law))
-    {}
+        : regularisation(regularisation)
+        , law(std::move(friction_law))
+    {
+    }
 
 
 
@@ -69,37 +70,38 @@ namespace grainflow
                                const double density) const
     {
       const double gdot_min = regularisation.minimum_shear_rate;
-      const double gdot_reg =
-        std::sqrt(shear_rate * shear_rate + gdot_min * gdot_min);
-      const bool   pressure_floored = pressure < regularisation.minimum_pressure;
-      const double p =
-        pressure_floored ? regularisation.minimum_pressure : pressure;
+      const double gdot_reg
+        = std::sqrt(shear_rate * shear_rate + gdot_min * gdot_min);
+      const bool pressure_floored = pressure < regularisation.minimum_pressure;
+      const double p
+        = pressure_floored ? regularisation.minimum_pressure : pressure;
 
       ViscosityEvaluation result;
       result.regularised_shear_rate = gdot_reg;
-      result.inertial_number = gdot_reg * diameter / std::sqrt(p / density); // (R2)
-      result.friction        = law->friction(result.inertial_number);
-      result.viscosity       = result.friction * p / gdot_reg; // (R1)
+      result.inertial_number
+        = gdot_reg * diameter / std::sqrt(p / density); // (R2)
+      result.friction  = law->friction(result.inertial_number);
+      result.viscosity = result.friction * p / gdot_reg; // (R1)
 
       if (result.viscosity > regularisation.maximum_viscosity)
-        {
-          result.viscosity = regularisation.maximum_viscosity;
-          result.viscosity_shear_rate_derivative_over_shear_rate = 0.;
-          result.viscosity_pressure_derivative                   = 0.;
-          return result;
-        }
+      {
+        result.viscosity = regularisation.maximum_viscosity;
+        result.viscosity_shear_rate_derivative_over_shear_rate = 0.;
+        result.viscosity_pressure_derivative                   = 0.;
+        return result;
+      }
 
       // nu = I mu'(I)/mu; with dI/dgdot = I/gdot and dI/dp = -I/(2p):
       // d eta/d gdot_reg = eta (nu - 1)/gdot_reg, d eta/dp = eta (1 - nu/2)/p
-      const double nu = (result.friction > 0.) ?
-                          result.inertial_number *
-                            law->friction_derivative(result.inertial_number) /
-                            result.friction :
-                          0.;
-      result.viscosity_shear_rate_derivative_over_shear_rate =
-        result.viscosity * (nu - 1.) / (gdot_reg * gdot_reg);
-      result.viscosity_pressure_derivative =
-        pressure_floored ? 0. : result.viscosity * (1. - nu / 2.) / p;
+      const double nu = (result.friction > 0.)
+                          ? result.inertial_number
+                              * law->friction_derivative(result.inertial_number)
+                              / result.friction
+                          : 0.;
+      result.viscosity_shear_rate_derivative_over_shear_rate
+        = result.viscosity * (nu - 1.) / (gdot_reg * gdot_reg);
+      result.viscosity_pressure_derivative
+        = pressure_floored ? 0. : result.viscosity * (1. - nu / 2.) / p;
       return result;
     }
 
@@ -126,8 +128,8 @@ namespace grainflow
     {
       std::ostringstream s;
       s << "friction law '" << law->name() << "'";
-      if (const auto *pr =
-            dynamic_cast<const PartiallyRegularisedFrictionLaw *>(law.get()))
+      if (const auto *pr
+          = dynamic_cast<const PartiallyRegularisedFrictionLaw *>(law.get()))
         s << " (I_1 = " << pr->transition_inertial_number() << ")";
       s << "; regularisation: gdot_min = " << regularisation.minimum_shear_rate
         << " 1/s, p_min = " << regularisation.minimum_pressure

@@ -86,11 +86,13 @@ namespace grainflow
       create_viscosity(dealii::ParameterHandler &prm)
       {
         prm.enter_subsection("Rheology");
-        std::shared_ptr<const rheology::FrictionLaw> law =
-          rheology::create_friction_law(prm);
-        const auto regularisation = rheology::Regularisation::parse_parameters(prm);
+        std::shared_ptr<const rheology::FrictionLaw> law
+          = rheology::create_friction_law(prm);
+        const auto regularisation
+          = rheology::Regularisation::parse_parameters(prm);
         prm.leave_subsection();
-        return std::make_unique<rheology::MixtureViscosity>(law, regularisation);
+        return std::make_unique<rheology::MixtureViscosity>(law,
+                                                            regularisation);
       }
 
       unsigned int
@@ -109,32 +111,36 @@ namespace grainflow
     Simulator<dim>::Simulator(dealii::ParameterHandler &prm,
                               MPI_Comm                  communicator,
                               const bool                verbose)
-      : communicator(communicator)
-      , pcout(std::cout,
-              verbose &&
-                dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
-      , timer(communicator,
-              pcout,
-              verbose ? dealii::TimerOutput::summary :
-                        dealii::TimerOutput::never,
-              dealii::TimerOutput::wall_times)
-      , mixture(rheology::Mixture::parse_parameters(prm))
-      , viscosity(create_viscosity(prm))
-      , flow_parameters(flow::FlowSolverParameters::parse_parameters(prm))
-      , time_stepping(TimeSteppingParameters::parse_parameters(prm))
-      , output_parameters(io::OutputParameters::parse_parameters(prm))
-      , refinement_level(refinement_level_of(prm))
-      , gravity(prm.get_double("Gravity"))
-      , triangulation(communicator)
+        : communicator(communicator)
+        , pcout(std::cout,
+                verbose
+                  && dealii::Utilities::MPI::this_mpi_process(communicator)
+                       == 0)
+        , timer(communicator,
+                pcout,
+                verbose ? dealii::TimerOutput::summary
+                        : dealii::TimerOutput::never,
+                dealii::TimerOutput::wall_times)
+        , mixture(rheology::Mixture::parse_parameters(prm))
+        , viscosity(create_viscosity(prm))
+        , flow_parameters(flow::FlowSolverParameters::parse_parameters(prm))
+        , time_stepping(TimeSteppingParameters::parse_parameters(prm))
+        , output_parameters(io::OutputParameters::parse_parameters(prm))
+        , refinement_level(refinement_level_of(prm))
+        , gravity(prm.get_double("Gravity"))
+        , triangulation(communicator)
     {
-      the_scene = geometry::create_scene<dim>(
-        prm, geometry::SceneContext{mixture, *viscosity, gravity});
+      the_scene = geometry::create_scene<dim>(prm,
+                                              geometry::SceneContext{mixture,
+                                                                     *viscosity,
+                                                                     gravity});
       {
         dealii::TimerOutput::Scope t(timer, "mesh");
-        boundary_names = the_scene->create_mesh(triangulation, refinement_level);
+        boundary_names
+          = the_scene->create_mesh(triangulation, refinement_level);
       }
-      composition =
-        std::make_unique<rheology::UniformComposition<dim>>(mixture);
+      composition
+        = std::make_unique<rheology::UniformComposition<dim>>(mixture);
     }
 
 
@@ -157,7 +163,8 @@ namespace grainflow
         io::create_directories(output_parameters.directory);
       MPI_Barrier(communicator);
 
-      const auto conditions = the_scene->flow_boundary_conditions(boundary_names);
+      const auto conditions
+        = the_scene->flow_boundary_conditions(boundary_names);
       flow = std::make_unique<flow::FlowSolver<dim>>(flow_parameters,
                                                      triangulation,
                                                      *the_scene,
@@ -189,71 +196,69 @@ namespace grainflow
 
       io::FlowOutput<dim> output(output_parameters, communicator);
       if (time_stepping.steady)
-        {
-          summary.solves.push_back(flow->solve_steady());
-          summary.n_flow_solves = 1;
-          output.write_fields(*flow, 0., 0);
-          output.write_profiles(*flow, *the_scene, 0);
-        }
+      {
+        summary.solves.push_back(flow->solve_steady());
+        summary.n_flow_solves = 1;
+        output.write_fields(*flow, 0., 0);
+        output.write_profiles(*flow, *the_scene, 0);
+      }
       else
+      {
+        output.write_fields(*flow, 0., 0);
+        double       time = 0.;
+        unsigned int step = 0;
+        const double dt   = time_stepping.time_step;
+        while (time < time_stepping.end_time * (1. - 1e-12))
         {
-          output.write_fields(*flow, 0., 0);
-          double       time = 0.;
-          unsigned int step = 0;
-          const double dt   = time_stepping.time_step;
-          while (time < time_stepping.end_time * (1. - 1e-12))
-            {
-              const double this_dt = std::min(dt, time_stepping.end_time - time);
-              LA::MPI::BlockVector previous(flow->solution());
-              summary.solves.push_back(flow->solve_time_step(this_dt));
-              ++summary.n_flow_solves;
-              time += this_dt;
-              ++step;
+          const double this_dt = std::min(dt, time_stepping.end_time - time);
+          LA::MPI::BlockVector previous(flow->solution());
+          summary.solves.push_back(flow->solve_time_step(this_dt));
+          ++summary.n_flow_solves;
+          time += this_dt;
+          ++step;
 
-              previous.block(0) -= flow->solution().block(0);
-              const double change =
-                previous.block(0).linfty_norm() /
-                std::max(flow->solution().block(0).linfty_norm(), 1e-300);
-              const double elapsed = wall_clock.wall_time();
-              const double eta =
-                elapsed / time * (time_stepping.end_time - time);
-              pcout << "  step " << step << ", t = " << time
-                    << " s: " << summary.solves.back().nonlinear_iterations()
-                    << " nonlinear, "
-                    << summary.solves.back().total_linear_iterations()
-                    << " linear iterations, change " << std::scientific
-                    << std::setprecision(2) << change << std::defaultfloat
-                    << ", ETA " << std::setprecision(3) << eta << " s"
-                    << std::endl;
-              if (step % output_parameters.interval == 0)
-                output.write_fields(*flow, time, step);
-              if (change < time_stepping.steady_state_tolerance)
-                {
-                  pcout << "  steady state reached" << std::endl;
-                  break;
-                }
-            }
-          summary.n_time_steps = step;
-          if (step % output_parameters.interval != 0)
+          previous.block(0) -= flow->solution().block(0);
+          const double change
+            = previous.block(0).linfty_norm()
+              / std::max(flow->solution().block(0).linfty_norm(), 1e-300);
+          const double elapsed = wall_clock.wall_time();
+          const double eta = elapsed / time * (time_stepping.end_time - time);
+          pcout << "  step " << step << ", t = " << time
+                << " s: " << summary.solves.back().nonlinear_iterations()
+                << " nonlinear, "
+                << summary.solves.back().total_linear_iterations()
+                << " linear iterations, change " << std::scientific
+                << std::setprecision(2) << change << std::defaultfloat
+                << ", ETA " << std::setprecision(3) << eta << " s" << std::endl;
+          if (step % output_parameters.interval == 0)
             output.write_fields(*flow, time, step);
-          output.write_profiles(*flow, *the_scene, step);
+          if (change < time_stepping.steady_state_tolerance)
+          {
+            pcout << "  steady state reached" << std::endl;
+            break;
+          }
         }
+        summary.n_time_steps = step;
+        if (step % output_parameters.interval != 0)
+          output.write_fields(*flow, time, step);
+        output.write_profiles(*flow, *the_scene, step);
+      }
 
       if (const auto exact = the_scene->exact_flow_solution())
-        {
-          summary.errors = flow->compute_errors(*exact);
-          pcout << "  errors against the exact solution: ||u - u_h||_L2 = "
-                << summary.errors->velocity_l2
-                << ", |u - u_h|_H1 = " << summary.errors->velocity_h1_seminorm
-                << ", ||p - p_h||_L2 = " << summary.errors->pressure_l2
-                << std::endl;
-        }
+      {
+        summary.errors = flow->compute_errors(*exact);
+        pcout << "  errors against the exact solution: ||u - u_h||_L2 = "
+              << summary.errors->velocity_l2
+              << ", |u - u_h|_H1 = " << summary.errors->velocity_h1_seminorm
+              << ", ||p - p_h||_L2 = " << summary.errors->pressure_l2
+              << std::endl;
+      }
       unsigned int nonlinear = 0, linear = 0;
       for (const auto &s : summary.solves)
-        {
-          nonlinear += s.nonlinear_iterations();
-          linear += s.total_linear_iterations();
-        }
+      {
+        nonlinear += s.nonlinear_iterations();
+        linear += s.total_linear_iterations();
+      }
       summary.wall_time = wall_clock.wall_time();
       pcout << "  work: " << summary.n_flow_solves << " flow solve(s), "
             << nonlinear << " nonlinear and " << linear

@@ -19,9 +19,9 @@ namespace grainflow
       simulator::declare_parameters(prm);
       prm.parse_input(std::string(GRAINFLOW_SOURCE_DIR) + "/" + prm_file);
       prm.parse_input_from_string(
-        set_entry("Output/VTU", "false") + set_entry("Output/HDF5", "false") +
-        set_entry("Output/Profiles", "false") +
-        set_entry("Output/Directory", GRAINFLOW_TEST_OUTPUT) + overrides);
+        set_entry("Output/VTU", "false") + set_entry("Output/HDF5", "false")
+        + set_entry("Output/Profiles", "false")
+        + set_entry("Output/Directory", GRAINFLOW_TEST_OUTPUT) + overrides);
       return std::make_unique<simulator::Simulator<2>>(prm,
                                                        communicator,
                                                        false);

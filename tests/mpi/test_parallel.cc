@@ -20,30 +20,30 @@ namespace
   {
     ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
       << "run this test with mpirun -np 2";
-    auto parallel = make_case(prm, overrides, MPI_COMM_WORLD);
-    auto serial   = make_case(prm, overrides, MPI_COMM_SELF);
-    const auto p  = parallel->run();
-    const auto s  = serial->run();
+    auto       parallel = make_case(prm, overrides, MPI_COMM_WORLD);
+    auto       serial   = make_case(prm, overrides, MPI_COMM_SELF);
+    const auto p        = parallel->run();
+    const auto s        = serial->run();
 
     std::vector<dealii::Point<2>> points;
     for (unsigned int i = 0; i <= 50; ++i)
       points.emplace_back(x_extent * ((17 * i) % 51) / 50., 0.0008 * i);
-    const auto pv = parallel->flow_solver().point_values(points);
-    const auto sv = serial->flow_solver().point_values(points);
+    const auto pv    = parallel->flow_solver().point_values(points);
+    const auto sv    = serial->flow_solver().point_values(points);
     double     max_u = 0., max_du = 0., max_p = 0., max_dp = 0.;
     for (unsigned int i = 0; i < points.size(); ++i)
-      {
-        max_u  = std::max(max_u, pv[i].velocity.norm());
-        max_du = std::max(max_du, (pv[i].velocity - sv[i].velocity).norm());
-        max_p  = std::max(max_p, std::abs(pv[i].pressure));
-        max_dp = std::max(max_dp, std::abs(pv[i].pressure - sv[i].pressure));
-      }
+    {
+      max_u  = std::max(max_u, pv[i].velocity.norm());
+      max_du = std::max(max_du, (pv[i].velocity - sv[i].velocity).norm());
+      max_p  = std::max(max_p, std::abs(pv[i].pressure));
+      max_dp = std::max(max_dp, std::abs(pv[i].pressure - sv[i].pressure));
+    }
     if (dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
-      std::cout << "F5: " << prm << ": max |u_2 - u_1| / max|u| = "
-                << max_du / max_u << ", max |p_2 - p_1| / max|p| = "
-                << max_dp / max_p << ", errors (2 ranks / 1 rank) u L2 "
-                << p.errors->velocity_l2 << " / " << s.errors->velocity_l2
-                << std::endl;
+      std::cout << "F5: " << prm
+                << ": max |u_2 - u_1| / max|u| = " << max_du / max_u
+                << ", max |p_2 - p_1| / max|p| = " << max_dp / max_p
+                << ", errors (2 ranks / 1 rank) u L2 " << p.errors->velocity_l2
+                << " / " << s.errors->velocity_l2 << std::endl;
     EXPECT_LT(max_du / max_u, 1e-6);
     EXPECT_LT(max_dp / max_p, 1e-6);
     EXPECT_NEAR(p.errors->velocity_l2,

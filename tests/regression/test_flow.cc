@@ -23,20 +23,20 @@ namespace
   std::map<unsigned int, std::array<double, 3>>
   read_expected(const std::string &name)
   {
-    std::ifstream in(std::string(GRAINFLOW_SOURCE_DIR) + "/tests/regression/" +
-                     name + ".expected");
+    std::ifstream in(std::string(GRAINFLOW_SOURCE_DIR) + "/tests/regression/"
+                     + name + ".expected");
     std::map<unsigned int, std::array<double, 3>> expected;
     std::string                                   line;
     while (std::getline(in, line))
-      {
-        if (line.empty() || line[0] == '#')
-          continue;
-        std::istringstream    ss(line);
-        unsigned int          level;
-        std::array<double, 3> e;
-        ss >> level >> e[0] >> e[1] >> e[2];
-        expected[level] = e;
-      }
+    {
+      if (line.empty() || line[0] == '#')
+        continue;
+      std::istringstream    ss(line);
+      unsigned int          level;
+      std::array<double, 3> e;
+      ss >> level >> e[0] >> e[1] >> e[2];
+      expected[level] = e;
+    }
     return expected;
   }
 
@@ -56,38 +56,38 @@ namespace
   {
     const auto               expected = read_expected(name);
     std::vector<LevelResult> results;
-    std::cout << name << ": level  cells  dofs  ||u-u_h||_L2  |u-u_h|_H1  "
-                         "||p-p_h||_L2\n";
+    std::cout << name
+              << ": level  cells  dofs  ||u-u_h||_L2  |u-u_h|_H1  "
+                 "||p-p_h||_L2\n";
     for (const unsigned int level : levels)
-      {
-        auto sim = make_case(prm,
-                             overrides +
-                               set_entry("Scene/Refinement level",
+    {
+      auto       sim     = make_case(prm,
+                           overrides
+                             + set_entry("Scene/Refinement level",
                                          std::to_string(level)));
-        const auto summary = sim->run();
-        EXPECT_TRUE(summary.errors.has_value());
-        const auto &e = *summary.errors;
-        std::cout << std::setprecision(3) << std::scientific << name << ": "
-                  << level << ' ' << summary.n_cells << ' ' << summary.n_dofs
-                  << ' ' << e.velocity_l2 << ' ' << e.velocity_h1_seminorm
-                  << ' ' << e.pressure_l2 << std::defaultfloat << std::endl;
-        results.push_back({level, e, 0.});
-        const auto it = expected.find(level);
-        EXPECT_NE(it, expected.end()) << "no stored errors for level " << level;
-        if (it == expected.end())
-          continue;
-        const double measured[3] = {e.velocity_l2,
-                                    e.velocity_h1_seminorm,
-                                    e.pressure_l2};
-        // 2% of the stored value; a stored 0 means "exact to round-off"
-        for (unsigned int k = 0; k < 3; ++k)
-          if (it->second[k] > 0.)
-            EXPECT_NEAR(measured[k], it->second[k], 0.02 * it->second[k])
-              << name << " level " << level << " norm " << k;
-          else
-            EXPECT_LT(measured[k], 1e-9)
-              << name << " level " << level << " norm " << k;
-      }
+      const auto summary = sim->run();
+      EXPECT_TRUE(summary.errors.has_value());
+      const auto &e = *summary.errors;
+      std::cout << std::setprecision(3) << std::scientific << name << ": "
+                << level << ' ' << summary.n_cells << ' ' << summary.n_dofs
+                << ' ' << e.velocity_l2 << ' ' << e.velocity_h1_seminorm << ' '
+                << e.pressure_l2 << std::defaultfloat << std::endl;
+      results.push_back({level, e, 0.});
+      const auto it = expected.find(level);
+      EXPECT_NE(it, expected.end()) << "no stored errors for level " << level;
+      if (it == expected.end())
+        continue;
+      const double measured[3]
+        = {e.velocity_l2, e.velocity_h1_seminorm, e.pressure_l2};
+      // 2% of the stored value; a stored 0 means "exact to round-off"
+      for (unsigned int k = 0; k < 3; ++k)
+        if (it->second[k] > 0.)
+          EXPECT_NEAR(measured[k], it->second[k], 0.02 * it->second[k])
+            << name << " level " << level << " norm " << k;
+        else
+          EXPECT_LT(measured[k], 1e-9)
+            << name << " level " << level << " norm " << k;
+    }
     return results;
   }
 } // namespace
@@ -102,15 +102,15 @@ TEST(F1, InclinedChuteBagnoldConvergence)
                                          "f1_inclined_chute",
                                          {0, 1, 2, 3, 4});
   for (unsigned int k = 1; k < results.size(); ++k)
-    {
-      const double rate = observed_order(results[k - 1].errors.velocity_l2,
-                                         results[k].errors.velocity_l2);
-      std::cout << "F1: order of ||u - u_h||_L2 at level " << results[k].level
-                << ": " << rate << std::endl;
-      EXPECT_GE(rate, 1.8);
-      // the lithostatic pressure is linear: exact up to solver tolerance
-      EXPECT_LT(results[k].errors.pressure_l2, 1e-8);
-    }
+  {
+    const double rate = observed_order(results[k - 1].errors.velocity_l2,
+                                       results[k].errors.velocity_l2);
+    std::cout << "F1: order of ||u - u_h||_L2 at level " << results[k].level
+              << ": " << rate << std::endl;
+    EXPECT_GE(rate, 1.8);
+    // the lithostatic pressure is linear: exact up to solver tolerance
+    EXPECT_LT(results[k].errors.pressure_l2, 1e-8);
+  }
 }
 
 
@@ -122,61 +122,63 @@ TEST(F2, VerticalChuteProfileAndPlug)
                                          "f2_vertical_chute",
                                          {1, 2, 3, 4});
   for (unsigned int k = 1; k < results.size(); ++k)
-    {
-      const double rate = observed_order(results[k - 1].errors.velocity_l2,
-                                         results[k].errors.velocity_l2);
-      std::cout << "F2: order of ||u - u_h||_L2 at level " << results[k].level
-                << ": " << rate << std::endl;
-      EXPECT_GE(rate, 1.5);
-    }
+  {
+    const double rate = observed_order(results[k - 1].errors.velocity_l2,
+                                       results[k].errors.velocity_l2);
+    std::cout << "F2: order of ||u - u_h||_L2 at level " << results[k].level
+              << ": " << rate << std::endl;
+    EXPECT_GE(rate, 1.5);
+  }
 
   for (const unsigned int level : {2u, 3u, 4u})
-    {
-      auto sim = make_case("prm/vertical_chute.prm",
-                           set_entry("Scene/Refinement level",
-                                     std::to_string(level)));
-      sim->run();
-      const auto exact =
-        std::dynamic_pointer_cast<const grainflow::geometry::VerticalChuteSolution<2>>(
-          sim->scene().exact_flow_solution());
-      ASSERT_TRUE(exact);
-      const double W = 0.05, cell = W / (8 << level);
-      const double y_s = exact->plug_half_width();
+  {
+    auto sim
+      = make_case("prm/vertical_chute.prm",
+                  set_entry("Scene/Refinement level", std::to_string(level)));
+    sim->run();
+    const auto exact = std::dynamic_pointer_cast<
+      const grainflow::geometry::VerticalChuteSolution<2>>(
+      sim->scene().exact_flow_solution());
+    ASSERT_TRUE(exact);
+    const double W = 0.05, cell = W / (8 << level);
+    const double y_s = exact->plug_half_width();
 
-      // outside the plug (one cell away from its edge): pointwise error
-      std::vector<dealii::Point<2>> points;
-      for (unsigned int i = 0; i <= 2000; ++i)
-        points.emplace_back(0., -W / 2. + W * i / 2000.);
-      const auto   values     = sim->flow_solver().point_values(points);
-      const double plug_speed = std::abs(exact->value(dealii::Point<2>(), 0));
-      double       max_error  = 0.;
-      double       wall_shear = 0.;
-      for (unsigned int i = 0; i < points.size(); ++i)
-        {
-          wall_shear = std::max(wall_shear, values[i].shear_rate);
-          if (std::abs(points[i][1]) > y_s + cell)
-            max_error = std::max(max_error,
-                                 std::abs(values[i].velocity[0] -
-                                          exact->value(points[i], 0)));
-        }
-      // numerical plug edge: where the shear rate rises above 1% of the wall
-      // value on the y > 0 side
-      double edge = 0.;
-      for (unsigned int i = 1000; i < points.size(); ++i)
-        if (values[i].shear_rate > 0.01 * wall_shear)
-          {
-            edge = points[i][1];
-            break;
-          }
-      std::cout << "F2: level " << level << ": max |u - u_h| outside the plug "
-                << max_error / plug_speed << " of the plug speed; plug edge "
-                << edge << " m, exact " << y_s << " m, cell " << cell
-                << " m; plug speed " << std::abs(values[1000].velocity[0])
-                << " m/s, exact " << plug_speed << " m/s" << std::endl;
-      EXPECT_LT(max_error / plug_speed, 2e-2);
-      EXPECT_LT(std::abs(edge - y_s), cell);
-      EXPECT_NEAR(std::abs(values[1000].velocity[0]), plug_speed, 2e-2 * plug_speed);
+    // outside the plug (one cell away from its edge): pointwise error
+    std::vector<dealii::Point<2>> points;
+    for (unsigned int i = 0; i <= 2000; ++i)
+      points.emplace_back(0., -W / 2. + W * i / 2000.);
+    const auto   values     = sim->flow_solver().point_values(points);
+    const double plug_speed = std::abs(exact->value(dealii::Point<2>(), 0));
+    double       max_error  = 0.;
+    double       wall_shear = 0.;
+    for (unsigned int i = 0; i < points.size(); ++i)
+    {
+      wall_shear = std::max(wall_shear, values[i].shear_rate);
+      if (std::abs(points[i][1]) > y_s + cell)
+        max_error = std::max(max_error,
+                             std::abs(values[i].velocity[0]
+                                      - exact->value(points[i], 0)));
     }
+    // numerical plug edge: where the shear rate rises above 1% of the wall
+    // value on the y > 0 side
+    double edge = 0.;
+    for (unsigned int i = 1000; i < points.size(); ++i)
+      if (values[i].shear_rate > 0.01 * wall_shear)
+      {
+        edge = points[i][1];
+        break;
+      }
+    std::cout << "F2: level " << level << ": max |u - u_h| outside the plug "
+              << max_error / plug_speed << " of the plug speed; plug edge "
+              << edge << " m, exact " << y_s << " m, cell " << cell
+              << " m; plug speed " << std::abs(values[1000].velocity[0])
+              << " m/s, exact " << plug_speed << " m/s" << std::endl;
+    EXPECT_LT(max_error / plug_speed, 2e-2);
+    EXPECT_LT(std::abs(edge - y_s), cell);
+    EXPECT_NEAR(std::abs(values[1000].velocity[0]),
+                plug_speed,
+                2e-2 * plug_speed);
+  }
 }
 
 
@@ -188,21 +190,21 @@ TEST(F3, ManufacturedSolutionOrders)
                                          "f3_manufactured_flow",
                                          {0, 1, 2, 3});
   for (unsigned int k = 1; k < results.size(); ++k)
+  {
+    const auto  &c = results[k - 1].errors, &f = results[k].errors;
+    const double r_u = observed_order(c.velocity_l2, f.velocity_l2);
+    const double r_h1
+      = observed_order(c.velocity_h1_seminorm, f.velocity_h1_seminorm);
+    const double r_p = observed_order(c.pressure_l2, f.pressure_l2);
+    std::cout << "F3: orders at level " << results[k].level << ": u L2 " << r_u
+              << ", u H1 " << r_h1 << ", p L2 " << r_p << std::endl;
+    if (k + 1 == results.size()) // asymptotic range
     {
-      const auto  &c = results[k - 1].errors, &f = results[k].errors;
-      const double r_u  = observed_order(c.velocity_l2, f.velocity_l2);
-      const double r_h1 = observed_order(c.velocity_h1_seminorm,
-                                         f.velocity_h1_seminorm);
-      const double r_p  = observed_order(c.pressure_l2, f.pressure_l2);
-      std::cout << "F3: orders at level " << results[k].level << ": u L2 "
-                << r_u << ", u H1 " << r_h1 << ", p L2 " << r_p << std::endl;
-      if (k + 1 == results.size()) // asymptotic range
-        {
-          EXPECT_GE(r_u, 2.8);
-          EXPECT_GE(r_h1, 1.8);
-          EXPECT_GE(r_p, 1.8);
-        }
+      EXPECT_GE(r_u, 2.8);
+      EXPECT_GE(r_h1, 1.8);
+      EXPECT_GE(r_p, 1.8);
     }
+  }
 }
 
 
@@ -216,30 +218,28 @@ TEST(F4, NewtonIterations)
   for (const std::string prm : {"prm/manufactured_flow.prm",
                                 "prm/inclined_chute.prm",
                                 "prm/vertical_chute.prm"})
+  {
+    for (const unsigned int level : {1u, 2u, 3u, 4u})
     {
-      for (const unsigned int level : {1u, 2u, 3u, 4u})
-        {
-          auto sim = make_case(prm,
-                               set_entry("Scene/Refinement level",
-                                         std::to_string(level)) +
-                                 set_entry("Flow solver/Nonlinear solver",
-                                           "Newton"));
-          const auto summary = sim->run();
-          const auto &stats  = summary.solves.at(0);
-          const double per_stage =
-            double(stats.newton_iterations) / stats.continuation_stages;
-          const double mean =
-            double(stats.total_linear_iterations()) /
-            stats.linear_iterations.size();
-          std::cout << "F4: " << prm << " level " << level << ": "
-                    << summary.n_dofs << " DoFs, " << stats.newton_iterations
-                    << " Newton iterations in " << stats.continuation_stages
-                    << " stages, " << mean << " FGMRES iterations per solve"
-                    << std::endl;
-          EXPECT_LE(per_stage, 15.);
-          EXPECT_LE(stats.relative_residual, 1e-8);
-        }
+      auto sim
+        = make_case(prm,
+                    set_entry("Scene/Refinement level", std::to_string(level))
+                      + set_entry("Flow solver/Nonlinear solver", "Newton"));
+      const auto   summary = sim->run();
+      const auto  &stats   = summary.solves.at(0);
+      const double per_stage
+        = double(stats.newton_iterations) / stats.continuation_stages;
+      const double mean = double(stats.total_linear_iterations())
+                          / stats.linear_iterations.size();
+      std::cout << "F4: " << prm << " level " << level << ": " << summary.n_dofs
+                << " DoFs, " << stats.newton_iterations
+                << " Newton iterations in " << stats.continuation_stages
+                << " stages, " << mean << " FGMRES iterations per solve"
+                << std::endl;
+      EXPECT_LE(per_stage, 15.);
+      EXPECT_LE(stats.relative_residual, 1e-8);
     }
+  }
 }
 
 
@@ -251,21 +251,21 @@ TEST(F4, ViscosityContrast)
 {
   auto sim = make_case(
     "prm/vertical_chute.prm",
-    set_entry("Scene/Refinement level", "3") +
-      set_entry("Rheology/Regularisation/Minimum shear rate", "1e-6") +
-      set_entry("Rheology/Regularisation/Maximum viscosity", "1e7") +
-      set_entry("Flow solver/Nonlinear tolerance", "1e-7"));
-  const auto summary = sim->run();
+    set_entry("Scene/Refinement level", "3")
+      + set_entry("Rheology/Regularisation/Minimum shear rate", "1e-6")
+      + set_entry("Rheology/Regularisation/Maximum viscosity", "1e7")
+      + set_entry("Flow solver/Nonlinear tolerance", "1e-7"));
+  const auto                    summary = sim->run();
   std::vector<dealii::Point<2>> points;
   for (unsigned int i = 0; i <= 400; ++i)
     points.emplace_back(0., -0.025 + 0.05 * i / 400.);
-  const auto values = sim->flow_solver().point_values(points);
+  const auto values  = sim->flow_solver().point_values(points);
   double     eta_min = 1e300, eta_max = 0.;
   for (const auto &v : values)
-    {
-      eta_min = std::min(eta_min, v.viscosity);
-      eta_max = std::max(eta_max, v.viscosity);
-    }
+  {
+    eta_min = std::min(eta_min, v.viscosity);
+    eta_max = std::max(eta_max, v.viscosity);
+  }
   std::cout << "F4: viscosity contrast " << eta_max / eta_min << " solved in "
             << summary.solves[0].nonlinear_iterations()
             << " nonlinear iterations, errors u L2 "
@@ -273,8 +273,8 @@ TEST(F4, ViscosityContrast)
   EXPECT_GE(eta_max / eta_min, 1e6);
   EXPECT_LE(summary.solves[0].relative_residual, 1e-7);
   // the flowing part is still right: the plug speed is within 2%
-  const double plug_speed =
-    std::abs(sim->scene().exact_flow_solution()->value(dealii::Point<2>(), 0));
+  const double plug_speed = std::abs(
+    sim->scene().exact_flow_solution()->value(dealii::Point<2>(), 0));
   EXPECT_NEAR(std::abs(values[200].velocity[0]), plug_speed, 2e-2 * plug_speed);
 }
 
@@ -285,15 +285,15 @@ TEST(F4, ViscosityContrast)
 // same resolution.
 TEST(F1, GmshStripMatchesBuiltInStrip)
 {
-  auto gmsh = make_case("prm/inclined_chute.prm",
-                        set_entry("Scene/Refinement level", "0") +
-                          set_entry("Scene/Inclined chute/Mesh file",
-                                    std::string(GRAINFLOW_SOURCE_DIR) +
-                                      "/meshes/chute_strip.msh"));
-  auto built_in = make_case("prm/inclined_chute.prm",
+  auto       gmsh     = make_case("prm/inclined_chute.prm",
+                        set_entry("Scene/Refinement level", "0")
+                          + set_entry("Scene/Inclined chute/Mesh file",
+                                      std::string(GRAINFLOW_SOURCE_DIR)
+                                        + "/meshes/chute_strip.msh"));
+  auto       built_in = make_case("prm/inclined_chute.prm",
                             set_entry("Scene/Refinement level", "1"));
-  const auto g = gmsh->run();
-  const auto b = built_in->run();
+  const auto g        = gmsh->run();
+  const auto b        = built_in->run();
   EXPECT_EQ(g.n_cells, b.n_cells);
   EXPECT_NEAR(g.errors->velocity_l2,
               b.errors->velocity_l2,

@@ -25,9 +25,10 @@ TEST(InputError, LineOfEntryFollowsSubsections)
   EXPECT_EQ(grainflow::line_of_entry(file, "Gravity"), 2u);
   EXPECT_EQ(grainflow::line_of_entry(file, "Rheology/mu_2"), 8u);
   EXPECT_EQ(grainflow::line_of_entry(file, "mu_2"), 10u);
-  EXPECT_EQ(grainflow::line_of_entry(file,
-                                     "Rheology/Regularisation/Minimum shear rate"),
-            6u);
+  EXPECT_EQ(
+    grainflow::line_of_entry(file,
+                             "Rheology/Regularisation/Minimum shear rate"),
+    6u);
   EXPECT_EQ(grainflow::line_of_entry(file, "Rheology/I_0"), 0u);
   const grainflow::InputError error("Rheology/mu_2", "too small");
   EXPECT_EQ(grainflow::format_input_error(file, error),

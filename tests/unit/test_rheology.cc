@@ -43,12 +43,17 @@ TEST(JopLaw, DerivativeMatchesFiniteDifference)
 {
   const JopFrictionLaw law(mu_s, mu_2, I_0);
   for (const double I : {1e-4, 1e-2, 0.1, 0.5, 2., 10.})
-    {
-      const double fd = central_difference(
-        [&](double x) { return law.friction(x); }, I, 1e-4 * I);
-      EXPECT_NEAR(law.friction_derivative(I), fd, 1e-6 * std::abs(fd) + 1e-12)
-        << "I = " << I;
-    }
+  {
+    const double fd = central_difference(
+      [&](double x)
+      {
+        return law.friction(x);
+      },
+      I,
+      1e-4 * I);
+    EXPECT_NEAR(law.friction_derivative(I), fd, 1e-6 * std::abs(fd) + 1e-12)
+      << "I = " << I;
+  }
 }
 
 TEST(WellPosedness, GlassBeadWindow)
@@ -84,11 +89,16 @@ TEST(PartiallyRegularisedLaw, ContinuousAtTransitionAndWellPosedBelow)
   EXPECT_LT(law.friction(1e-6), law.friction(0.5 * I_1));
   EXPECT_LT(law.friction(1e-100), 0.1);
   for (const double I : {1e-6, 1e-3, 0.01})
-    {
-      const double fd = central_difference(
-        [&](double x) { return law.friction(x); }, I, 1e-4 * I);
-      EXPECT_NEAR(law.friction_derivative(I), fd, 1e-6 * std::abs(fd));
-    }
+  {
+    const double fd = central_difference(
+      [&](double x)
+      {
+        return law.friction(x);
+      },
+      I,
+      1e-4 * I);
+    EXPECT_NEAR(law.friction_derivative(I), fd, 1e-6 * std::abs(fd));
+  }
 }
 
 TEST(Viscosity, DefinitionAndRegularisation)
@@ -98,9 +108,9 @@ TEST(Viscosity, DefinitionAndRegularisation)
   const double           d = 2e-3, rho = 2500.;
   // (R1)-(R2) at a generic point
   const double gdot = 30., p = 500.;
-  const auto   e    = eta.evaluate(gdot, p, d, rho);
-  const double g_r  = std::sqrt(gdot * gdot + 1e-6);
-  const double I    = g_r * d / std::sqrt(p / rho);
+  const auto   e   = eta.evaluate(gdot, p, d, rho);
+  const double g_r = std::sqrt(gdot * gdot + 1e-6);
+  const double I   = g_r * d / std::sqrt(p / rho);
   EXPECT_NEAR(e.inertial_number, I, 1e-14);
   EXPECT_NEAR(e.viscosity, law->friction(I) * p / g_r, 1e-12);
   // shear-rate floor: finite at rest, eta = mu_s... p / gdot_min
@@ -109,7 +119,9 @@ TEST(Viscosity, DefinitionAndRegularisation)
   EXPECT_TRUE(std::isfinite(at_rest.viscosity));
   // pressure floor: p below p_min behaves like p_min, and d eta/dp = 0
   const auto floored = eta.evaluate(gdot, -5., d, rho);
-  EXPECT_NEAR(floored.viscosity, eta.evaluate(gdot, 1e-2, d, rho).viscosity, 1e-15);
+  EXPECT_NEAR(floored.viscosity,
+              eta.evaluate(gdot, 1e-2, d, rho).viscosity,
+              1e-15);
   EXPECT_EQ(floored.viscosity_pressure_derivative, 0.);
   // viscosity cap
   const MixtureViscosity capped(law, {1e-3, 1e-2, 10.});
@@ -122,35 +134,44 @@ TEST(Viscosity, DerivativesMatchFiniteDifferences)
 {
   // the Newton Jacobian uses d eta/d gdot and d eta/dp
   for (const bool regularised : {false, true})
-    {
-      std::shared_ptr<const FrictionLaw> law;
-      if (regularised)
-        law = std::make_shared<PartiallyRegularisedFrictionLaw>(mu_s, mu_2, I_0, 0.05);
-      else
-        law = std::make_shared<JopFrictionLaw>(mu_s, mu_2, I_0);
-      const MixtureViscosity eta(law, {0.5, 1e-3, 1e12});
-      const double           d = 2e-3, rho = 2500.;
-      for (const double gdot : {0.1, 3., 40.})
-        for (const double p : {5., 500.})
+  {
+    std::shared_ptr<const FrictionLaw> law;
+    if (regularised)
+      law = std::make_shared<PartiallyRegularisedFrictionLaw>(mu_s,
+                                                              mu_2,
+                                                              I_0,
+                                                              0.05);
+    else
+      law = std::make_shared<JopFrictionLaw>(mu_s, mu_2, I_0);
+    const MixtureViscosity eta(law, {0.5, 1e-3, 1e12});
+    const double           d = 2e-3, rho = 2500.;
+    for (const double gdot : {0.1, 3., 40.})
+      for (const double p : {5., 500.})
+      {
+        const auto e = eta.evaluate(gdot, p, d, rho);
+        // d eta/d gdot = (d eta/d gdot_reg / gdot_reg) * gdot
+        const double fd_gdot = central_difference(
+          [&](double x)
           {
-            const auto e = eta.evaluate(gdot, p, d, rho);
-            // d eta/d gdot = (d eta/d gdot_reg / gdot_reg) * gdot
-            const double fd_gdot = central_difference(
-              [&](double x) { return eta.evaluate(x, p, d, rho).viscosity; },
-              gdot,
-              1e-6 * gdot);
-            EXPECT_NEAR(e.viscosity_shear_rate_derivative_over_shear_rate * gdot,
-                        fd_gdot,
-                        1e-6 * std::abs(fd_gdot) + 1e-12)
-              << law->name() << " gdot = " << gdot << " p = " << p;
-            const double fd_p = central_difference(
-              [&](double x) { return eta.evaluate(gdot, x, d, rho).viscosity; },
-              p,
-              1e-6 * p);
-            EXPECT_NEAR(e.viscosity_pressure_derivative,
-                        fd_p,
-                        1e-6 * std::abs(fd_p) + 1e-12)
-              << law->name() << " gdot = " << gdot << " p = " << p;
-          }
-    }
+            return eta.evaluate(x, p, d, rho).viscosity;
+          },
+          gdot,
+          1e-6 * gdot);
+        EXPECT_NEAR(e.viscosity_shear_rate_derivative_over_shear_rate * gdot,
+                    fd_gdot,
+                    1e-6 * std::abs(fd_gdot) + 1e-12)
+          << law->name() << " gdot = " << gdot << " p = " << p;
+        const double fd_p = central_difference(
+          [&](double x)
+          {
+            return eta.evaluate(gdot, x, d, rho).viscosity;
+          },
+          p,
+          1e-6 * p);
+        EXPECT_NEAR(e.viscosity_pressure_derivative,
+                    fd_p,
+                    1e-6 * std::abs(fd_p) + 1e-12)
+          << law->name() << " gdot = " << gdot << " p = " << p;
+      }
+  }
 }

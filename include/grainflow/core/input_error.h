@@ -42,7 +42,8 @@ namespace grainflow
    * set in the file).
    */
   std::string
-  format_input_error(const std::string &parameter_file, const InputError &error);
+  format_input_error(const std::string &parameter_file,
+                     const InputError  &error);
 
   /// Numerical failure (no convergence, NaN): exit status 1.
   class NumericalFailure : public std::runtime_error

@@ -23,8 +23,9 @@ namespace grainflow
   {
   public:
     using Declare = std::function<void(dealii::ParameterHandler &)>;
-    using Factory =
-      std::function<std::unique_ptr<Base>(dealii::ParameterHandler &, Args...)>;
+    using Factory
+      = std::function<std::unique_ptr<Base>(dealii::ParameterHandler &,
+                                            Args...)>;
 
     struct Entry
     {
@@ -66,11 +67,11 @@ namespace grainflow
     declare_all(dealii::ParameterHandler &prm)
     {
       for (const auto &[name, entry] : entries())
-        {
-          prm.enter_subsection(subsection_name(name));
-          entry.declare(prm);
-          prm.leave_subsection();
-        }
+      {
+        prm.enter_subsection(subsection_name(name));
+        entry.declare(prm);
+        prm.leave_subsection();
+      }
     }
 
     /// `selector` is the full path of the entry that chose `name`.

@@ -25,10 +25,10 @@ namespace grainflow
     /// What one nonlinear solve did.
     struct NonlinearSolveStatistics
     {
-      unsigned int              picard_iterations = 0;
+      unsigned int picard_iterations = 0;
       /// stages of the shear-rate-floor continuation (1: none)
       unsigned int              continuation_stages = 1;
-      unsigned int              newton_iterations = 0;
+      unsigned int              newton_iterations   = 0;
       std::vector<unsigned int> linear_iterations;
       double                    relative_residual = 0.;
 
@@ -54,11 +54,11 @@ namespace grainflow
     struct FlowPointValues
     {
       dealii::Tensor<1, dim> velocity;
-      double               pressure;
-      double               shear_rate;
-      double               inertial_number;
-      double               viscosity;
-      double               friction;
+      double                 pressure;
+      double                 shear_rate;
+      double                 inertial_number;
+      double                 viscosity;
+      double                 friction;
     };
 
     /**
@@ -78,15 +78,15 @@ namespace grainflow
     class FlowSolver
     {
     public:
-      FlowSolver(const FlowSolverParameters                        &parameters,
+      FlowSolver(const FlowSolverParameters &parameters,
                  const dealii::parallel::distributed::Triangulation<dim> &tria,
-                 const geometry::Scene<dim>                        &scene,
-                 const geometry::FlowBoundaryConditions<dim>       &conditions,
-                 const rheology::MixtureViscosity                  &viscosity,
-                 const rheology::Mixture                           &mixture,
-                 const rheology::CompositionField<dim>             &composition,
-                 dealii::ConditionalOStream                        &pcout,
-                 dealii::TimerOutput                               &timer);
+                 const geometry::Scene<dim>                              &scene,
+                 const geometry::FlowBoundaryConditions<dim> &conditions,
+                 const rheology::MixtureViscosity            &viscosity,
+                 const rheology::Mixture                     &mixture,
+                 const rheology::CompositionField<dim>       &composition,
+                 dealii::ConditionalOStream                  &pcout,
+                 dealii::TimerOutput                         &timer);
 
       /// Distribute DoFs, build constraints and matrices, set u = 0, p = 0.
       void
@@ -190,7 +190,7 @@ namespace grainflow
       LA::MPI::BlockVector       system_rhs;
       /// body force and tractions alone, to scale residuals
       LA::MPI::BlockVector load_vector;
-      LA::MPI::BlockVector       update;
+      LA::MPI::BlockVector update;
 
       /// current iterate, owned (for updates) and ghosted (for assembly)
       LA::MPI::BlockVector current_solution;
@@ -204,13 +204,12 @@ namespace grainflow
 
       /// The viscosity the assembly uses: `viscosity`, or during the
       /// continuation of a steady solve one with a larger shear-rate floor.
-      const rheology::MixtureViscosity            *active_viscosity;
+      const rheology::MixtureViscosity           *active_viscosity;
       std::unique_ptr<rheology::MixtureViscosity> continuation_viscosity;
       /// max gdot over the quadrature points at the last assembly
-      double max_shear_rate = 0.;
-      double previous_time_step  = 0.;
-      unsigned int n_time_steps  = 0;
-
+      double       max_shear_rate     = 0.;
+      double       previous_time_step = 0.;
+      unsigned int n_time_steps       = 0;
     };
   } // namespace flow
 } // namespace grainflow

@@ -41,9 +41,9 @@ namespace grainflow
       /// tangential part of a confining wall).
       struct Velocity
       {
-        dealii::types::boundary_id                     boundary;
+        dealii::types::boundary_id                   boundary;
         std::shared_ptr<const dealii::Function<dim>> velocity; // dim components
-        std::vector<bool>                              components;
+        std::vector<bool>                            components;
       };
 
       /// Prescribed traction sigma n as a function of the point and the

@@ -74,8 +74,9 @@ namespace grainflow
 
     private:
       const rheology::FrictionLaw &law;
-      const double width, confining_pressure, diameter, density;
-      const double stress_gradient; // rho_b g / p_w: mu(y) = stress_gradient |y|
+      const double                 width, confining_pressure, diameter, density;
+      const double
+        stress_gradient; // rho_b g / p_w: mu(y) = stress_gradient |y|
     };
   } // namespace geometry
 } // namespace grainflow

@@ -19,20 +19,21 @@ namespace grainflow
      */
     template <int dim>
     BoundaryNames
-    read_gmsh_mesh(const std::string        &file_name,
-                   const std::string        &entry,
+    read_gmsh_mesh(const std::string          &file_name,
+                   const std::string          &entry,
                    dealii::Triangulation<dim> &triangulation);
 
     /**
      * A rectangle [0, width] x [0, height] of n_x by n_y cells with the
-     * boundaries named "left", "right", "bottom" (y = 0) and "top" (y = height).
+     * boundaries named "left", "right", "bottom" (y = 0) and "top" (y =
+     * height).
      */
     template <int dim>
     BoundaryNames
-    make_rectangle(const double              width,
-                   const double              height,
-                   const unsigned int        n_x,
-                   const unsigned int        n_y,
+    make_rectangle(const double                width,
+                   const double                height,
+                   const unsigned int          n_x,
+                   const unsigned int          n_y,
                    dealii::Triangulation<dim> &triangulation);
 
     /**
@@ -42,8 +43,8 @@ namespace grainflow
      */
     template <int dim>
     BoundaryNames
-    make_strip(const double              height,
-               const unsigned int        n_y,
+    make_strip(const double                height,
+               const unsigned int          n_y,
                dealii::Triangulation<dim> &triangulation);
 
     /**

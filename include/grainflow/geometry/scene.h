@@ -54,8 +54,9 @@ namespace grainflow
       /// before refinement) and return its boundary names. Throws InputError
       /// for unsuitable meshes.
       virtual BoundaryNames
-      create_mesh(dealii::parallel::distributed::Triangulation<dim> &triangulation,
-                  const unsigned int refinement_level) const = 0;
+      create_mesh(
+        dealii::parallel::distributed::Triangulation<dim> &triangulation,
+        const unsigned int refinement_level) const = 0;
 
       virtual FlowBoundaryConditions<dim>
       flow_boundary_conditions(const BoundaryNames &names) const = 0;
@@ -104,8 +105,9 @@ namespace grainflow
      */
     template <int dim>
     void
-    add_periodicity(dealii::parallel::distributed::Triangulation<dim> &triangulation,
-                    const FlowBoundaryConditions<dim> &conditions);
+    add_periodicity(
+      dealii::parallel::distributed::Triangulation<dim> &triangulation,
+      const FlowBoundaryConditions<dim>                 &conditions);
 
     /**
      * A strip or a gmsh mesh for a scene that is uniform along x: builds the

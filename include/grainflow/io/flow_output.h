@@ -56,10 +56,10 @@ namespace grainflow
                      const unsigned int           index) const;
 
     private:
-      const OutputParameters                            parameters;
-      MPI_Comm                                          communicator;
-      std::vector<std::pair<double, std::string>>       pvd_records;
-      std::vector<dealii::XDMFEntry>                    xdmf_entries;
+      const OutputParameters                      parameters;
+      MPI_Comm                                    communicator;
+      std::vector<std::pair<double, std::string>> pvd_records;
+      std::vector<dealii::XDMFEntry>              xdmf_entries;
     };
   } // namespace io
 } // namespace grainflow

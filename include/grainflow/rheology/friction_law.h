@@ -39,8 +39,8 @@ namespace grainflow
     };
 
     /**
-     * Jop, Forterre & Pouliquen (2006): mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I).
-     * PHYSICS.md (R5), seed 000.
+     * Jop, Forterre & Pouliquen (2006): mu(I) = mu_s + (mu_2 - mu_s)/(1 +
+     * I_0/I). PHYSICS.md (R5), seed 000.
      */
     class JopFrictionLaw : public FrictionLaw
     {

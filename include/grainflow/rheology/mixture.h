@@ -61,9 +61,9 @@ namespace grainflow
       virtual void
       mixture_properties(
         const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
-        const dealii::Quadrature<dim>                                   &quadrature,
-        std::vector<double> &diameter,
-        std::vector<double> &density) const = 0;
+        const dealii::Quadrature<dim> &quadrature,
+        std::vector<double>           &diameter,
+        std::vector<double>           &density) const = 0;
     };
 
     template <int dim>
@@ -75,9 +75,9 @@ namespace grainflow
       void
       mixture_properties(
         const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
-        const dealii::Quadrature<dim>                                   &quadrature,
-        std::vector<double> &diameter,
-        std::vector<double> &density) const override;
+        const dealii::Quadrature<dim> &quadrature,
+        std::vector<double>           &diameter,
+        std::vector<double>           &density) const override;
 
     private:
       const double uniform_diameter;

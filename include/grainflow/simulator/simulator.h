@@ -41,13 +41,13 @@ namespace grainflow
     /// What a run did, for the log, the tests and the benchmarks.
     struct RunSummary
     {
-      dealii::types::global_dof_index   n_dofs = 0;
-      unsigned int                      n_cells = 0;
-      std::optional<flow::FlowErrors>   errors;
-      unsigned int                      n_flow_solves = 0;
-      unsigned int                      n_time_steps  = 0;
+      dealii::types::global_dof_index             n_dofs  = 0;
+      unsigned int                                n_cells = 0;
+      std::optional<flow::FlowErrors>             errors;
+      unsigned int                                n_flow_solves = 0;
+      unsigned int                                n_time_steps  = 0;
       std::vector<flow::NonlinearSolveStatistics> solves;
-      double                            wall_time = 0.;
+      double                                      wall_time = 0.;
     };
 
     /**
@@ -77,19 +77,19 @@ namespace grainflow
       dealii::ConditionalOStream pcout;
       dealii::TimerOutput        timer;
 
-      const rheology::Mixture                       mixture;
+      const rheology::Mixture                           mixture;
       const std::unique_ptr<rheology::MixtureViscosity> viscosity;
-      const flow::FlowSolverParameters               flow_parameters;
-      const TimeSteppingParameters                   time_stepping;
-      const io::OutputParameters                     output_parameters;
-      const unsigned int                             refinement_level;
-      const double                                   gravity;
+      const flow::FlowSolverParameters                  flow_parameters;
+      const TimeSteppingParameters                      time_stepping;
+      const io::OutputParameters                        output_parameters;
+      const unsigned int                                refinement_level;
+      const double                                      gravity;
 
-      std::unique_ptr<geometry::Scene<dim>>                       the_scene;
-      dealii::parallel::distributed::Triangulation<dim>          triangulation;
-      geometry::BoundaryNames                                     boundary_names;
-      std::unique_ptr<rheology::CompositionField<dim>>            composition;
-      std::unique_ptr<flow::FlowSolver<dim>>                      flow;
+      std::unique_ptr<geometry::Scene<dim>>             the_scene;
+      dealii::parallel::distributed::Triangulation<dim> triangulation;
+      geometry::BoundaryNames                           boundary_names;
+      std::unique_ptr<rheology::CompositionField<dim>>  composition;
+      std::unique_ptr<flow::FlowSolver<dim>>            flow;
     };
   } // namespace simulator
 } // namespace grainflow
