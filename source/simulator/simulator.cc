@@ -116,11 +116,7 @@ namespace grainflow
                 verbose
                   && dealii::Utilities::MPI::this_mpi_process(communicator)
                        == 0)
-        , timer(communicator,
-                pcout,
-                verbose ? dealii::TimerOutput::summary
-                        : dealii::TimerOutput::never,
-                dealii::TimerOutput::wall_times)
+        , verbose(verbose)
         , mixture(rheology::Mixture::parse_parameters(prm))
         , viscosity(create_viscosity(prm))
         , flow_parameters(flow::FlowSolverParameters::parse_parameters(prm))
@@ -130,15 +126,11 @@ namespace grainflow
         , gravity(prm.get_double("Gravity"))
         , triangulation(communicator)
     {
-      the_scene = geometry::create_scene<dim>(prm,
+      the_scene      = geometry::create_scene<dim>(prm,
                                               geometry::SceneContext{mixture,
                                                                      *viscosity,
                                                                      gravity});
-      {
-        dealii::TimerOutput::Scope t(timer, "mesh");
-        boundary_names
-          = the_scene->create_mesh(triangulation, refinement_level);
-      }
+      boundary_names = the_scene->create_mesh(triangulation, refinement_level);
       composition
         = std::make_unique<rheology::UniformComposition<dim>>(mixture);
     }
@@ -158,6 +150,12 @@ namespace grainflow
       const Timer wall_clock(communicator);
       RunSummary  summary;
 
+      timer = std::make_unique<TimerOutput>(communicator,
+                                            pcout,
+                                            verbose ? TimerOutput::summary
+                                                    : TimerOutput::never,
+                                            TimerOutput::wall_times);
+
       // all input is checked: from here on the run may write
       if (Utilities::MPI::this_mpi_process(communicator) == 0)
         io::create_directories(output_parameters.directory);
@@ -173,7 +171,7 @@ namespace grainflow
                                                      mixture,
                                                      *composition,
                                                      pcout,
-                                                     timer);
+                                                     *timer);
       flow->setup();
       summary.n_dofs  = flow->n_dofs();
       summary.n_cells = triangulation.n_global_active_cells();

@@ -75,7 +75,7 @@ namespace grainflow
     private:
       MPI_Comm                   communicator;
       dealii::ConditionalOStream pcout;
-      dealii::TimerOutput        timer;
+      const bool                 verbose;
 
       const rheology::Mixture                           mixture;
       const std::unique_ptr<rheology::MixtureViscosity> viscosity;
@@ -90,6 +90,9 @@ namespace grainflow
       geometry::BoundaryNames                           boundary_names;
       std::unique_ptr<rheology::CompositionField<dim>>  composition;
       std::unique_ptr<flow::FlowSolver<dim>>            flow;
+      /// made once the input is known good: a timer destroyed while an
+      /// InputError unwinds would print a warning over the message
+      std::unique_ptr<dealii::TimerOutput> timer;
     };
   } // namespace simulator
 } // namespace grainflow
