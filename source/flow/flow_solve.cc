@@ -193,6 +193,24 @@ namespace grainflow
 
 
     template <int dim>
+    void
+    FlowSolver<dim>::solve_stokes_iterate()
+    {
+      // a linear Stokes flow with constant viscosity: its pressure is the
+      // one mu(I) is first evaluated with (lithostatic in a chute)
+      assemble(Linearisation::stokes_initial, true);
+      const double rhs_norm = residual_norm();
+      if (rhs_norm > 0.)
+      {
+        solve_linear_system(1e-8 * rhs_norm);
+        current_solution.add(1., update);
+        ghosted_solution = current_solution;
+      }
+    }
+
+
+
+    template <int dim>
     NonlinearSolveStatistics
     FlowSolver<dim>::solve_steady()
     {
@@ -200,18 +218,7 @@ namespace grainflow
       bdf_coefficients[0] = bdf_coefficients[1] = bdf_coefficients[2] = 0.;
       NonlinearSolveStatistics stats;
 
-      // first iterate: a linear Stokes flow with constant viscosity, which
-      // gives a pressure to evaluate mu(I) with
-      assemble(Linearisation::stokes_initial, true);
-      {
-        const double rhs_norm = residual_norm();
-        if (rhs_norm > 0.)
-        {
-          solve_linear_system(1e-8 * rhs_norm);
-          current_solution.add(1., update);
-          ghosted_solution = current_solution;
-        }
-      }
+      solve_stokes_iterate();
 
       // continuation in the shear-rate floor: stages from a tenth of the
       // largest shear rate of the first iterate down to the requested floor
@@ -259,6 +266,13 @@ namespace grainflow
       // variable-step BDF2 (BDF1 on the first step)
       if (n_time_steps == 0)
       {
+        // start from the given velocity with the pressure of the Stokes
+        // iterate rather than p = 0, where mu(I) p / gdot has no meaning
+        const LA::MPI::Vector initial_velocity(current_solution.block(0));
+        solve_stokes_iterate();
+        current_solution.block(0) = initial_velocity;
+        ghosted_solution          = current_solution;
+
         bdf_coefficients[0] = 1. / time_step;
         bdf_coefficients[1] = -1. / time_step;
         bdf_coefficients[2] = 0.;
@@ -275,7 +289,10 @@ namespace grainflow
       old_solution = ghosted_solution;
 
       NonlinearSolveStatistics stats;
-      solve_nonlinear(parameters.nonlinear_tolerance, n_time_steps == 0, stats);
+      // each step starts from the previous one, close to its solution:
+      // Newton unless pure Picard was asked for (Picard stalls at the onset
+      // of flow from rest, where the grains are a stiff plug)
+      solve_nonlinear(parameters.nonlinear_tolerance, false, stats);
       previous_time_step = time_step;
       ++n_time_steps;
       return stats;
@@ -285,6 +302,8 @@ namespace grainflow
 
     template unsigned int
     FlowSolver<2>::solve_linear_system(const double);
+    template void
+    FlowSolver<2>::solve_stokes_iterate();
     template double
     FlowSolver<2>::residual_norm() const;
     template void

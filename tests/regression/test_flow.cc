@@ -299,3 +299,50 @@ TEST(F1, GmshStripMatchesBuiltInStrip)
               b.errors->velocity_l2,
               1e-6 * b.errors->velocity_l2);
 }
+
+
+
+namespace
+{
+  /// Surface speed of the F1 chute started from rest, after `end_time`.
+  double
+  transient_surface_speed(const double end_time,
+                          const double time_step,
+                          const double steady_tolerance = 0.)
+  {
+    auto sim = make_case(
+      "prm/inclined_chute.prm",
+      set_entry("Scene/Refinement level", "1")
+        + set_entry("Flow solver/Inertia", "true")
+        + set_entry("Time stepping/Steady", "false")
+        + set_entry("Time stepping/End time", std::to_string(end_time))
+        + set_entry("Time stepping/Time step", std::to_string(time_step))
+        + set_entry("Time stepping/Steady-state tolerance",
+                    std::to_string(steady_tolerance)));
+    sim->run();
+    return sim->flow_solver()
+      .point_values({dealii::Point<2>(0., 0.04)})[0]
+      .velocity[0];
+  }
+} // namespace
+
+
+
+// Started from rest, the transient chute settles to the steady Bagnold
+// profile (here to 0.5% of the surface speed).
+TEST(F1, TransientReachesBagnoldProfile)
+{
+  const double u = transient_surface_speed(200., 0.5, 1e-7);
+  const double exact
+    = grainflow::geometry::InclinedChuteSolution<2>(25. * M_PI / 180.,
+                                                    0.04,
+                                                    0.132905,
+                                                    2e-3,
+                                                    0.6,
+                                                    2500.,
+                                                    9.81)
+        .value(dealii::Point<2>(0., 0.04), 0);
+  std::cout << "F1 transient: steady surface speed " << u << " m/s, exact "
+            << exact << " m/s" << std::endl;
+  EXPECT_NEAR(u, exact, 5e-3 * exact);
+}

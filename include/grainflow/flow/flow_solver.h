@@ -152,6 +152,10 @@ namespace grainflow
       unsigned int
       solve_linear_system(const double tolerance);
 
+      /// Replace the iterate by a constant-viscosity Stokes solution.
+      void
+      solve_stokes_iterate();
+
       /// Iterate to the relative residual `tolerance`, adding to `stats`;
       /// Picard iterations only if `allow_picard` (and the parameters ask).
       void
