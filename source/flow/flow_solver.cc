@@ -171,15 +171,15 @@ namespace grainflow
       using namespace dealii;
       const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
 
-      // system: full velocity coupling (the Newton term couples components),
-      // velocity-pressure, no pressure-pressure
-      Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
-      for (unsigned int c = 0; c < dim + 1; ++c)
-        for (unsigned int d = 0; d < dim + 1; ++d)
-          coupling[c][d]
-            = (c == dim && d == dim) ? DoFTools::none : DoFTools::always;
+      // A block matrix whose blocks couple where `couples(c, d)` says.
+      auto make_matrix
+        = [&](LA::MPI::BlockSparseMatrix &matrix, const auto &couples)
       {
-        system_matrix.clear();
+        Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
+        for (unsigned int c = 0; c < dim + 1; ++c)
+          for (unsigned int d = 0; d < dim + 1; ++d)
+            coupling[c][d] = couples(c, d) ? DoFTools::always : DoFTools::none;
+        matrix.clear();
         BlockDynamicSparsityPattern dsp(relevant_partitioning);
         DoFTools::make_sparsity_pattern(dofs,
                                         coupling,
@@ -190,28 +190,21 @@ namespace grainflow
                                                    dofs.locally_owned_dofs(),
                                                    mpi_communicator,
                                                    relevant);
-        system_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
-      }
+        matrix.reinit(owned_partitioning, dsp, mpi_communicator);
+      };
+      // system: full velocity coupling (the Newton term couples components),
+      // velocity-pressure, no pressure-pressure
+      make_matrix(system_matrix,
+                  [](unsigned int c, unsigned int d)
+                  {
+                    return !(c == dim && d == dim);
+                  });
       // preconditioner: the weighted pressure mass matrix only
-      {
-        Table<2, DoFTools::Coupling> mass_coupling(dim + 1, dim + 1);
-        for (unsigned int c = 0; c < dim + 1; ++c)
-          for (unsigned int d = 0; d < dim + 1; ++d)
-            mass_coupling[c][d]
-              = (c == dim && d == dim) ? DoFTools::always : DoFTools::none;
-        preconditioner_matrix.clear();
-        BlockDynamicSparsityPattern dsp(relevant_partitioning);
-        DoFTools::make_sparsity_pattern(dofs,
-                                        mass_coupling,
-                                        dsp,
-                                        update_constraints,
-                                        false);
-        SparsityTools::distribute_sparsity_pattern(dsp,
-                                                   dofs.locally_owned_dofs(),
-                                                   mpi_communicator,
-                                                   relevant);
-        preconditioner_matrix.reinit(owned_partitioning, dsp, mpi_communicator);
-      }
+      make_matrix(preconditioner_matrix,
+                  [](unsigned int c, unsigned int d)
+                  {
+                    return c == dim && d == dim;
+                  });
     }
 
 
