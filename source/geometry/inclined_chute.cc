@@ -82,10 +82,8 @@ namespace grainflow
             , mesh_file(prm.get("Mesh file"))
             , gravity_magnitude(context.gravity)
             , solids_fraction(context.mixture.solids_fraction)
-            , diameter(context.mixture.diameter(
-                context.mixture.initial_concentrations))
-            , density(
-                context.mixture.density(context.mixture.initial_concentrations))
+            , diameter(context.mixture.initial_diameter())
+            , density(context.mixture.initial_density())
         {
           require_input(depth > 0.,
                         "Scene/Inclined chute/Depth",

@@ -109,10 +109,8 @@ namespace grainflow
                 prm.get_double("Velocity amplitude"),
                 prm.get_double("Pressure scale")))
             , viscosity(context.viscosity)
-            , diameter(context.mixture.diameter(
-                context.mixture.initial_concentrations))
-            , density(
-                context.mixture.density(context.mixture.initial_concentrations))
+            , diameter(context.mixture.initial_diameter())
+            , density(context.mixture.initial_density())
         {
           require_input(size > 0.,
                         "Scene/Manufactured flow/Size",

@@ -31,6 +31,22 @@ namespace grainflow
 
 
     double
+    Mixture::initial_diameter() const
+    {
+      return diameter(initial_concentrations);
+    }
+
+
+
+    double
+    Mixture::initial_density() const
+    {
+      return density(initial_concentrations);
+    }
+
+
+
+    double
     Mixture::bulk_density(const std::vector<double> &phi) const
     {
       return solids_fraction * density(phi);
@@ -123,8 +139,8 @@ namespace grainflow
 
     template <int dim>
     UniformComposition<dim>::UniformComposition(const Mixture &mixture)
-        : uniform_diameter(mixture.diameter(mixture.initial_concentrations))
-        , uniform_density(mixture.density(mixture.initial_concentrations))
+        : uniform_diameter(mixture.initial_diameter())
+        , uniform_density(mixture.initial_density())
     {
     }
 

@@ -185,9 +185,8 @@ namespace grainflow
             << (flow_parameters.inertia ? "with" : "without") << " inertia, "
             << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n'
             << "  segregation: off (uniform mixture: d_mix = "
-            << mixture.diameter(mixture.initial_concentrations)
-            << " m, rho_mix = "
-            << mixture.density(mixture.initial_concentrations)
+            << mixture.initial_diameter()
+            << " m, rho_mix = " << mixture.initial_density()
             << " kg/m^3), so the flow is solved "
             << (time_stepping.steady ? "once" : "once per time step") << '\n'
             << "  output: " << output_parameters.directory << std::endl;

@@ -94,6 +94,27 @@ namespace
 
 
 
+namespace
+{
+  /// Observed order of ||u - u_h||_L2 between successive levels >= min_order.
+  void
+  expect_velocity_orders(const std::vector<LevelResult> &results,
+                         const std::string              &name,
+                         const double                    min_order)
+  {
+    for (unsigned int k = 1; k < results.size(); ++k)
+    {
+      const double rate = observed_order(results[k - 1].errors.velocity_l2,
+                                         results[k].errors.velocity_l2);
+      std::cout << name << ": order of ||u - u_h||_L2 at level "
+                << results[k].level << ": " << rate << std::endl;
+      EXPECT_GE(rate, min_order);
+    }
+  }
+} // namespace
+
+
+
 // F1: Bagnold profile on the 25 degree chute, Q2-Q1. The velocity has
 // limited smoothness at the free surface; VALIDATION.md expects order >= 1.8.
 TEST(F1, InclinedChuteBagnoldConvergence)
@@ -101,16 +122,10 @@ TEST(F1, InclinedChuteBagnoldConvergence)
   const auto results = convergence_study("prm/inclined_chute.prm",
                                          "f1_inclined_chute",
                                          {0, 1, 2, 3, 4});
+  expect_velocity_orders(results, "F1", 1.8);
+  // the lithostatic pressure is linear: exact up to solver tolerance
   for (unsigned int k = 1; k < results.size(); ++k)
-  {
-    const double rate = observed_order(results[k - 1].errors.velocity_l2,
-                                       results[k].errors.velocity_l2);
-    std::cout << "F1: order of ||u - u_h||_L2 at level " << results[k].level
-              << ": " << rate << std::endl;
-    EXPECT_GE(rate, 1.8);
-    // the lithostatic pressure is linear: exact up to solver tolerance
     EXPECT_LT(results[k].errors.pressure_l2, 1e-8);
-  }
 }
 
 
@@ -121,14 +136,7 @@ TEST(F2, VerticalChuteProfileAndPlug)
   const auto results = convergence_study("prm/vertical_chute.prm",
                                          "f2_vertical_chute",
                                          {1, 2, 3, 4});
-  for (unsigned int k = 1; k < results.size(); ++k)
-  {
-    const double rate = observed_order(results[k - 1].errors.velocity_l2,
-                                       results[k].errors.velocity_l2);
-    std::cout << "F2: order of ||u - u_h||_L2 at level " << results[k].level
-              << ": " << rate << std::endl;
-    EXPECT_GE(rate, 1.5);
-  }
+  expect_velocity_orders(results, "F2", 1.5);
 
   for (const unsigned int level : {2u, 3u, 4u})
   {

@@ -36,6 +36,12 @@ namespace grainflow
       /// rho_mix = sum_i phi_i rho_p,i (R4).
       double
       density(const std::vector<double> &concentrations) const;
+      /// d_mix and rho_mix of the initial composition (the uniform mixture)
+      double
+      initial_diameter() const;
+      double
+      initial_density() const;
+
       /// rho_b = f rho_mix.
       double
       bulk_density(const std::vector<double> &concentrations) const;
