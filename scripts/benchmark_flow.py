@@ -43,6 +43,7 @@ def run(prm, overrides, ranks=1):
     m = re.search(r"(\d+) nonlinear and (\d+) linear iterations, ([\d.e+-]+) s wall", s)
     r["nonlinear"], r["linear"], r["solve_wall"] = int(m.group(1)), int(m.group(2)), float(m.group(3))
     r["stages"] = len(re.findall(r"continuation stage", s))
+    r["per_solve"] = sorted(int(n) for n in re.findall(r"iteration +\d+: .*?, (\d+) linear iterations", s))
     return r
 
 
@@ -87,18 +88,22 @@ def main():
     lines.append("")
 
     lines += ["## Linear iterations per level (F3, FGMRES with the block preconditioner)", "",
-              "Mean FGMRES iterations per linear solve over the whole nonlinear solve.", "",
-              "| level | DoFs | operator | linear solves | mean FGMRES its |", "|---|---|---|---|---|"]
+              "FGMRES iterations per linear solve over the whole default nonlinear solve "
+              "(Picard then Newton, continuation), with the velocity block inverted by one "
+              "AMG V-cycle or by inner GMRES to 1e-2 (the default).", "",
+              "| level | DoFs | velocity block | linear solves | median | mean | max | solve s |",
+              "|---|---|---|---|---|---|---|---|"]
     for level in range(1, 6):
-        for solver, tol in (("Picard", "1e-3"), ("Newton", "1e-8")):
-            over = {"Scene/Refinement level": level, "Flow solver/Nonlinear solver": solver,
-                    "Flow solver/Nonlinear tolerance": tol}
-            if solver == "Picard":
-                over["Flow solver/Regularisation continuation"] = "false"
-            r = run("prm/manufactured_flow.prm", over)
+        for label, tol in (("1 V-cycle", "0"), ("GMRES 1e-2", "1e-2")):
+            r = run("prm/manufactured_flow.prm", {"Scene/Refinement level": level,
+                                                  "Flow solver/Velocity block tolerance": tol})
             if r is None:
+                lines.append(f"| {level} | | {label} | failed | | | | |")
                 continue
-            lines.append(f"| {level} | {r['dofs']} | {solver} | {r['nonlinear']} | {r['linear']/r['nonlinear']:.1f} |")
+            c = r["per_solve"]
+            median = (c[len(c) // 2] + c[(len(c) - 1) // 2]) / 2
+            lines.append(f"| {level} | {r['dofs']} | {label} | {len(c)} | {median:g} | "
+                         f"{sum(c)/len(c):.1f} | {c[-1]} | {r['solve_wall']:.3g} |")
             print(lines[-1], flush=True)
     lines.append("")
 

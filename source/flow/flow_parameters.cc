@@ -62,6 +62,14 @@ namespace grainflow
                         Patterns::Double(1.),
                         "Ratio of the shear-rate floors of successive "
                         "continuation stages.");
+      prm.declare_entry("Velocity block tolerance",
+                        "1e-2",
+                        Patterns::Double(0., 1.),
+                        "How the preconditioner inverts the velocity block: 0 "
+                        "applies one AMG V-cycle; a positive value runs GMRES "
+                        "with that V-cycle to this relative tolerance, which "
+                        "costs more per outer iteration but keeps the outer "
+                        "FGMRES count independent of the mesh.");
       prm.declare_entry("Initial viscosity",
                         "1",
                         Patterns::Double(0.),
@@ -92,14 +100,15 @@ namespace grainflow
       p.nonlinear_tolerance = prm.get_double("Nonlinear tolerance");
       p.max_nonlinear_iterations
         = prm.get_integer("Maximum nonlinear iterations");
-      p.newton_switch_tolerance = prm.get_double("Newton switch tolerance");
-      p.line_search             = prm.get_bool("Line search");
-      p.linear_tolerance        = prm.get_double("Linear solver tolerance");
-      p.max_linear_iterations   = prm.get_integer("Maximum linear iterations");
-      p.initial_viscosity       = prm.get_double("Initial viscosity");
-      p.continuation            = prm.get_bool("Regularisation continuation");
-      p.continuation_factor     = prm.get_double("Continuation factor");
-      p.inertia                 = prm.get_bool("Inertia");
+      p.newton_switch_tolerance  = prm.get_double("Newton switch tolerance");
+      p.line_search              = prm.get_bool("Line search");
+      p.linear_tolerance         = prm.get_double("Linear solver tolerance");
+      p.max_linear_iterations    = prm.get_integer("Maximum linear iterations");
+      p.velocity_block_tolerance = prm.get_double("Velocity block tolerance");
+      p.initial_viscosity        = prm.get_double("Initial viscosity");
+      p.continuation             = prm.get_bool("Regularisation continuation");
+      p.continuation_factor      = prm.get_double("Continuation factor");
+      p.inertia                  = prm.get_bool("Inertia");
       prm.leave_subsection();
       require_input(p.nonlinear_tolerance > 0.,
                     "Flow solver/Nonlinear tolerance",

@@ -17,19 +17,23 @@ namespace grainflow
     {
       /**
        * Block upper-triangular preconditioner for [A B^T; B 0]:
-       * z_p = -M_p(1/eta)^{-1} r_p, z_u = A~^{-1} (r_u - B^T z_p), with one
-       * AMG V-cycle for A~^{-1} and one ILU sweep for the mass matrix
-       * (FGMRES tolerates the inexact inner solves).
+       * z_p = -M_p(1/eta)^{-1} r_p, z_u = A~^{-1} (r_u - B^T z_p). A~^{-1} is
+       * one AMG V-cycle, or, when `inner_tolerance` > 0, GMRES with that
+       * V-cycle to that relative tolerance; M_p^{-1} is one ILU sweep of the
+       * viscosity-weighted pressure mass matrix (FGMRES tolerates the
+       * inexact, even variable, inner solves).
        */
       class BlockSchurPreconditioner
       {
       public:
         BlockSchurPreconditioner(const LA::MPI::BlockSparseMatrix &system,
                                  const LA::MPI::PreconditionAMG   &velocity,
-                                 const LA::MPI::PreconditionILU   &schur)
+                                 const LA::MPI::PreconditionILU   &schur,
+                                 const double inner_tolerance)
             : system(system)
             , velocity(velocity)
             , schur(schur)
+            , inner_tolerance(inner_tolerance)
         {
         }
 
@@ -41,13 +45,36 @@ namespace grainflow
           LA::MPI::Vector tmp(src.block(0));
           system.block(0, 1).vmult(tmp, dst.block(1));
           tmp.sadd(-1., src.block(0));
-          velocity.vmult(dst.block(0), tmp);
+          if (inner_tolerance > 0.)
+          {
+            dealii::SolverControl control(1000,
+                                          inner_tolerance * tmp.l2_norm());
+            // right preconditioning: the tolerance applies to the true
+            // residual, not to the AMG-preconditioned one
+            dealii::SolverGMRES<LA::MPI::Vector> solver(
+              control,
+              dealii::SolverGMRES<LA::MPI::Vector>::AdditionalData(
+                50,
+                /*right_preconditioning=*/true));
+            dst.block(0) = 0.;
+            solver.solve(system.block(0, 0), dst.block(0), tmp, velocity);
+            inner_iterations += control.last_step();
+          }
+          else
+          {
+            velocity.vmult(dst.block(0), tmp);
+            inner_iterations += 1;
+          }
         }
+
+        /// V-cycles applied so far
+        mutable unsigned int inner_iterations = 0;
 
       private:
         const LA::MPI::BlockSparseMatrix &system;
         const LA::MPI::PreconditionAMG   &velocity;
         const LA::MPI::PreconditionILU   &schur;
+        const double                      inner_tolerance;
       };
     } // namespace
 
@@ -82,9 +109,11 @@ namespace grainflow
       LA::MPI::PreconditionILU schur_preconditioner;
       schur_preconditioner.initialize(preconditioner_matrix.block(1, 1));
 
-      const BlockSchurPreconditioner preconditioner(system_matrix,
-                                                    velocity_preconditioner,
-                                                    schur_preconditioner);
+      const BlockSchurPreconditioner preconditioner(
+        system_matrix,
+        velocity_preconditioner,
+        schur_preconditioner,
+        parameters.velocity_block_tolerance);
       SolverControl control(parameters.max_linear_iterations, tolerance);
       SolverFGMRES<LA::MPI::BlockVector> solver(
         control,

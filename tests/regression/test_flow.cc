@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -218,9 +219,7 @@ TEST(F3, ManufacturedSolutionOrders)
 
 
 // F4: Newton converges to 1e-8 in <= 15 iterations per continuation stage
-// at 4 refinement levels. (FGMRES iterations per solve are reported here and
-// in doc/benchmarks/flow.md; they still grow with refinement on F3, see
-// doc/flow_solver.md, so they are not asserted.)
+// at 4 refinement levels.
 TEST(F4, NewtonIterations)
 {
   for (const std::string prm : {"prm/manufactured_flow.prm",
@@ -248,6 +247,40 @@ TEST(F4, NewtonIterations)
       EXPECT_LE(stats.relative_residual, 1e-8);
     }
   }
+}
+
+
+
+// F4: outer FGMRES iterations per linear solve stay bounded under refinement
+// (growth < 30% over levels 2-5 of F3, 2467 to 148739 DoFs), with the default
+// solver settings. The statistic is the median over the linear solves of the
+// nonlinear solve; the largest count is printed beside it (the first solve
+// from the Stokes iterate is an outlier, see doc/flow_solver.md).
+TEST(F4, LinearIterationsBounded)
+{
+  std::vector<double> medians;
+  for (const unsigned int level : {2u, 3u, 4u, 5u})
+  {
+    auto sim
+      = make_case("prm/manufactured_flow.prm",
+                  set_entry("Scene/Refinement level", std::to_string(level)));
+    const auto summary = sim->run();
+    auto       counts  = summary.solves.at(0).linear_iterations;
+    std::sort(counts.begin(), counts.end());
+    const double median
+      = counts.size() % 2
+          ? counts[counts.size() / 2]
+          : 0.5 * (counts[counts.size() / 2 - 1] + counts[counts.size() / 2]);
+    medians.push_back(median);
+    std::cout << "F4: F3 level " << level << ": " << summary.n_dofs << " DoFs, "
+              << counts.size() << " linear solves, median " << median
+              << ", max " << counts.back() << " FGMRES iterations" << std::endl;
+  }
+  const double growth = *std::max_element(medians.begin(), medians.end())
+                        / *std::min_element(medians.begin(), medians.end());
+  std::cout << "F4: growth of the median over the levels " << growth
+            << std::endl;
+  EXPECT_LT(growth, 1.3);
 }
 
 

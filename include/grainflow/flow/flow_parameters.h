@@ -33,6 +33,9 @@ namespace grainflow
 
       double       linear_tolerance;
       unsigned int max_linear_iterations;
+      /// 0: one AMG V-cycle for the velocity block; > 0: inner GMRES to
+      /// this relative tolerance
+      double velocity_block_tolerance;
 
       /// continuation in the shear-rate floor gdot_min for steady solves
       bool   continuation;
