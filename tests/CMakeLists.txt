@@ -16,7 +16,8 @@ function(grainflow_gtest name)
   deal_ii_setup_target(${name})
 endfunction()
 
-grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc)
+grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc
+  unit/test_mesh.cc)
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
 

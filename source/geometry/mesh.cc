@@ -1,5 +1,6 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/manifold_lib.h>
 
 #include <grainflow/core/input_error.h>
 #include <grainflow/geometry/mesh.h>
@@ -140,6 +141,30 @@ namespace grainflow
 
 
 
+    template <int dim>
+    void
+    attach_circular_boundary(dealii::Triangulation<dim>      &triangulation,
+                             const dealii::types::boundary_id boundary,
+                             const dealii::Point<dim>        &center)
+    {
+      const dealii::types::manifold_id wall_manifold = 1, cell_manifold = 2;
+      triangulation.set_all_manifold_ids(cell_manifold);
+      for (const auto &face : triangulation.active_face_iterators())
+        if (face->at_boundary() && face->boundary_id() == boundary)
+          face->set_manifold_id(wall_manifold);
+      triangulation.set_manifold(wall_manifold,
+                                 dealii::PolarManifold<dim>(center));
+      dealii::TransfiniteInterpolationManifold<dim> interior;
+      interior.initialize(triangulation);
+      triangulation.set_manifold(cell_manifold, interior);
+    }
+
+
+
+    template void
+    attach_circular_boundary<2>(dealii::Triangulation<2> &,
+                                const dealii::types::boundary_id,
+                                const dealii::Point<2> &);
     template BoundaryNames
     read_gmsh_mesh<2>(const std::string &,
                       const std::string &,

@@ -48,6 +48,19 @@ namespace grainflow
                dealii::Triangulation<dim> &triangulation);
 
     /**
+     * Make the faces on `boundary` follow the circle (sphere) around `center`
+     * under refinement: a PolarManifold on those faces and a
+     * TransfiniteInterpolationManifold on all cells, so that cells next to
+     * the wall stay well shaped (as in deal.II step-65). Call it on the
+     * coarse mesh, before refinement.
+     */
+    template <int dim>
+    void
+    attach_circular_boundary(dealii::Triangulation<dim>      &triangulation,
+                             const dealii::types::boundary_id boundary,
+                             const dealii::Point<dim>        &center);
+
+    /**
      * The gmsh physical names of dimension `dim`-1 (boundary curves in 2D)
      * declared in a .msh file, with their tags.
      */
