@@ -1,4 +1,7 @@
 #include <deal.II/dofs/dof_tools.h>
+#ifdef GRAINFLOW_USE_PETSC
+#  include <deal.II/lac/petsc_precondition.h>
+#endif
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -15,6 +18,16 @@ namespace grainflow
   {
     namespace
     {
+      // ILU(0) of the pressure mass matrix; PETSc has no parallel ILU, so
+      // there it is block Jacobi with ILU(0) on each rank's block (the same
+      // on one rank)
+#ifdef GRAINFLOW_USE_PETSC
+      using MassMatrixPreconditioner
+        = dealii::PETScWrappers::PreconditionBlockJacobi;
+#else
+      using MassMatrixPreconditioner = LA::MPI::PreconditionILU;
+#endif
+
       /**
        * Block upper-triangular preconditioner for [A B^T; B 0]:
        * z_p = -M_p(1/eta)^{-1} r_p, z_u = A~^{-1} (r_u - B^T z_p). A~^{-1} is
@@ -28,7 +41,7 @@ namespace grainflow
       public:
         BlockSchurPreconditioner(const LA::MPI::BlockSparseMatrix &system,
                                  const LA::MPI::PreconditionAMG   &velocity,
-                                 const LA::MPI::PreconditionILU   &schur,
+                                 const MassMatrixPreconditioner   &schur,
                                  const double inner_tolerance)
             : system(system)
             , velocity(velocity)
@@ -73,7 +86,7 @@ namespace grainflow
       private:
         const LA::MPI::BlockSparseMatrix &system;
         const LA::MPI::PreconditionAMG   &velocity;
-        const LA::MPI::PreconditionILU   &schur;
+        const MassMatrixPreconditioner   &schur;
         const double                      inner_tolerance;
       };
     } // namespace
@@ -106,7 +119,7 @@ namespace grainflow
 #endif
         velocity_preconditioner.initialize(system_matrix.block(0, 0), data);
       }
-      LA::MPI::PreconditionILU schur_preconditioner;
+      MassMatrixPreconditioner schur_preconditioner;
       schur_preconditioner.initialize(preconditioner_matrix.block(1, 1));
 
       const BlockSchurPreconditioner preconditioner(
