@@ -72,3 +72,11 @@ if(CLANG_FORMAT)
       -P ${CMAKE_SOURCE_DIR}/tests/check_format.cmake)
   set_tests_properties(format PROPERTIES LABELS format)
 endif()
+
+# Output files exist, are complete (renamed from .tmp) and hold the profile.
+add_test(NAME output_files
+  COMMAND ${CMAKE_COMMAND} -DGRAINFLOW=$<TARGET_FILE:grainflow-app>
+    -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+    -DWORKDIR=${CMAKE_BINARY_DIR}/tests/output_files
+    -P ${CMAKE_SOURCE_DIR}/tests/check_output_files.cmake)
+set_tests_properties(output_files PROPERTIES LABELS regression)

@@ -387,3 +387,26 @@ TEST(F1, TransientReachesBagnoldProfile)
             << exact << " m/s" << std::endl;
   EXPECT_NEAR(u, exact, 5e-3 * exact);
 }
+
+
+
+// The partially regularised law (Barker & Gray 2017) equals (R5) above
+// I_1 = 0.0194; F1 runs at I_theta = 0.133, so the flow and its error are
+// those of the Jop law.
+TEST(F1, PartiallyRegularisedLawGivesTheBagnoldFlow)
+{
+  auto       jop         = make_case("prm/inclined_chute.prm",
+                       set_entry("Scene/Refinement level", "2"));
+  auto       regularised = make_case("prm/inclined_chute.prm",
+                               set_entry("Scene/Refinement level", "2")
+                                 + set_entry("Rheology/Friction law",
+                                             "partially regularised"));
+  const auto j           = jop->run();
+  const auto r           = regularised->run();
+  std::cout << "F1 partially regularised: ||u - u_h||_L2 = "
+            << r.errors->velocity_l2 << " (Jop " << j.errors->velocity_l2 << ")"
+            << std::endl;
+  EXPECT_NEAR(r.errors->velocity_l2,
+              j.errors->velocity_l2,
+              1e-3 * j.errors->velocity_l2);
+}

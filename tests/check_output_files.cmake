@@ -1,0 +1,32 @@
+# A run writes the files the README promises (PVD/PVTU/VTU, HDF5/XDMF, CSV)
+# and leaves no temporary file behind (each is written as .tmp, then renamed).
+file(REMOVE_RECURSE ${WORKDIR})
+file(MAKE_DIRECTORY ${WORKDIR})
+file(READ ${SOURCE_DIR}/prm/inclined_chute.prm _prm)
+string(APPEND _prm "subsection Scene\n set Refinement level = 1\nend\n"
+  "subsection Output\n set Directory = ${WORKDIR}/out\nend\n")
+file(WRITE ${WORKDIR}/case.prm "${_prm}")
+execute_process(COMMAND ${GRAINFLOW} run ${WORKDIR}/case.prm
+  RESULT_VARIABLE _status OUTPUT_QUIET ERROR_VARIABLE _err)
+if(NOT _status EQUAL 0)
+  message(FATAL_ERROR "run failed (${_status}): ${_err}")
+endif()
+foreach(_f flow.pvd flow-00000.pvtu flow-00000.0000.vtu flow-00000.h5
+           flow.xdmf profile-depth-00000.csv)
+  if(NOT EXISTS ${WORKDIR}/out/${_f})
+    message(FATAL_ERROR "missing output file ${_f}")
+  endif()
+endforeach()
+file(GLOB _tmp ${WORKDIR}/out/*.tmp)
+if(_tmp)
+  message(FATAL_ERROR "temporary files left behind: ${_tmp}")
+endif()
+# the CSV holds the computed and the exact surface speed; they agree to 1e-3
+file(STRINGS ${WORKDIR}/out/profile-depth-00000.csv _rows)
+list(GET _rows -1 _last)
+string(REPLACE "," ";" _cols "${_last}")
+list(GET _cols 3 _u)
+list(GET _cols 10 _u_exact)
+if(NOT _u MATCHES "^0\\.818" OR NOT _u_exact MATCHES "^0\\.818")
+  message(FATAL_ERROR "surface speed ${_u} vs exact ${_u_exact} (both should read 0.818...)")
+endif()
