@@ -1,5 +1,6 @@
 // Regression tests F1-F4 (VALIDATION.md): errors against exact solutions at
 // each refinement level, observed orders, iteration counts.
+#include <deal.II/base/function.h>
 #include <deal.II/base/utilities.h>
 
 #include <grainflow/geometry/chute_scenes.h>
@@ -80,13 +81,19 @@ namespace
         continue;
       const double measured[3]
         = {e.velocity_l2, e.velocity_h1_seminorm, e.pressure_l2};
-      // 2% of the stored value; a stored 0 means "exact to round-off"
+      // ||u_h||, |u_h|_H1, ||p_h||: the scale of "exact to solver tolerance"
+      const auto norms = sim->flow_solver().compute_errors(
+        dealii::Functions::ZeroFunction<2>(3));
+      const double scale[3]
+        = {norms.velocity_l2, norms.velocity_h1_seminorm, norms.pressure_l2};
+      // 2% of the stored value; a stored 0 means "exact up to the nonlinear
+      // tolerance 1e-8", relative to the norm of the solution
       for (unsigned int k = 0; k < 3; ++k)
         if (it->second[k] > 0.)
           EXPECT_NEAR(measured[k], it->second[k], 0.02 * it->second[k])
             << name << " level " << level << " norm " << k;
         else
-          EXPECT_LT(measured[k], 1e-9)
+          EXPECT_LT(measured[k], 1e-8 * scale[k])
             << name << " level " << level << " norm " << k;
     }
     return results;
