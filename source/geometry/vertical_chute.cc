@@ -4,8 +4,10 @@
 #include <grainflow/geometry/chute_scenes.h>
 #include <grainflow/geometry/mesh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace grainflow
 {
@@ -19,16 +21,39 @@ namespace grainflow
       const double                 diameter,
       const double                 solids_fraction,
       const double                 density,
-      const double                 gravity)
+      const double                 gravity,
+      const double                 wall_velocity)
         : dealii::Function<dim>(dim + 1)
         , law(law)
         , width(width)
         , confining_pressure(confining_pressure)
         , diameter(diameter)
         , density(density)
-        , stress_gradient(solids_fraction * density * gravity
-                          / confining_pressure)
+        , weight(solids_fraction * density * gravity)
+        , wall_stress(0.)
     {
+      if (wall_velocity == 0.)
+        return; // symmetric: tau_0 = 0
+      // u(W/2) grows with tau_0; |tau| must stay below the largest friction
+      const double reach
+        = law.friction(1e3) * confining_pressure - weight * width / 2.;
+      if (!(reach > 0.))
+        throw std::domain_error("no steady flow between the walls");
+      double low = -reach * (1. - 1e-12), high = reach * (1. - 1e-12);
+      auto   wall_speed = [&](const double tau_0)
+      {
+        wall_stress = tau_0;
+        return integrate_shear_rate(-width / 2., width / 2.);
+      };
+      if (!(wall_speed(low) <= wall_velocity
+            && wall_velocity <= wall_speed(high)))
+        throw std::domain_error("the wall velocity admits no steady flow");
+      for (unsigned int i = 0; i < 200 && high - low > 1e-15 * reach; ++i)
+      {
+        const double middle                               = 0.5 * (low + high);
+        (wall_speed(middle) < wall_velocity ? low : high) = middle;
+      }
+      wall_stress = 0.5 * (low + high);
     }
 
 
@@ -37,20 +62,58 @@ namespace grainflow
     double
     VerticalChuteSolution<dim>::plug_half_width() const
     {
-      return law.static_friction() / stress_gradient;
+      return law.static_friction() * confining_pressure / weight;
     }
 
 
 
     template <int dim>
     double
-    VerticalChuteSolution<dim>::shear_rate(const double s) const
+    VerticalChuteSolution<dim>::shear_rate(const double y) const
     {
-      const double mu = stress_gradient * s;
+      const double tau = weight * y + wall_stress;
+      const double mu  = std::abs(tau) / confining_pressure;
       if (mu <= law.static_friction())
         return 0.;
       const double I = rheology::inertial_number_for_friction(law, mu);
-      return I * std::sqrt(confining_pressure / density) / diameter; // (R2)
+      // (R2) with p = p_w; the sign of du/dy is that of tau
+      return (tau > 0. ? 1. : -1.) * I * std::sqrt(confining_pressure / density)
+             / diameter;
+    }
+
+
+
+    template <int dim>
+    double
+    VerticalChuteSolution<dim>::integrate_shear_rate(const double a,
+                                                     const double b) const
+    {
+      // break points: where tau = 0 or |tau| = mu_s p_w (kinks of du/dy)
+      std::vector<double> points = {a, b};
+      if (weight != 0.)
+        for (const double level : {0.,
+                                   law.static_friction() * confining_pressure,
+                                   -law.static_friction() * confining_pressure})
+        {
+          const double y = (level - wall_stress) / weight;
+          if (a < y && y < b)
+            points.push_back(y);
+        }
+      std::sort(points.begin(), points.end());
+
+      const unsigned int      n_panels = 16;
+      const dealii::QGauss<1> gauss(6);
+      double                  integral = 0.;
+      for (unsigned int piece = 0; piece + 1 < points.size(); ++piece)
+      {
+        const double h = (points[piece + 1] - points[piece]) / n_panels;
+        for (unsigned int k = 0; k < n_panels; ++k)
+          for (unsigned int q = 0; q < gauss.size(); ++q)
+            integral
+              += gauss.weight(q) * h
+                 * shear_rate(points[piece] + h * (k + gauss.point(q)[0]));
+      }
+      return integral;
     }
 
 
@@ -64,22 +127,7 @@ namespace grainflow
         return confining_pressure;
       if (component != 0)
         return 0.;
-      // u(y) = -int_{|y|}^{W/2} gdot ds (zero at the walls, flowing along g),
-      // by composite Gauss quadrature; the integrand is smooth off the plug.
-      const double            a = std::max(std::abs(p[1]), plug_half_width());
-      const double            b = width / 2.;
-      const unsigned int      n_panels = 32;
-      const dealii::QGauss<1> gauss(6);
-      double                  integral = 0.;
-      for (unsigned int k = 0; k < n_panels; ++k)
-      {
-        const double left = a + (b - a) * k / n_panels;
-        const double h    = (b - a) / n_panels;
-        for (unsigned int q = 0; q < gauss.size(); ++q)
-          integral
-            += gauss.weight(q) * h * shear_rate(left + h * gauss.point(q)[0]);
-      }
-      return -integral;
+      return integrate_shear_rate(-width / 2., p[1]);
     }
 
 
@@ -91,7 +139,7 @@ namespace grainflow
     {
       dealii::Tensor<1, dim> grad;
       if (component == 0)
-        grad[1] = (p[1] >= 0. ? 1. : -1.) * shear_rate(std::abs(p[1]));
+        grad[1] = shear_rate(p[1]);
       return grad;
     }
 
@@ -112,6 +160,7 @@ namespace grainflow
             , solids_fraction(context.mixture.solids_fraction)
             , diameter(context.mixture.initial_diameter())
             , density(context.mixture.initial_density())
+            , wall_velocity(prm.get_double("Wall velocity"))
             , law(context.viscosity.friction_law())
         {
           require_input(width > 0.,
@@ -121,28 +170,47 @@ namespace grainflow
           confining_pressure  = prm.get_double("Confining pressure");
           if (confining_pressure == 0.)
           {
-            require_input(law.static_friction() > 0.,
+            require_input(law.static_friction() > 0. && weight > 0.,
                           "Scene/Vertical chute/Confining pressure",
-                          "the default (plug half-width W/3) needs a law "
-                          "with static friction; set the pressure");
+                          "the default (plug half-width W/3) needs gravity "
+                          "and a law with static friction; set the pressure");
             confining_pressure = weight * (width / 3.) / law.static_friction();
           }
           // steady flow needs the wall friction below the largest mu of the law
           const double wall_friction = weight * width / 2. / confining_pressure;
           bool         steady        = true;
-          try
-          {
-            rheology::inertial_number_for_friction(law, wall_friction);
-          }
-          catch (const std::domain_error &)
-          {
-            steady = false;
-          }
+          if (wall_velocity == 0.)
+            try
+            {
+              rheology::inertial_number_for_friction(law, wall_friction);
+            }
+            catch (const std::domain_error &)
+            {
+              steady = false;
+            }
           require_input(steady,
                         "Scene/Vertical chute/Confining pressure",
                         "rho_b g W/2 / p_w = " + std::to_string(wall_friction)
                           + " exceeds the friction the law can reach: no "
                             "steady flow (F2 needs rho_b g W/2 < mu_2 p_w)");
+          try
+          {
+            solution
+              = std::make_shared<VerticalChuteSolution<dim>>(law,
+                                                             width,
+                                                             confining_pressure,
+                                                             diameter,
+                                                             solids_fraction,
+                                                             density,
+                                                             gravity_magnitude,
+                                                             wall_velocity);
+          }
+          catch (const std::domain_error &e)
+          {
+            throw InputError("Scene/Vertical chute/Wall velocity",
+                             std::string(e.what()) + " for U = "
+                               + std::to_string(wall_velocity) + " m/s");
+          }
         }
 
         BoundaryNames
@@ -176,8 +244,12 @@ namespace grainflow
           // the rigid motion across the channel.
           FlowBoundaryConditions<dim> conditions;
           conditions.velocity.push_back(no_slip<dim>(names.at("bottom")));
+          // the confining wall moves along x with the wall velocity U
           conditions.velocity.push_back(
-            no_slip<dim>(names.at("top"), {true, false}));
+            {names.at("top"),
+             std::make_shared<dealii::Functions::ConstantFunction<dim>>(
+               std::vector<double>{wall_velocity, 0.}),
+             {true, false}});
           const double p_w = confining_pressure;
           conditions.traction.push_back(
             {names.at("top"),
@@ -202,14 +274,7 @@ namespace grainflow
         std::shared_ptr<const dealii::Function<dim>>
         exact_flow_solution() const override
         {
-          return std::make_shared<VerticalChuteSolution<dim>>(
-            law,
-            width,
-            confining_pressure,
-            diameter,
-            solids_fraction,
-            density,
-            gravity_magnitude);
+          return solution;
         }
 
         std::vector<LineProfile<dim>>
@@ -223,16 +288,10 @@ namespace grainflow
         {
           std::ostringstream s;
           s << "vertical chute (F2): W = " << width
-            << " m, p_w = " << confining_pressure << " Pa, plug half-width "
-            << VerticalChuteSolution<dim>(law,
-                                          width,
-                                          confining_pressure,
-                                          diameter,
-                                          solids_fraction,
-                                          density,
-                                          gravity_magnitude)
-                 .plug_half_width()
-            << " m";
+            << " m, p_w = " << confining_pressure
+            << " Pa, wall velocity U = " << wall_velocity << " m/s";
+          if (wall_velocity == 0. && gravity_magnitude > 0.)
+            s << ", plug half-width " << solution->plug_half_width() << " m";
           return s.str();
         }
 
@@ -241,8 +300,10 @@ namespace grainflow
         const unsigned int n_cells;
         const std::string  mesh_file;
         const double gravity_magnitude, solids_fraction, diameter, density;
-        const rheology::FrictionLaw &law;
-        double                       confining_pressure;
+        const double wall_velocity;
+        const rheology::FrictionLaw                      &law;
+        double                                            confining_pressure;
+        std::shared_ptr<const VerticalChuteSolution<dim>> solution;
       };
 
 
@@ -262,6 +323,12 @@ namespace grainflow
                           "Normal stress p_w the walls exert, in Pa; 0 "
                           "selects the p_w for which the plug half-width is "
                           "W/3 (VALIDATION.md F2).");
+        prm.declare_entry("Wall velocity",
+                          "0",
+                          Patterns::Double(),
+                          "Speed U along x of the confining wall at y = W/2, "
+                          "in m/s (0: both walls at rest, VALIDATION F2; with "
+                          "Gravity = 0: plane Couette flow).");
         prm.declare_entry("Cells across width",
                           "8",
                           Patterns::Integer(1),

@@ -417,3 +417,45 @@ TEST(F1, PartiallyRegularisedLawGivesTheBagnoldFlow)
               j.errors->velocity_l2,
               1e-3 * j.errors->velocity_l2);
 }
+
+
+
+// A moving confining wall. Without gravity: plane Couette flow, uniform shear,
+// which Q2 represents exactly (error at solver tolerance). With gravity: the
+// asymmetric channel flow whose wall stress tau_0 the exact solution finds by
+// bisection; errors converge at the F2 rate.
+TEST(F2, PlaneCouetteFlowIsExact)
+{
+  auto sim
+    = make_case("prm/vertical_chute.prm",
+                set_entry("Gravity", "0")
+                  + set_entry("Scene/Vertical chute/Wall velocity", "0.2")
+                  + set_entry("Scene/Vertical chute/Confining pressure", "500")
+                  + set_entry("Scene/Refinement level", "1"));
+  const auto summary = sim->run();
+  const auto norms
+    = sim->flow_solver().compute_errors(dealii::Functions::ZeroFunction<2>(3));
+  std::cout << "F2 Couette: ||u - u_h||_L2 = " << summary.errors->velocity_l2
+            << " of ||u_h|| = " << norms.velocity_l2 << std::endl;
+  EXPECT_LT(summary.errors->velocity_l2, 1e-8 * norms.velocity_l2);
+  EXPECT_LT(summary.errors->pressure_l2, 1e-8 * norms.pressure_l2);
+}
+
+TEST(F2, MovingWallWithGravityConverges)
+{
+  std::vector<LevelResult> results;
+  for (const unsigned int level : {1u, 2u, 3u, 4u})
+  {
+    auto       sim     = make_case("prm/vertical_chute.prm",
+                         set_entry("Scene/Vertical chute/Wall velocity", "0.3")
+                           + set_entry("Scene/Refinement level",
+                                       std::to_string(level)));
+    const auto summary = sim->run();
+    std::cout << "F2 moving wall: level " << level
+              << ": ||u - u_h||_L2 = " << summary.errors->velocity_l2
+              << std::endl;
+    results.push_back({level, *summary.errors, 0.});
+  }
+  expect_velocity_orders(results, "F2 moving wall", 1.5);
+  EXPECT_LT(results.back().errors.velocity_l2, 1e-7);
+}

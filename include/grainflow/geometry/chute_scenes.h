@@ -40,11 +40,14 @@ namespace grainflow
     };
 
     /**
-     * F2 (VALIDATION.md): flow down a vertical channel between walls at
-     * y = -W/2 and y = W/2 under confining pressure p_w, periodic along the
-     * flow (x, gravity along -x). p = p_w, |tau| = rho_b g |y|, a plug for
-     * |y| < y_s = mu_s p_w/(rho_b g), and du/dy = I(y) sqrt(p_w/rho)/d with
-     * mu(I(y)) = rho_b g |y| / p_w outside it.
+     * F2 (VALIDATION.md), generalised to a moving wall: flow along x between
+     * a fixed wall at y = -W/2 and a wall at y = W/2 that moves with speed U
+     * along x, under confining pressure p_w, gravity g along -x (g may be 0:
+     * plane Couette flow). Then p = p_w and the shear stress is
+     * tau(y) = rho_b g y + tau_0; where |tau| > mu_s p_w the material flows
+     * with du/dy = sign(tau) I sqrt(p_w/rho)/d, mu(I) = |tau|/p_w, and it is
+     * rigid elsewhere. u(-W/2) = 0, and tau_0 is found by bisection so that
+     * u(W/2) = U (tau_0 = 0 by symmetry when U = 0, the F2 case).
      */
     template <int dim>
     class VerticalChuteSolution : public dealii::Function<dim>
@@ -56,7 +59,8 @@ namespace grainflow
                             const double                 diameter,
                             const double                 solids_fraction,
                             const double                 density,
-                            const double                 gravity);
+                            const double                 gravity,
+                            const double                 wall_velocity = 0.);
 
       double
       value(const dealii::Point<dim> &p,
@@ -65,18 +69,22 @@ namespace grainflow
       gradient(const dealii::Point<dim> &p,
                const unsigned int        component) const override;
 
-      /// The plug half-width y_s.
+      /// The plug half-width y_s of the symmetric case U = 0.
       double
       plug_half_width() const;
-      /// |du/dy| at distance |y| from the centre.
+      /// du/dy at y.
       double
-      shear_rate(const double distance_from_centre) const;
+      shear_rate(const double y) const;
 
     private:
+      /// int_{a}^{b} du/dy dy, split where the integrand is not smooth
+      double
+      integrate_shear_rate(const double a, const double b) const;
+
       const rheology::FrictionLaw &law;
       const double                 width, confining_pressure, diameter, density;
-      const double
-        stress_gradient; // rho_b g / p_w: mu(y) = stress_gradient |y|
+      const double                 weight;      // rho_b g
+      double                       wall_stress; // tau_0
     };
   } // namespace geometry
 } // namespace grainflow
