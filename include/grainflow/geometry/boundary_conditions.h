@@ -14,25 +14,14 @@ namespace grainflow
 {
   namespace geometry
   {
-    /**
-     * What a named part of the boundary is for the flow (PHYSICS.md R8,
-     * "Boundary conditions").
-     */
-    enum class BoundaryRole
-    {
-      no_slip_wall,
-      moving_wall,
-      free_surface,
-      confining_pressure_wall,
-      periodic
-    };
-
     /// Boundary name (gmsh physical name or generator name) -> boundary id.
     using BoundaryNames = std::map<std::string, dealii::types::boundary_id>;
 
     /**
      * The flow boundary conditions a scene asks for, in the form the flow
-     * solver applies them.
+     * solver applies them. A scene maps each named boundary to its role
+     * (no-slip or moving wall, free surface, confining wall, periodic pair;
+     * PHYSICS.md R8) by filling these lists.
      */
     template <int dim>
     struct FlowBoundaryConditions
