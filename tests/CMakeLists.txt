@@ -80,3 +80,13 @@ add_test(NAME output_files
     -DWORKDIR=${CMAKE_BINARY_DIR}/tests/output_files
     -P ${CMAKE_SOURCE_DIR}/tests/check_output_files.cmake)
 set_tests_properties(output_files PROPERTIES LABELS regression)
+
+# Transport T1-T6 (VALIDATION.md).
+grainflow_gtest(transport_tests transport/test_transport.cc
+  common/transport_case.cc common/run_case.cc)
+foreach(_case T1 T2 T3)
+  add_test(NAME transport_${_case}
+    COMMAND transport_tests --gtest_filter=${_case}*)
+  set_tests_properties(transport_${_case} PROPERTIES
+    LABELS "regression;convergence")
+endforeach()

@@ -18,15 +18,7 @@ namespace grainflow
   {
     namespace
     {
-      // ILU(0) of the pressure mass matrix; PETSc has no parallel ILU, so
-      // there it is block Jacobi with ILU(0) on each rank's block (the same
-      // on one rank)
-#ifdef GRAINFLOW_USE_PETSC
-      using MassMatrixPreconditioner
-        = dealii::PETScWrappers::PreconditionBlockJacobi;
-#else
-      using MassMatrixPreconditioner = LA::MPI::PreconditionILU;
-#endif
+      using MassMatrixPreconditioner = LA::PreconditionIncompleteLU;
 
       /**
        * Block upper-triangular preconditioner for [A B^T; B 0]:

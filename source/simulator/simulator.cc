@@ -4,6 +4,8 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/io/atomic_file.h>
 #include <grainflow/simulator/simulator.h>
+#include <grainflow/transport/segregation_closure.h>
+#include <grainflow/transport/transport_parameters.h>
 
 #include <iomanip>
 #include <iostream>
@@ -76,6 +78,8 @@ namespace grainflow
       flow::FlowSolverParameters::declare_parameters(prm);
       TimeSteppingParameters::declare_parameters(prm);
       io::OutputParameters::declare_parameters(prm);
+      transport::TransportParameters::declare_parameters(prm);
+      transport::SegregationModel<2>::declare_parameters(prm);
     }
 
 

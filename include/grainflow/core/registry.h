@@ -22,7 +22,8 @@ namespace grainflow
   class Registry
   {
   public:
-    using Declare = std::function<void(dealii::ParameterHandler &)>;
+    using BaseType = Base;
+    using Declare  = std::function<void(dealii::ParameterHandler &)>;
     using Factory
       = std::function<std::unique_ptr<Base>(dealii::ParameterHandler &,
                                             Args...)>;

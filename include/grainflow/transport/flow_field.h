@@ -1,0 +1,95 @@
+#ifndef grainflow_transport_flow_field_h
+#define grainflow_transport_flow_field_h
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/quadrature.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/grid/tria.h>
+
+#include <grainflow/flow/flow_solver.h>
+
+#include <memory>
+#include <vector>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    /// The flow quantities the segregation closures read at one point.
+    template <int dim>
+    struct FlowPointState
+    {
+      dealii::Tensor<1, dim> velocity;
+      double                 shear_rate = 0.;
+      double                 pressure   = 0.;
+      dealii::Tensor<1, dim> pressure_gradient;
+    };
+
+    /**
+     * What the transport solver asks of the flow: its state at given points
+     * of a cell. The points come twice: on the reference cell (for finite
+     * element fields) and in real space (for prescribed functions).
+     */
+    template <int dim>
+    class FlowField
+    {
+    public:
+      virtual ~FlowField() = default;
+
+      virtual void
+      evaluate(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>         &reference_points,
+        const std::vector<dealii::Point<dim>> &points,
+        std::vector<FlowPointState<dim>>      &states) const = 0;
+    };
+
+    /**
+     * A flow given by functions: velocity (dim components), and optionally
+     * the shear rate and the pressure (whose gradient is taken from the
+     * function). Used by the transport validation cases (VALIDATION.md T1-T5)
+     * and by the kinematic modes.
+     */
+    template <int dim>
+    class PrescribedFlowField : public FlowField<dim>
+    {
+    public:
+      PrescribedFlowField(
+        std::shared_ptr<const dealii::Function<dim>> velocity,
+        std::shared_ptr<const dealii::Function<dim>> shear_rate,
+        std::shared_ptr<const dealii::Function<dim>> pressure);
+
+      void
+      evaluate(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>         &reference_points,
+        const std::vector<dealii::Point<dim>> &points,
+        std::vector<FlowPointState<dim>>      &states) const override;
+
+    private:
+      std::shared_ptr<const dealii::Function<dim>> velocity;
+      std::shared_ptr<const dealii::Function<dim>> shear_rate;
+      std::shared_ptr<const dealii::Function<dim>> pressure;
+    };
+
+    /// The mu(I) flow computed by a FlowSolver on the same mesh.
+    template <int dim>
+    class SolvedFlowField : public FlowField<dim>
+    {
+    public:
+      SolvedFlowField(const flow::FlowSolver<dim> &flow);
+
+      void
+      evaluate(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>         &reference_points,
+        const std::vector<dealii::Point<dim>> &points,
+        std::vector<FlowPointState<dim>>      &states) const override;
+
+    private:
+      const flow::FlowSolver<dim> &flow;
+    };
+  } // namespace transport
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,279 @@
+#ifndef grainflow_transport_transport_solver_h
+#define grainflow_transport_transport_solver_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/function.h>
+#include <deal.II/base/quadrature.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_dgq.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <grainflow/core/linear_algebra.h>
+#include <grainflow/rheology/mixture.h>
+#include <grainflow/transport/flow_field.h>
+#include <grainflow/transport/segregation_closure.h>
+#include <grainflow/transport/transport_parameters.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <vector>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    /// Counters for the run log and the benchmarks.
+    struct TransportStatistics
+    {
+      unsigned int time_steps             = 0;
+      unsigned int diffusion_solves       = 0;
+      unsigned int diffusion_iterations   = 0;
+      unsigned int preconditioner_builds  = 0;
+      unsigned int kinetic_stress_updates = 0;
+      unsigned int limited_cells          = 0;
+    };
+
+    /**
+     * Segregation transport (PHYSICS.md T1) of the concentration phi of
+     * species 0 on the flow mesh:
+     *
+     *   d phi/dt + div(phi u + phi (1 - phi) V - D grad phi) = 0.
+     *
+     * Discontinuous Q(p) elements. The hyperbolic part uses the local
+     * Lax-Friedrichs flux and SSP-RK3, followed at every stage by the
+     * Zhang-Shu scaling limiter (Zhang & Shu, J. Comput. Phys. 229, 2010),
+     * which moves the point values of each cell towards its average: the
+     * average, hence the mass, is untouched, and with the bound-preserving
+     * time step the averages stay in [0, 1], so the limited solution does
+     * too. Diffusion is symmetric interior penalty, implicit in the IMEX
+     * Runge-Kutta scheme ARS(2,3,2), whose steady states do not depend on
+     * the time step. Walls
+     * and free surfaces get zero total normal flux; periodic faces couple.
+     *
+     * The flow enters through a FlowField, evaluated once per flow change
+     * and cached at every quadrature point.
+     *
+     * The implementation is split: transport_solver.cc (setup, flow cache,
+     * measures), transport_hyperbolic.cc (fluxes, limiter, SSP-RK3, time
+     * step), transport_diffusion.cc (SIPG and the implicit solves),
+     * transport_kinetic_stress.cc (K1-K3).
+     */
+    template <int dim>
+    class TransportSolver
+    {
+    public:
+      TransportSolver(
+        const TransportParameters                               &parameters,
+        const dealii::parallel::distributed::Triangulation<dim> &tria,
+        const dealii::Mapping<dim>                              &mapping,
+        const rheology::Mixture                                 &mixture,
+        const SegregationModel<dim>                             &model,
+        dealii::TimerOutput                                     &timer);
+
+      void
+      setup();
+
+      /// L2 projection of phi_0(x) (cellwise, so the averages are exact).
+      void
+      set_concentration(const dealii::Function<dim> &phi_0);
+
+      /// Re-read the flow (and recompute sigma_k and D that depend on it).
+      void
+      set_flow(const FlowField<dim> &flow);
+
+      /// A volume source s(x, t) of (T1) (manufactured solutions, T3).
+      void
+      set_source(dealii::Function<dim> *source);
+
+      /// The largest step the bound-preserving condition allows, times the
+      /// Courant number.
+      double
+      stable_time_step() const;
+
+      /// Advance from `time` to `time + time_step`.
+      void
+      advance(const double time, const double time_step);
+
+      /// Recompute sigma_k from the current phi and the cached flow (the
+      /// density in sigma_k = rho_b <v'v'> follows phi).
+      void
+      update_kinetic_stress();
+
+      /// integral of phi
+      double
+      total_mass() const;
+      /// min and max of phi over the points the limiter controls
+      std::pair<double, double>
+      bounds() const;
+      /// || phi - exact ||_L2
+      double
+      l2_error(const dealii::Function<dim> &exact) const;
+      /// phi at points (each owned by some rank; result on every rank)
+      std::vector<double>
+      point_values(const std::vector<dealii::Point<dim>> &points) const;
+
+      const LA::MPI::Vector &
+      solution() const;
+      const dealii::DoFHandler<dim> &
+      dof_handler() const;
+      dealii::types::global_dof_index
+      n_dofs() const;
+      const TransportStatistics &
+      statistics() const;
+
+      /// phi at the points of `quadrature` on `cell` (for the mixture
+      /// properties the flow solver asks for)
+      void
+      concentration_values(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim> &quadrature,
+        std::vector<double>           &values) const;
+
+    private:
+      /// the flow at the volume and face quadrature points of one cell
+      struct CellFlow
+      {
+        std::vector<FlowPointState<dim>>                      volume;
+        std::array<std::vector<FlowPointState<dim>>, 2 * dim> faces;
+      };
+
+      /// sigma_k and its gradient at the same points
+      struct CellKineticStress
+      {
+        std::vector<double>                      volume;
+        std::vector<dealii::Tensor<1, dim>>      volume_gradient;
+        std::array<std::vector<double>, 2 * dim> faces;
+        std::array<std::vector<dealii::Tensor<1, dim>>, 2 * dim> faces_gradient;
+      };
+
+      SegregationPoint<dim>
+      make_point(const double                  phi,
+                 const FlowPointState<dim>    &flow,
+                 const double                  sigma_k,
+                 const dealii::Tensor<1, dim> &grad_sigma_k) const;
+
+      /// R(phi): the hyperbolic residual (volume and face integrals) at
+      /// `time`; the explicit rate is M^{-1} R
+      void
+      assemble_hyperbolic_residual(const LA::MPI::Vector &ghosted_phi,
+                                   const double           time,
+                                   LA::MPI::Vector       &residual);
+      /// v <- M^{-1} v, block by block
+      void
+      apply_inverse_mass(LA::MPI::Vector &v) const;
+      void
+      apply_limiter(LA::MPI::Vector &phi);
+      /// SSP-RK3 in Shu-Osher form: D = 0
+      void
+      explicit_step(const double time, const double time_step);
+      /// IMEX ARS(2,3,2): D > 0
+      void
+      imex_step(const double time, const double time_step);
+
+      void
+      assemble_diffusion();
+      /// (M + a dt K) x = b, then the constant shift that restores
+      /// 1^T M x = 1^T b, the mass balance the exact solution has
+      void
+      solve_implicit(const double           a_dt,
+                     LA::MPI::Vector       &x,
+                     const LA::MPI::Vector &b);
+
+      void
+      update_ghosts();
+
+      using CellValue = std::function<double(
+        const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
+        const unsigned int                                            q,
+        const dealii::FEValues<dim> &fe_values)>;
+      /// cellwise L2 projection of a function of the volume quadrature points
+      void
+      project_cellwise(const CellValue &value, LA::MPI::Vector &result) const;
+      /// K2: the upwind DG solution of n . grad w = source, w = 0 on inflow
+      void
+      solve_geometric_fluctuations(LA::MPI::Vector &w);
+      void
+      reinit_flux_matrix(LA::MPI::SparseMatrix &matrix) const;
+
+      const TransportParameters                                parameters;
+      const dealii::parallel::distributed::Triangulation<dim> &triangulation;
+      const dealii::Mapping<dim>                              &mapping;
+      const rheology::Mixture                                 &mixture;
+      const SegregationModel<dim>                             &model;
+      dealii::TimerOutput                                     &timer;
+      MPI_Comm                                                 communicator;
+
+      const dealii::FE_DGQ<dim>         fe;
+      dealii::DoFHandler<dim>           dofs;
+      const dealii::Quadrature<dim>     cell_quadrature;
+      const dealii::Quadrature<dim - 1> face_quadrature;
+      /// where the limiter enforces the bounds: Gauss x Gauss-Lobatto in
+      /// each direction (Zhang & Shu 2010, section 3)
+      const dealii::Quadrature<dim> limiter_points;
+
+      dealii::IndexSet owned_dofs;
+      dealii::IndexSet relevant_dofs;
+
+      LA::MPI::Vector phi;
+      LA::MPI::Vector ghosted_phi;
+
+      std::vector<dealii::FullMatrix<double>> inverse_mass;
+      /// integral of each shape function over each owned cell, and the
+      /// cell volume: the cell average is sum_j phi_j w_j / |K|
+      std::vector<dealii::Vector<double>> shape_integrals;
+      std::vector<double>                 cell_volumes;
+      std::vector<CellFlow>               flow_cache;
+      std::vector<CellKineticStress>      kinetic_stress_cache;
+      /// K1/K2: sigma_k as a discontinuous field on `dofs` (ghosted)
+      LA::MPI::Vector       kinetic_stress_field;
+      LA::MPI::SparseMatrix geometric_matrix;
+      bool                  have_flow = false;
+
+      /// flux-sparsity matrices of the diffusion step: mass M, SIPG K
+      LA::MPI::SparseMatrix                     mass_matrix;
+      LA::MPI::SparseMatrix                     diffusion_matrix;
+      LA::MPI::SparseMatrix                     implicit_matrix;
+      std::unique_ptr<LA::MPI::PreconditionAMG> implicit_preconditioner;
+      /// M 1: the integral of each shape function
+      LA::MPI::Vector shape_masses;
+      LA::MPI::Vector ones;
+      double          preconditioner_a_dt = 0.;
+      double          implicit_a_dt       = 0.;
+      /// stage and work vectors of the time steppers, allocated once
+      std::vector<LA::MPI::Vector> work;
+      bool                         diffusion_active = false;
+
+      dealii::Function<dim> *source = nullptr;
+      TransportStatistics    stats;
+    };
+
+    /// The mixture properties (R3)-(R4) from the transported phi, for the
+    /// flow solver (two-way coupling).
+    template <int dim>
+    class TransportedComposition : public rheology::CompositionField<dim>
+    {
+    public:
+      TransportedComposition(const rheology::Mixture    &mixture,
+                             const TransportSolver<dim> &transport);
+
+      void
+      mixture_properties(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim> &quadrature,
+        std::vector<double>           &diameter,
+        std::vector<double>           &density) const override;
+
+    private:
+      const rheology::Mixture    &mixture;
+      const TransportSolver<dim> &transport;
+    };
+  } // namespace transport
+} // namespace grainflow
+
+#endif

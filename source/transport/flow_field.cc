@@ -1,0 +1,107 @@
+#include <deal.II/fe/fe_values.h>
+
+#include <grainflow/transport/flow_field.h>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    template <int dim>
+    PrescribedFlowField<dim>::PrescribedFlowField(
+      std::shared_ptr<const dealii::Function<dim>> velocity,
+      std::shared_ptr<const dealii::Function<dim>> shear_rate,
+      std::shared_ptr<const dealii::Function<dim>> pressure)
+        : velocity(velocity)
+        , shear_rate(shear_rate)
+        , pressure(pressure)
+    {
+    }
+
+
+
+    template <int dim>
+    void
+    PrescribedFlowField<dim>::evaluate(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &,
+      const dealii::Quadrature<dim> &,
+      const std::vector<dealii::Point<dim>> &points,
+      std::vector<FlowPointState<dim>>      &states) const
+    {
+      states.resize(points.size());
+      dealii::Vector<double> u(dim);
+      for (unsigned int q = 0; q < points.size(); ++q)
+      {
+        FlowPointState<dim> &s = states[q];
+        s                      = FlowPointState<dim>();
+        if (velocity)
+        {
+          velocity->vector_value(points[q], u);
+          for (unsigned int d = 0; d < dim; ++d)
+            s.velocity[d] = u(d);
+        }
+        if (shear_rate)
+          s.shear_rate = shear_rate->value(points[q]);
+        if (pressure)
+        {
+          s.pressure          = pressure->value(points[q]);
+          s.pressure_gradient = pressure->gradient(points[q]);
+        }
+      }
+    }
+
+
+
+    template <int dim>
+    SolvedFlowField<dim>::SolvedFlowField(const flow::FlowSolver<dim> &flow)
+        : flow(flow)
+    {
+    }
+
+
+
+    template <int dim>
+    void
+    SolvedFlowField<dim>::evaluate(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim> &reference_points,
+      const std::vector<dealii::Point<dim>> &,
+      std::vector<FlowPointState<dim>> &states) const
+    {
+      using namespace dealii;
+      const typename DoFHandler<dim>::active_cell_iterator flow_cell(
+        &cell->get_triangulation(),
+        cell->level(),
+        cell->index(),
+        &flow.dof_handler());
+      FEValues<dim> fe_values(flow.mapping(),
+                              flow.finite_element(),
+                              reference_points,
+                              update_values | update_gradients);
+      fe_values.reinit(flow_cell);
+      const unsigned int                   n = reference_points.size();
+      std::vector<Tensor<1, dim>>          u(n), grad_p(n);
+      std::vector<SymmetricTensor<2, dim>> strain(n);
+      std::vector<double>                  p(n);
+      const FEValuesExtractors::Vector     velocities(0);
+      const FEValuesExtractors::Scalar     pressure(dim);
+      fe_values[velocities].get_function_values(flow.solution(), u);
+      fe_values[velocities].get_function_symmetric_gradients(flow.solution(),
+                                                             strain);
+      fe_values[pressure].get_function_values(flow.solution(), p);
+      fe_values[pressure].get_function_gradients(flow.solution(), grad_p);
+      states.resize(n);
+      for (unsigned int q = 0; q < n; ++q)
+      {
+        states[q].velocity          = u[q];
+        states[q].shear_rate        = std::sqrt(2. * strain[q] * strain[q]);
+        states[q].pressure          = p[q];
+        states[q].pressure_gradient = grad_p[q];
+      }
+    }
+
+
+
+    template class PrescribedFlowField<2>;
+    template class SolvedFlowField<2>;
+  } // namespace transport
+} // namespace grainflow

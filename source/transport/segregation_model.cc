@@ -1,0 +1,468 @@
+#include <deal.II/base/function_parser.h>
+
+#include <grainflow/core/input_error.h>
+#include <grainflow/transport/segregation_closure.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    namespace
+    {
+      using dealii::Tensor;
+      using dealii::Patterns::Double;
+
+      template <typename T>
+      std::string
+      str(const T &value)
+      {
+        std::ostringstream s;
+        s << value;
+        return s.str();
+      }
+
+      double
+      checked(dealii::ParameterHandler &prm,
+              const std::string        &entry,
+              const std::string        &path,
+              const bool                strictly_positive)
+      {
+        const double value = prm.get_double(entry);
+        require_input(strictly_positive ? value > 0. : value >= 0.,
+                      path + "/" + entry,
+                      std::string(strictly_positive ? "must be positive"
+                                                    : "must not be negative")
+                        + ", got " + str(value));
+        return value;
+      }
+
+      const std::string diffusion_path = "Segregation/Diffusion";
+      const std::string kinetic_path   = "Segregation/Kinetic stress";
+
+      /// D constant.
+      template <int dim>
+      class ConstantDiffusion : public DiffusionModel<dim>
+      {
+      public:
+        ConstantDiffusion(dealii::ParameterHandler &prm,
+                          const SegregationContext<dim> &)
+            : D(
+              checked(prm, "Diffusivity", diffusion_path + "/Constant", false))
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("Diffusivity", "0", Double(), "D, m^2/s.");
+        }
+        double
+        diffusivity(const SegregationPoint<dim> &) const override
+        {
+          return D;
+        }
+        bool
+        varies() const override
+        {
+          return false;
+        }
+        std::string
+        summary() const override
+        {
+          return "constant D = " + str(D) + " m^2/s";
+        }
+
+      private:
+        const double D;
+      };
+
+      /// D = d / c_D (seed 003 (2.12c)) for closures without their own.
+      template <int dim>
+      class RatioDiffusion : public DiffusionModel<dim>
+      {
+      public:
+        RatioDiffusion(dealii::ParameterHandler &prm,
+                       const SegregationContext<dim> &)
+            : D(checked(prm, "d", diffusion_path + "/Ratio", false)
+                / checked(prm, "c_D", diffusion_path + "/Ratio", true))
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("d", "1.26e-5", Double(), "d, m^2/s^2.");
+          prm.declare_entry("c_D", "6.3", Double(), "c_D, 1/s.");
+        }
+        double
+        diffusivity(const SegregationPoint<dim> &) const override
+        {
+          return D;
+        }
+        bool
+        varies() const override
+        {
+          return false;
+        }
+        std::string
+        summary() const override
+        {
+          return "D = d/c_D = " + str(D) + " m^2/s";
+        }
+
+      private:
+        const double D;
+      };
+
+      /// D = C gdot d_mix^2 (Fan et al. 2014; C = 0.042).
+      template <int dim>
+      class ShearRateDiffusion : public DiffusionModel<dim>
+      {
+      public:
+        ShearRateDiffusion(dealii::ParameterHandler &prm,
+                           const SegregationContext<dim> &)
+            : C(checked(prm,
+                        "Coefficient",
+                        diffusion_path + "/Shear rate",
+                        false))
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("Coefficient",
+                            "0.042",
+                            Double(),
+                            "C of D = C gdot d_mix^2 (Fan et al. 2014).");
+        }
+        double
+        diffusivity(const SegregationPoint<dim> &point) const override
+        {
+          return C * point.flow.shear_rate * point.diameter * point.diameter;
+        }
+        bool
+        varies() const override
+        {
+          return true;
+        }
+        std::string
+        summary() const override
+        {
+          return "D = " + str(C) + " gdot d_mix^2 (Fan et al. 2014)";
+        }
+
+      private:
+        const double C;
+      };
+
+
+
+      /// K1: <v'v'> = (p / rho_p) a_k I^n_k, I from (R2).
+      template <int dim>
+      class LocalKineticStress : public KineticStressModel<dim>
+      {
+      public:
+        LocalKineticStress(dealii::ParameterHandler      &prm,
+                           const SegregationContext<dim> &context)
+            : a_k(checked(prm, "a_k", kinetic_path + "/Local", false))
+            , n_k(checked(prm, "n_k", kinetic_path + "/Local", false))
+            , minimum_pressure(
+                context.viscosity.regularisation.minimum_pressure)
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("a_k", "1", Double(), "a_k of K1.");
+          prm.declare_entry("n_k",
+                            "2",
+                            Double(),
+                            "n_k of K1 (2: <v'v'> = (a d gdot)^2 up to a).");
+        }
+        typename KineticStressModel<dim>::Kind
+        kind() const override
+        {
+          return KineticStressModel<dim>::Kind::local;
+        }
+        double
+        fluctuation_term(const SegregationPoint<dim> &point) const override
+        {
+          const double p = std::max(point.flow.pressure, minimum_pressure);
+          const double I = point.flow.shear_rate * point.diameter
+                           * std::sqrt(point.particle_density / p);
+          return p / point.particle_density * a_k * std::pow(I, n_k);
+        }
+        std::string
+        summary() const override
+        {
+          return "local K1, <v'v'> = (p/rho_p) " + str(a_k) + " I^" + str(n_k);
+        }
+
+      private:
+        const double a_k, n_k, minimum_pressure;
+      };
+
+      /// K2 (seed 004): n . grad <v'v'> = (xi_v^2 / 2) d_mix gdot^2.
+      template <int dim>
+      class GeometricKineticStress : public KineticStressModel<dim>
+      {
+      public:
+        GeometricKineticStress(dealii::ParameterHandler      &prm,
+                               const SegregationContext<dim> &context)
+            : xi_v(checked(prm, "xi_v", kinetic_path + "/Geometric", false))
+            , up(-context.gravity / context.gravity.norm())
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("xi_v",
+                            "0.9",
+                            Double(),
+                            "xi_v of K2 (seed 004 Fig. 5: 1.0 for 2 mm, 0.8 "
+                            "for 3 mm).");
+        }
+        typename KineticStressModel<dim>::Kind
+        kind() const override
+        {
+          return KineticStressModel<dim>::Kind::geometric;
+        }
+        double
+        fluctuation_term(const SegregationPoint<dim> &point) const override
+        {
+          return 0.5 * xi_v * xi_v * point.diameter * point.flow.shear_rate
+                 * point.flow.shear_rate;
+        }
+        Tensor<1, dim>
+        accumulation_direction(const Tensor<1, dim> &grad_p) const override
+        {
+          const double norm = grad_p.norm();
+          return norm > 0. ? Tensor<1, dim>(-grad_p / norm) : up;
+        }
+        std::string
+        summary() const override
+        {
+          return "geometric K2 (seed 004), xi_v = " + str(xi_v);
+        }
+
+      private:
+        const double         xi_v;
+        const Tensor<1, dim> up;
+      };
+
+      /// K3: sigma_k(x, y) given as a function expression.
+      template <int dim>
+      class PrescribedKineticStress : public KineticStressModel<dim>
+      {
+      public:
+        PrescribedKineticStress(dealii::ParameterHandler &prm,
+                                const SegregationContext<dim> &)
+            : expression(prm.get("Function expression"))
+            , function(1, 0., 1e-7)
+        {
+          try
+          {
+            function.initialize("x,y", expression, {});
+          }
+          catch (const std::exception &)
+          {
+            throw InputError(kinetic_path + "/Prescribed/Function expression",
+                             "cannot parse '" + expression + "'");
+          }
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("Function expression",
+                            "3.6e-2*exp(250*abs(y))",
+                            dealii::Patterns::Anything(),
+                            "sigma_k(x, y) in Pa (default: seed 001 Fig. 7 "
+                            "fit with y from the chute centre).");
+        }
+        typename KineticStressModel<dim>::Kind
+        kind() const override
+        {
+          return KineticStressModel<dim>::Kind::prescribed;
+        }
+        void
+        prescribed_value(const dealii::Point<dim> &x,
+                         double                   &value,
+                         Tensor<1, dim>           &gradient) const override
+        {
+          value    = function.value(x);
+          gradient = function.gradient(x);
+        }
+        std::string
+        summary() const override
+        {
+          return "prescribed K3, sigma_k = " + expression;
+        }
+
+      private:
+        const std::string           expression;
+        dealii::FunctionParser<dim> function;
+      };
+
+
+
+      template <typename Registry, typename Model>
+      void
+      add_model(const std::string &name, const std::string &description)
+      {
+        Registry::add(name,
+                      description,
+                      &Model::declare,
+                      [](dealii::ParameterHandler &prm, const auto &context)
+                      {
+                        return std::unique_ptr<typename Registry::BaseType>(
+                          std::make_unique<Model>(prm, context));
+                      });
+      }
+    } // namespace
+
+
+
+    template <int dim>
+    double
+    SegregationModel<dim>::diffusivity(const SegregationPoint<dim> &point) const
+    {
+      if (closure->carries_diffusion())
+        return closure->diffusivity(point);
+      return diffusion ? diffusion->diffusivity(point) : 0.;
+    }
+
+
+
+    template <int dim>
+    bool
+    SegregationModel<dim>::diffusivity_varies() const
+    {
+      if (closure->carries_diffusion())
+        return closure->diffusivity_varies();
+      return diffusion && diffusion->varies();
+    }
+
+
+
+    template <int dim>
+    void
+    SegregationModel<dim>::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Segregation");
+      prm.declare_entry("Closure",
+                        "none",
+                        Patterns::Selection(
+                          SegregationClosureRegistry<dim>::pattern()),
+                        "Segregation flux of species 0 (PHYSICS.md section "
+                        "2). "
+                          + SegregationClosureRegistry<dim>::descriptions());
+      SegregationClosureRegistry<dim>::declare_all(prm);
+      prm.enter_subsection("Diffusion");
+      prm.declare_entry("Model",
+                        "closure",
+                        Patterns::Selection(
+                          "closure|" + DiffusionModelRegistry<dim>::pattern()),
+                        "'closure': the closure's own D (S3-S5), none for S1 "
+                        "and S2. "
+                          + DiffusionModelRegistry<dim>::descriptions());
+      DiffusionModelRegistry<dim>::declare_all(prm);
+      prm.leave_subsection();
+      prm.enter_subsection("Kinetic stress");
+      prm.declare_entry("Model",
+                        "none",
+                        Patterns::Selection(
+                          "none|" + KineticStressRegistry<dim>::pattern()),
+                        "sigma_k = rho_b <v'v'> for S3 and S4 (PHYSICS.md "
+                        "section 3). "
+                          + KineticStressRegistry<dim>::descriptions());
+      KineticStressRegistry<dim>::declare_all(prm);
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+
+
+    template <int dim>
+    SegregationModel<dim>
+    SegregationModel<dim>::parse_parameters(
+      dealii::ParameterHandler      &prm,
+      const SegregationContext<dim> &context)
+    {
+      SegregationModel<dim> model;
+      prm.enter_subsection("Segregation");
+      const std::string closure = prm.get("Closure");
+      model.closure
+        = SegregationClosureRegistry<dim>::create(closure,
+                                                  "Segregation/Closure",
+                                                  prm,
+                                                  context);
+
+      prm.enter_subsection("Diffusion");
+      const std::string diffusion = prm.get("Model");
+      require_input(!(model.closure->carries_diffusion()
+                      && diffusion != "closure"),
+                    diffusion_path + "/Model",
+                    "'" + diffusion
+                      + "' would add a second diffusion term "
+                        "to the one the closure '"
+                      + closure + "' carries; set it to 'closure'");
+      if (diffusion != "closure")
+        model.diffusion
+          = DiffusionModelRegistry<dim>::create(diffusion,
+                                                diffusion_path + "/Model",
+                                                prm,
+                                                context);
+      prm.leave_subsection();
+
+      prm.enter_subsection("Kinetic stress");
+      const std::string kinetic = prm.get("Model");
+      if (kinetic != "none")
+        model.kinetic_stress
+          = KineticStressRegistry<dim>::create(kinetic,
+                                               kinetic_path + "/Model",
+                                               prm,
+                                               context);
+      prm.leave_subsection();
+      require_input(!(model.closure->needs_kinetic_stress()
+                      && !model.kinetic_stress),
+                    kinetic_path + "/Model",
+                    "the closure '" + closure
+                      + "' reads the kinetic stress sigma_k; choose local, "
+                        "geometric or prescribed");
+      prm.leave_subsection();
+      return model;
+    }
+
+
+
+    namespace
+    {
+      const bool registered = []
+      {
+        using Diffusion = DiffusionModelRegistry<2>;
+        add_model<Diffusion, ConstantDiffusion<2>>("constant", "D constant.");
+        add_model<Diffusion, RatioDiffusion<2>>(
+          "ratio",
+          "D = d/c_D (seed 003 (2.12c)).");
+        add_model<Diffusion, ShearRateDiffusion<2>>(
+          "shear rate",
+          "D = C gdot d_mix^2 (Fan et al. 2014).");
+        using Kinetic = KineticStressRegistry<2>;
+        add_model<Kinetic, LocalKineticStress<2>>(
+          "local",
+          "K1, <v'v'> = (p/rho_p) a_k I^n_k.");
+        add_model<Kinetic, GeometricKineticStress<2>>(
+          "geometric",
+          "K2 (seed 004), n.grad <v'v'> = (xi_v^2/2) d gdot^2 along -grad p.");
+        add_model<Kinetic, PrescribedKineticStress<2>>(
+          "prescribed",
+          "K3, sigma_k(x, y) given.");
+        return true;
+      }();
+    } // namespace
+
+    template struct SegregationModel<2>;
+  } // namespace transport
+} // namespace grainflow

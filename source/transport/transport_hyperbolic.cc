@@ -1,0 +1,432 @@
+#include <deal.II/fe/fe_interface_values.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/meshworker/mesh_loop.h>
+
+#include <grainflow/transport/transport_solver.h>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    namespace
+    {
+      template <int dim>
+      struct HyperbolicScratch
+      {
+        HyperbolicScratch(const dealii::Mapping<dim>        &mapping,
+                          const dealii::FiniteElement<dim>  &fe,
+                          const dealii::Quadrature<dim>     &cell_quadrature,
+                          const dealii::Quadrature<dim - 1> &face_quadrature)
+            : fe_values(mapping,
+                        fe,
+                        cell_quadrature,
+                        dealii::update_values | dealii::update_gradients
+                          | dealii::update_quadrature_points
+                          | dealii::update_JxW_values)
+            , fe_interface_values(mapping,
+                                  fe,
+                                  face_quadrature,
+                                  dealii::update_values
+                                    | dealii::update_JxW_values
+                                    | dealii::update_normal_vectors)
+        {
+        }
+
+        HyperbolicScratch(const HyperbolicScratch &other)
+            : fe_values(other.fe_values.get_mapping(),
+                        other.fe_values.get_fe(),
+                        other.fe_values.get_quadrature(),
+                        other.fe_values.get_update_flags())
+            , fe_interface_values(other.fe_interface_values.get_mapping(),
+                                  other.fe_interface_values.get_fe(),
+                                  other.fe_interface_values.get_quadrature(),
+                                  other.fe_interface_values.get_update_flags())
+        {
+        }
+
+        dealii::FEValues<dim>          fe_values;
+        dealii::FEInterfaceValues<dim> fe_interface_values;
+        std::vector<double>            phi, phi_minus, phi_plus;
+      };
+
+      struct FaceCopy
+      {
+        std::vector<dealii::types::global_dof_index> indices;
+        dealii::Vector<double>                       values;
+      };
+
+      struct HyperbolicCopy
+      {
+        std::vector<dealii::types::global_dof_index> indices;
+        dealii::Vector<double>                       values;
+        /// faces[0, n_faces) are this cell's; the rest keep their memory
+        std::vector<FaceCopy> faces;
+        unsigned int          n_faces = 0;
+      };
+
+      /// Gauss-Lobatto end weight on [0, 1], the w_1 of Zhang & Shu (2010)
+      /// that sets the bound-preserving time step.
+      double
+      lobatto_end_weight(const unsigned int degree)
+      {
+        return degree == 0 ? 1. : 1. / (degree * (degree + 1.));
+      }
+
+      template <int dim>
+      FlowPointState<dim>
+      average(const FlowPointState<dim> &a, const FlowPointState<dim> &b)
+      {
+        FlowPointState<dim> m;
+        m.velocity          = 0.5 * (a.velocity + b.velocity);
+        m.shear_rate        = 0.5 * (a.shear_rate + b.shear_rate);
+        m.pressure          = 0.5 * (a.pressure + b.pressure);
+        m.pressure_gradient = 0.5 * (a.pressure_gradient + b.pressure_gradient);
+        return m;
+      }
+    } // namespace
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::assemble_hyperbolic_residual(
+      const LA::MPI::Vector &phi_ghosted,
+      const double           time,
+      LA::MPI::Vector       &rate)
+    {
+      using namespace dealii;
+      using Iterator = typename DoFHandler<dim>::active_cell_iterator;
+      const SegregationClosure<dim> &closure = *model.closure;
+      if (source != nullptr)
+        source->set_time(time);
+
+      // Volume term: integral of F(phi) . grad v + s v, with
+      // F = phi u + phi (1 - phi) V (T1).
+      const auto cell_worker = [&](const Iterator         &cell,
+                                   HyperbolicScratch<dim> &scratch,
+                                   HyperbolicCopy         &copy)
+      {
+        scratch.fe_values.reinit(cell);
+        const unsigned int n = fe.n_dofs_per_cell();
+        copy.indices.resize(n);
+        cell->get_dof_indices(copy.indices);
+        copy.values.reinit(n);
+        copy.n_faces = 0;
+        scratch.phi.resize(cell_quadrature.size());
+        scratch.fe_values.get_function_values(phi_ghosted, scratch.phi);
+        const auto &flow    = flow_cache[cell->active_cell_index()].volume;
+        const auto &kinetic = kinetic_stress_cache[cell->active_cell_index()];
+        for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+        {
+          const double         c     = scratch.phi[q];
+          const auto           point = make_point(c,
+                                        flow[q],
+                                        kinetic.volume[q],
+                                        kinetic.volume_gradient[q]);
+          const Tensor<1, dim> flux
+            = c * flow[q].velocity
+              + c * (1. - c) * closure.velocity_scale(point);
+          const double s
+            = source == nullptr
+                ? 0.
+                : source->value(scratch.fe_values.quadrature_point(q));
+          for (unsigned int i = 0; i < n; ++i)
+            copy.values(i) += (flux * scratch.fe_values.shape_grad(i, q)
+                               + s * scratch.fe_values.shape_value(i, q))
+                              * scratch.fe_values.JxW(q);
+        }
+      };
+
+      // Interior and periodic faces: local Lax-Friedrichs flux
+      //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
+      // alpha >= |dF/dphi . n| = |u.n + (1 - 2 phi) V.n|. The flow state is
+      // the average of the two sides, so the flux does not depend on which
+      // cell the loop calls "first" (nor on the partition).
+      const auto face_worker = [&](const Iterator         &cell,
+                                   const unsigned int      f,
+                                   const unsigned int      sf,
+                                   const Iterator         &ncell,
+                                   const unsigned int      nf,
+                                   const unsigned int      nsf,
+                                   HyperbolicScratch<dim> &scratch,
+                                   HyperbolicCopy         &copy)
+      {
+        auto &fiv = scratch.fe_interface_values;
+        fiv.reinit(cell, f, sf, ncell, nf, nsf);
+        const unsigned int n_q = face_quadrature.size();
+        scratch.phi_minus.resize(n_q);
+        scratch.phi_plus.resize(n_q);
+        fiv.get_fe_face_values(0).get_function_values(phi_ghosted,
+                                                      scratch.phi_minus);
+        fiv.get_fe_face_values(1).get_function_values(phi_ghosted,
+                                                      scratch.phi_plus);
+        const auto &flow_minus = flow_cache[cell->active_cell_index()].faces[f];
+        const auto &flow_plus
+          = flow_cache[ncell->active_cell_index()].faces[nf];
+        const auto &ks_minus = kinetic_stress_cache[cell->active_cell_index()];
+        const auto &ks_plus  = kinetic_stress_cache[ncell->active_cell_index()];
+
+        if (copy.n_faces == copy.faces.size())
+          copy.faces.emplace_back();
+        FaceCopy &face = copy.faces[copy.n_faces++];
+        face.indices   = fiv.get_interface_dof_indices();
+        face.values.reinit(face.indices.size());
+        for (unsigned int q = 0; q < n_q; ++q)
+        {
+          const Tensor<1, dim> &normal = fiv.normal(q);
+          const auto            state  = average(flow_minus[q], flow_plus[q]);
+          const double          sigma
+            = 0.5 * (ks_minus.faces[f][q] + ks_plus.faces[nf][q]);
+          const Tensor<1, dim> grad_sigma
+            = 0.5
+              * (ks_minus.faces_gradient[f][q] + ks_plus.faces_gradient[nf][q]);
+          const double cm = scratch.phi_minus[q], cp = scratch.phi_plus[q];
+          const double un = state.velocity * normal;
+          const double vm
+            = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
+              * normal;
+          const double vp
+            = closure.velocity_scale(make_point(cp, state, sigma, grad_sigma))
+              * normal;
+          const double alpha
+            = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
+          const double numerical_flux = 0.5
+                                          * (cm * un + cm * (1. - cm) * vm
+                                             + cp * un + cp * (1. - cp) * vp)
+                                        + 0.5 * alpha * (cm - cp);
+          for (unsigned int i = 0; i < face.indices.size(); ++i)
+            face.values(i)
+              -= numerical_flux * fiv.jump_in_shape_values(i, q) * fiv.JxW(q);
+        }
+      };
+
+      // Walls and free surfaces: zero total normal flux (T1), so no
+      // boundary term at all.
+      AffineConstraints<double> no_constraints;
+      no_constraints.close();
+      const auto copier = [&](const HyperbolicCopy &copy)
+      {
+        no_constraints.distribute_local_to_global(copy.values,
+                                                  copy.indices,
+                                                  rate);
+        for (unsigned int f = 0; f < copy.n_faces; ++f)
+          no_constraints.distribute_local_to_global(copy.faces[f].values,
+                                                    copy.faces[f].indices,
+                                                    rate);
+      };
+
+      rate = 0.;
+      HyperbolicScratch<dim> scratch(mapping,
+                                     fe,
+                                     cell_quadrature,
+                                     face_quadrature);
+      MeshWorker::mesh_loop(dofs.begin_active(),
+                            dofs.end(),
+                            cell_worker,
+                            copier,
+                            scratch,
+                            HyperbolicCopy(),
+                            MeshWorker::assemble_own_cells
+                              | MeshWorker::assemble_own_interior_faces_once
+                              | MeshWorker::assemble_ghost_faces_once,
+                            {},
+                            face_worker);
+      rate.compress(VectorOperation::add);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::apply_inverse_mass(LA::MPI::Vector &rate) const
+    {
+      using namespace dealii;
+      const unsigned int                   n = fe.n_dofs_per_cell();
+      std::vector<types::global_dof_index> indices(n);
+      Vector<double>                       local(n), result(n);
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < n; ++i)
+            local(i) = rate(indices[i]);
+          inverse_mass[cell->active_cell_index()].vmult(result, local);
+          for (unsigned int i = 0; i < n; ++i)
+            rate(indices[i]) = result(i);
+        }
+      rate.compress(VectorOperation::insert);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::apply_limiter(LA::MPI::Vector &phi_owned)
+    {
+      using namespace dealii;
+      if (!parameters.limiter)
+        return;
+      // Zhang-Shu scaling: phi <- avg + theta (phi - avg) with the largest
+      // theta in [0, 1] that puts every limiter point in [0, 1]. For
+      // Lagrange elements the constant avg has all nodal values avg, and
+      // the cell integral is unchanged.
+      const unsigned int n = fe.n_dofs_per_cell();
+      FullMatrix<double> shape(limiter_points.size(), n);
+      for (unsigned int k = 0; k < limiter_points.size(); ++k)
+        for (unsigned int j = 0; j < n; ++j)
+          shape(k, j) = fe.shape_value(j, limiter_points.point(k));
+      std::vector<types::global_dof_index> indices(n);
+      Vector<double> local(n), values(limiter_points.size());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          const unsigned int index = cell->active_cell_index();
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < n; ++i)
+            local(i) = phi_owned(indices[i]);
+          const double average
+            = (local * shape_integrals[index]) / cell_volumes[index];
+          shape.vmult(values, local);
+          const double lower = *std::min_element(values.begin(), values.end());
+          const double upper = *std::max_element(values.begin(), values.end());
+          double       theta = 1.;
+          if (lower < 0.)
+            theta = std::min(theta,
+                             average > 0. ? average / (average - lower) : 0.);
+          if (upper > 1.)
+            theta = std::min(theta,
+                             average < 1. ? (1. - average) / (upper - average)
+                                          : 0.);
+          if (theta < 1.)
+          {
+            ++stats.limited_cells;
+            for (unsigned int i = 0; i < n; ++i)
+              phi_owned(indices[i]) = average + theta * (local(i) - average);
+          }
+        }
+      phi_owned.compress(VectorOperation::insert);
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::stable_time_step() const
+    {
+      using namespace dealii;
+      // Zhang & Shu (2010): the averages stay in [0, 1] if
+      //   dt sum_faces alpha_f |f| / |K| <= 2 w_1
+      // on every cell (w_1 the Gauss-Lobatto end weight).
+      const SegregationClosure<dim> &closure = *model.closure;
+      FEFaceValues<dim>              fe_face_values(mapping,
+                                       fe,
+                                       face_quadrature,
+                                       update_values | update_JxW_values
+                                         | update_normal_vectors);
+      std::vector<double>            values(face_quadrature.size());
+      double                         rate = 0.;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          const auto &kinetic = kinetic_stress_cache[cell->active_cell_index()];
+          double      sum     = 0.;
+          for (const unsigned int f : cell->face_indices())
+          {
+            fe_face_values.reinit(cell, f);
+            fe_face_values.get_function_values(ghosted_phi, values);
+            const auto &flow  = flow_cache[cell->active_cell_index()].faces[f];
+            double      alpha = 0., length = 0.;
+            for (unsigned int q = 0; q < values.size(); ++q)
+            {
+              const Tensor<1, dim> &normal = fe_face_values.normal_vector(q);
+              const auto            point  = make_point(values[q],
+                                            flow[q],
+                                            kinetic.faces[f][q],
+                                            kinetic.faces_gradient[f][q]);
+              alpha                        = std::max(alpha,
+                               std::abs(flow[q].velocity * normal)
+                                 + std::abs(closure.velocity_scale(point)
+                                            * normal));
+              length += fe_face_values.JxW(q);
+            }
+            sum += alpha * length;
+          }
+          rate = std::max(rate, sum / cell_volumes[cell->active_cell_index()]);
+        }
+      rate = Utilities::MPI::max(rate, communicator);
+      if (rate == 0.)
+        return std::numeric_limits<double>::infinity();
+      return parameters.courant_number * 2. * lobatto_end_weight(fe.degree)
+             / rate;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::explicit_step(const double time,
+                                        const double time_step)
+    {
+      using namespace dealii;
+      TimerOutput::Scope scope(timer, "transport: explicit step");
+      // SSP-RK3 (Shu & Osher 1988), the limiter after every stage: each
+      // stage is a convex combination of forward-Euler steps, so the
+      // bound-preserving property of one step carries over.
+      LA::MPI::Vector &start = work[0], &stage = work[1], &rate = work[2];
+      start                    = phi;
+      stage                    = phi;
+      const auto forward_euler = [&](const double t)
+      {
+        ghosted_phi = stage;
+        assemble_hyperbolic_residual(ghosted_phi, t, rate);
+        apply_inverse_mass(rate);
+        stage.add(time_step, rate);
+      };
+      forward_euler(time);
+      apply_limiter(stage);
+      forward_euler(time + time_step);
+      stage.sadd(0.25, 0.75, start);
+      apply_limiter(stage);
+      forward_euler(time + 0.5 * time_step);
+      phi = start;
+      phi.sadd(1. / 3., 2. / 3., stage);
+      apply_limiter(phi);
+      update_ghosts();
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::advance(const double time, const double time_step)
+    {
+      // A D that follows phi (through d_mix or the local viscosity) is
+      // frozen over the step.
+      if (model.diffusivity_varies() && stats.time_steps > 0)
+        assemble_diffusion();
+      if (diffusion_active)
+        imex_step(time, time_step);
+      else
+        explicit_step(time, time_step);
+      ++stats.time_steps;
+    }
+
+
+
+    template void
+    TransportSolver<2>::assemble_hyperbolic_residual(const LA::MPI::Vector &,
+                                                     const double,
+                                                     LA::MPI::Vector &);
+    template void
+    TransportSolver<2>::apply_inverse_mass(LA::MPI::Vector &) const;
+    template void
+    TransportSolver<2>::apply_limiter(LA::MPI::Vector &);
+    template double
+    TransportSolver<2>::stable_time_step() const;
+    template void
+    TransportSolver<2>::explicit_step(const double, const double);
+    template void
+    TransportSolver<2>::advance(const double, const double);
+  } // namespace transport
+} // namespace grainflow

@@ -1,0 +1,311 @@
+#include <deal.II/fe/fe_interface_values.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
+#include <deal.II/meshworker/mesh_loop.h>
+
+#include <grainflow/core/input_error.h>
+#include <grainflow/transport/transport_solver.h>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    namespace
+    {
+      template <int dim>
+      struct UpwindScratch
+      {
+        UpwindScratch(const dealii::Mapping<dim>        &mapping,
+                      const dealii::FiniteElement<dim>  &fe,
+                      const dealii::Quadrature<dim>     &cell_quadrature,
+                      const dealii::Quadrature<dim - 1> &face_quadrature)
+            : fe_values(mapping,
+                        fe,
+                        cell_quadrature,
+                        dealii::update_values | dealii::update_gradients
+                          | dealii::update_JxW_values)
+            , fe_face_values(mapping,
+                             fe,
+                             face_quadrature,
+                             dealii::update_values | dealii::update_JxW_values
+                               | dealii::update_normal_vectors)
+            , fe_interface_values(mapping,
+                                  fe,
+                                  face_quadrature,
+                                  dealii::update_values
+                                    | dealii::update_JxW_values
+                                    | dealii::update_normal_vectors)
+        {
+        }
+
+        UpwindScratch(const UpwindScratch &other)
+            : UpwindScratch(other.fe_values.get_mapping(),
+                            other.fe_values.get_fe(),
+                            other.fe_values.get_quadrature(),
+                            other.fe_face_values.get_quadrature())
+        {
+        }
+
+        dealii::FEValues<dim>          fe_values;
+        dealii::FEFaceValues<dim>      fe_face_values;
+        dealii::FEInterfaceValues<dim> fe_interface_values;
+        std::vector<double>            phi;
+      };
+
+      struct UpwindCopy
+      {
+        std::vector<dealii::types::global_dof_index> indices;
+        dealii::FullMatrix<double>                   matrix;
+        dealii::Vector<double>                       rhs;
+        struct Face
+        {
+          std::vector<dealii::types::global_dof_index> indices;
+          dealii::FullMatrix<double>                   matrix;
+        };
+        std::vector<Face> faces;
+      };
+    } // namespace
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::solve_geometric_fluctuations(LA::MPI::Vector &w)
+    {
+      using namespace dealii;
+      using Iterator = typename DoFHandler<dim>::active_cell_iterator;
+      const KineticStressModel<dim> &kinetic = *model.kinetic_stress;
+      const unsigned int             n       = fe.n_dofs_per_cell();
+      if (geometric_matrix.m() == 0)
+        reinit_flux_matrix(geometric_matrix);
+      geometric_matrix = 0.;
+      LA::MPI::Vector rhs(owned_dofs, communicator);
+
+      // K2 (PHYSICS.md section 3, seed 004): n . grad w = (xi_v^2 / 2) d gdot^2
+      // with w = <v'v'> = 0 where n enters the domain (the static base).
+      // Upwind DG: -int w n.grad v + int_faces w^up (n.nu) [v] = int s v.
+      const auto cell_worker =
+        [&](const Iterator &cell, UpwindScratch<dim> &scratch, UpwindCopy &copy)
+      {
+        scratch.fe_values.reinit(cell);
+        copy.indices.resize(n);
+        cell->get_dof_indices(copy.indices);
+        copy.matrix.reinit(n, n);
+        copy.rhs.reinit(n);
+        copy.faces.clear();
+        scratch.phi.resize(cell_quadrature.size());
+        scratch.fe_values.get_function_values(ghosted_phi, scratch.phi);
+        const auto &flow = flow_cache[cell->active_cell_index()].volume;
+        for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+        {
+          const auto point = make_point(scratch.phi[q], flow[q], 0., {});
+          const Tensor<1, dim> direction
+            = kinetic.accumulation_direction(flow[q].pressure_gradient);
+          const double source = kinetic.fluctuation_term(point);
+          const double JxW    = scratch.fe_values.JxW(q);
+          for (unsigned int i = 0; i < n; ++i)
+          {
+            copy.rhs(i) += source * scratch.fe_values.shape_value(i, q) * JxW;
+            for (unsigned int j = 0; j < n; ++j)
+              copy.matrix(i, j)
+                -= scratch.fe_values.shape_value(j, q)
+                   * (direction * scratch.fe_values.shape_grad(i, q)) * JxW;
+          }
+        }
+      };
+
+      const auto boundary_worker = [&](const Iterator     &cell,
+                                       const unsigned int  f,
+                                       UpwindScratch<dim> &scratch,
+                                       UpwindCopy         &copy)
+      {
+        scratch.fe_face_values.reinit(cell, f);
+        const auto &flow = flow_cache[cell->active_cell_index()].faces[f];
+        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+        {
+          const double outflow
+            = kinetic.accumulation_direction(flow[q].pressure_gradient)
+              * scratch.fe_face_values.normal_vector(q);
+          if (outflow > 0.)
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = 0; j < n; ++j)
+                copy.matrix(i, j) += outflow
+                                     * scratch.fe_face_values.shape_value(j, q)
+                                     * scratch.fe_face_values.shape_value(i, q)
+                                     * scratch.fe_face_values.JxW(q);
+        }
+      };
+
+      const auto face_worker = [&](const Iterator     &cell,
+                                   const unsigned int  f,
+                                   const unsigned int  sf,
+                                   const Iterator     &ncell,
+                                   const unsigned int  nf,
+                                   const unsigned int  nsf,
+                                   UpwindScratch<dim> &scratch,
+                                   UpwindCopy         &copy)
+      {
+        auto &fiv = scratch.fe_interface_values;
+        fiv.reinit(cell, f, sf, ncell, nf, nsf);
+        const auto &flow_minus = flow_cache[cell->active_cell_index()].faces[f];
+        const auto &flow_plus
+          = flow_cache[ncell->active_cell_index()].faces[nf];
+        auto &face           = copy.faces.emplace_back();
+        face.indices         = fiv.get_interface_dof_indices();
+        const unsigned int m = face.indices.size();
+        face.matrix.reinit(m, m);
+        for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+        {
+          const double flux = kinetic.accumulation_direction(
+                                0.5
+                                * (flow_minus[q].pressure_gradient
+                                   + flow_plus[q].pressure_gradient))
+                              * fiv.normal(q);
+          const bool upwind_is_minus = flux > 0.;
+          for (unsigned int i = 0; i < m; ++i)
+            for (unsigned int j = 0; j < m; ++j)
+              face.matrix(i, j) += flux * fiv.shape_value(upwind_is_minus, j, q)
+                                   * fiv.jump_in_shape_values(i, q)
+                                   * fiv.JxW(q);
+        }
+      };
+
+      AffineConstraints<double> no_constraints;
+      no_constraints.close();
+      const auto copier = [&](const UpwindCopy &copy)
+      {
+        no_constraints.distribute_local_to_global(copy.matrix,
+                                                  copy.rhs,
+                                                  copy.indices,
+                                                  geometric_matrix,
+                                                  rhs);
+        for (const auto &face : copy.faces)
+          no_constraints.distribute_local_to_global(face.matrix,
+                                                    face.indices,
+                                                    geometric_matrix);
+      };
+      UpwindScratch<dim> scratch(mapping, fe, cell_quadrature, face_quadrature);
+      MeshWorker::mesh_loop(dofs.begin_active(),
+                            dofs.end(),
+                            cell_worker,
+                            copier,
+                            scratch,
+                            UpwindCopy(),
+                            MeshWorker::assemble_own_cells
+                              | MeshWorker::assemble_boundary_faces
+                              | MeshWorker::assemble_own_interior_faces_once
+                              | MeshWorker::assemble_ghost_faces_once,
+                            boundary_worker,
+                            face_worker);
+      geometric_matrix.compress(VectorOperation::add);
+      rhs.compress(VectorOperation::add);
+
+      LA::MPI::Vector              solution(owned_dofs, communicator);
+      SolverControl                control(1000, 1e-12 * rhs.l2_norm());
+      SolverGMRES<LA::MPI::Vector> gmres(control);
+      LA::PreconditionIncompleteLU ilu;
+      ilu.initialize(geometric_matrix);
+      gmres.solve(geometric_matrix, solution, rhs, ilu);
+      w = solution;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::update_kinetic_stress()
+    {
+      using namespace dealii;
+      if (!have_flow)
+        return;
+      TimerOutput::Scope             scope(timer, "transport: kinetic stress");
+      const KineticStressModel<dim> *kinetic = model.kinetic_stress.get();
+      using Kind = typename KineticStressModel<dim>::Kind;
+
+      if (kinetic != nullptr && kinetic->kind() != Kind::prescribed)
+      {
+        // sigma_k = rho_b <v'v'>, with rho_b from the current phi
+        std::vector<double> phi_values(cell_quadrature.size());
+        std::vector<double> w_values(cell_quadrature.size());
+        LA::MPI::Vector     w(owned_dofs, relevant_dofs, communicator);
+        const bool          geometric = kinetic->kind() == Kind::geometric;
+        if (geometric)
+          solve_geometric_fluctuations(w);
+        project_cellwise(
+          [&](const auto &cell, const unsigned int q, const auto &fe_values)
+          {
+            if (q == 0)
+            {
+              fe_values.get_function_values(ghosted_phi, phi_values);
+              if (geometric)
+                fe_values.get_function_values(w, w_values);
+            }
+            const auto point
+              = make_point(phi_values[q],
+                           flow_cache[cell->active_cell_index()].volume[q],
+                           0.,
+                           {});
+            return point.bulk_density
+                   * (geometric ? w_values[q]
+                                : kinetic->fluctuation_term(point));
+          },
+          kinetic_stress_field);
+      }
+
+      // sigma_k and its gradient at every cached point
+      FEValues<dim>     fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_gradients
+                                | update_quadrature_points);
+      FEFaceValues<dim> fe_face_values(mapping,
+                                       fe,
+                                       face_quadrature,
+                                       update_values | update_gradients
+                                         | update_quadrature_points);
+      const auto        fill = [&](const FEValuesBase<dim>     &values,
+                            std::vector<double>         &sigma,
+                            std::vector<Tensor<1, dim>> &gradient)
+      {
+        const unsigned int n_q = values.n_quadrature_points;
+        sigma.assign(n_q, 0.);
+        gradient.assign(n_q, Tensor<1, dim>());
+        if (kinetic == nullptr)
+          return;
+        if (kinetic->kind() == Kind::prescribed)
+          for (unsigned int q = 0; q < n_q; ++q)
+            kinetic->prescribed_value(values.quadrature_point(q),
+                                      sigma[q],
+                                      gradient[q]);
+        else
+        {
+          values.get_function_values(kinetic_stress_field, sigma);
+          values.get_function_gradients(kinetic_stress_field, gradient);
+        }
+      };
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+        {
+          auto &data = kinetic_stress_cache[cell->active_cell_index()];
+          fe_values.reinit(cell);
+          fill(fe_values, data.volume, data.volume_gradient);
+          for (const unsigned int f : cell->face_indices())
+          {
+            fe_face_values.reinit(cell, f);
+            fill(fe_face_values, data.faces[f], data.faces_gradient[f]);
+          }
+        }
+      if (kinetic != nullptr)
+        ++stats.kinetic_stress_updates;
+    }
+
+
+
+    template void
+    TransportSolver<2>::solve_geometric_fluctuations(LA::MPI::Vector &);
+    template void
+    TransportSolver<2>::update_kinetic_stress();
+  } // namespace transport
+} // namespace grainflow

@@ -1,0 +1,52 @@
+#include <grainflow/transport/transport_parameters.h>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    void
+    TransportParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Transport");
+      prm.declare_entry("Degree",
+                        "1",
+                        Patterns::Integer(0, 4),
+                        "Polynomial degree p of the discontinuous elements of "
+                        "phi (L2 order p + 1 for smooth solutions, T3).");
+      prm.declare_entry("Courant number",
+                        "0.25",
+                        Patterns::Double(0., 1.),
+                        "Fraction of the bound-preserving time step of Zhang "
+                        "& Shu (2010): with D = 0 (SSP-RK3) up to 1 keeps 0 "
+                        "<= phi <= 1; with diffusion (IMEX ARS(2,3,2)) the "
+                        "step is stable up to about 0.3 (measured on T1).");
+      prm.declare_entry("Limiter",
+                        "true",
+                        Patterns::Bool(),
+                        "Bound-preserving scaling limiter (keeps cell "
+                        "averages, hence mass).");
+      prm.declare_entry("Diffusion tolerance",
+                        "1e-12",
+                        Patterns::Double(0.),
+                        "Relative tolerance of the implicit diffusion solves "
+                        "(it bounds the mass error they make).");
+      prm.leave_subsection();
+    }
+
+
+
+    TransportParameters
+    TransportParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Transport");
+      TransportParameters p;
+      p.degree              = prm.get_integer("Degree");
+      p.courant_number      = prm.get_double("Courant number");
+      p.limiter             = prm.get_bool("Limiter");
+      p.diffusion_tolerance = prm.get_double("Diffusion tolerance");
+      prm.leave_subsection();
+      return p;
+    }
+  } // namespace transport
+} // namespace grainflow

@@ -1,0 +1,529 @@
+#include <deal.II/base/qprojector.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <grainflow/core/input_error.h>
+#include <grainflow/transport/transport_solver.h>
+
+#include <limits>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    namespace
+    {
+      /**
+       * The points where the Zhang-Shu limiter enforces 0 <= phi <= 1: for
+       * each direction d, Gauss-Lobatto in d times Gauss (the face
+       * quadrature) in the others. Their union contains every face
+       * quadrature point, which is what the proof of the averages staying
+       * in bounds needs (Zhang & Shu 2010, section 3.1).
+       */
+      template <int dim>
+      dealii::Quadrature<dim>
+      make_limiter_points(const unsigned int degree)
+      {
+        using namespace dealii;
+        const QGauss<1> gauss(degree + 1);
+        if (degree == 0)
+          return QGauss<dim>(1);
+        const QGaussLobatto<1>  lobatto(degree + 1);
+        std::vector<Point<dim>> points;
+        for (unsigned int d = 0; d < dim; ++d)
+        {
+          std::vector<const Quadrature<1> *> rules(dim, &gauss);
+          rules[d]              = &lobatto;
+          unsigned int n_points = 1;
+          for (const auto *rule : rules)
+            n_points *= rule->size();
+          for (unsigned int k = 0; k < n_points; ++k)
+          {
+            Point<dim>   p;
+            unsigned int index = k;
+            for (unsigned int e = 0; e < dim; ++e)
+            {
+              p[e] = rules[e]->point(index % rules[e]->size())[0];
+              index /= rules[e]->size();
+            }
+            points.push_back(p);
+          }
+        }
+        return Quadrature<dim>(points);
+      }
+
+      /// d_mix and rho_mix (R3)-(R4) of a binary mixture at phi_0 = c;
+      /// c is clamped to [0, 1] only here, where it sets material properties.
+      void
+      binary_mixture_properties(const rheology::Mixture &mixture,
+                                const double             phi_0,
+                                double                  &diameter,
+                                double                  &density)
+      {
+        const double c = std::min(1., std::max(0., phi_0));
+        diameter       = c * mixture.species[0].diameter
+                   + (1. - c) * mixture.species[1].diameter;
+        density = c * mixture.species[0].density
+                  + (1. - c) * mixture.species[1].density;
+      }
+    } // namespace
+
+
+
+    template <int dim>
+    TransportSolver<dim>::TransportSolver(
+      const TransportParameters                               &parameters,
+      const dealii::parallel::distributed::Triangulation<dim> &tria,
+      const dealii::Mapping<dim>                              &mapping,
+      const rheology::Mixture                                 &mixture,
+      const SegregationModel<dim>                             &model,
+      dealii::TimerOutput                                     &timer)
+        : parameters(parameters)
+        , triangulation(tria)
+        , mapping(mapping)
+        , mixture(mixture)
+        , model(model)
+        , timer(timer)
+        , communicator(tria.get_communicator())
+        , fe(parameters.degree)
+        , dofs(tria)
+        , cell_quadrature(dealii::QGauss<dim>(parameters.degree + 2))
+        , face_quadrature(dealii::QGauss<dim - 1>(parameters.degree + 1))
+        , limiter_points(make_limiter_points<dim>(parameters.degree))
+    {
+      require_input(mixture.species.size() == 2,
+                    "Mixture/Particle diameters",
+                    "segregation transport needs a binary mixture (two "
+                    "species); got "
+                      + std::to_string(mixture.species.size()));
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::setup()
+    {
+      using namespace dealii;
+      dofs.distribute_dofs(fe);
+      owned_dofs = dofs.locally_owned_dofs();
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant_dofs);
+      phi.reinit(owned_dofs, communicator);
+      ghosted_phi.reinit(owned_dofs, relevant_dofs, communicator);
+      kinetic_stress_field.reinit(owned_dofs, relevant_dofs, communicator);
+
+      // The mass matrix of discontinuous elements is block diagonal: keep
+      // the inverse of each owned cell's block.
+      inverse_mass.assign(triangulation.n_active_cells(), FullMatrix<double>());
+      shape_integrals.assign(triangulation.n_active_cells(), Vector<double>());
+      cell_volumes.assign(triangulation.n_active_cells(), 0.);
+      FEValues<dim>      fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_JxW_values);
+      const unsigned int n = fe.n_dofs_per_cell();
+      FullMatrix<double> local(n, n);
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          local = 0.;
+          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = 0; j < n; ++j)
+                local(i, j) += fe_values.shape_value(i, q)
+                               * fe_values.shape_value(j, q) * fe_values.JxW(q);
+          const unsigned int index = cell->active_cell_index();
+          inverse_mass[index].reinit(n, n);
+          inverse_mass[index].invert(local);
+          shape_integrals[index].reinit(n);
+          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+          {
+            cell_volumes[index] += fe_values.JxW(q);
+            for (unsigned int i = 0; i < n; ++i)
+              shape_integrals[index](i)
+                += fe_values.shape_value(i, q) * fe_values.JxW(q);
+          }
+        }
+      ones.reinit(owned_dofs, communicator);
+      ones         = 1.;
+      shape_masses = ones;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          std::vector<types::global_dof_index> indices(n);
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < n; ++i)
+            shape_masses(indices[i])
+              = shape_integrals[cell->active_cell_index()](i);
+        }
+      shape_masses.compress(VectorOperation::insert);
+      work.assign(13, LA::MPI::Vector(owned_dofs, communicator));
+
+      flow_cache.assign(triangulation.n_active_cells(), CellFlow());
+      kinetic_stress_cache.assign(triangulation.n_active_cells(),
+                                  CellKineticStress());
+      have_flow = false;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::project_cellwise(const CellValue &value,
+                                           LA::MPI::Vector &result) const
+    {
+      using namespace dealii;
+      FEValues<dim>                        fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_quadrature_points
+                                | update_JxW_values);
+      const unsigned int                   n = fe.n_dofs_per_cell();
+      Vector<double>                       rhs(n), local(n);
+      std::vector<types::global_dof_index> indices(n);
+      LA::MPI::Vector                      owned(owned_dofs, communicator);
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          rhs = 0.;
+          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+          {
+            const double v = value(cell, q, fe_values) * fe_values.JxW(q);
+            for (unsigned int i = 0; i < n; ++i)
+              rhs(i) += v * fe_values.shape_value(i, q);
+          }
+          inverse_mass[cell->active_cell_index()].vmult(local, rhs);
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < n; ++i)
+            owned(indices[i]) = local(i);
+        }
+      owned.compress(dealii::VectorOperation::insert);
+      result = owned;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::set_concentration(const dealii::Function<dim> &phi_0)
+    {
+      // Cellwise L2 projection (the mass matrix is block diagonal), so the
+      // cell averages are those of phi_0 up to quadrature.
+      project_cellwise(
+        [&](const auto &, const unsigned int q, const auto &fe_values)
+        {
+          return phi_0.value(fe_values.quadrature_point(q));
+        },
+        phi);
+      update_ghosts();
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::reinit_flux_matrix(
+      LA::MPI::SparseMatrix &matrix) const
+    {
+      using namespace dealii;
+      DynamicSparsityPattern dsp(relevant_dofs);
+      DoFTools::make_flux_sparsity_pattern(dofs, dsp);
+      SparsityTools::distribute_sparsity_pattern(dsp,
+                                                 owned_dofs,
+                                                 communicator,
+                                                 relevant_dofs);
+      matrix.reinit(owned_dofs, owned_dofs, dsp, communicator);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::update_ghosts()
+    {
+      ghosted_phi = phi;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::set_flow(const FlowField<dim> &flow)
+    {
+      using namespace dealii;
+      TimerOutput::Scope scope(timer, "transport: flow cache");
+      const auto         reference_cell = ReferenceCells::get_hypercube<dim>();
+      FEValues<dim>      fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_quadrature_points);
+      FEFaceValues<dim>  fe_face_values(mapping,
+                                       fe,
+                                       face_quadrature,
+                                       update_quadrature_points);
+      std::vector<Quadrature<dim>> reference_faces;
+      for (const unsigned int f : GeometryInfo<dim>::face_indices())
+        reference_faces.push_back(
+          QProjector<dim>::project_to_face(reference_cell, face_quadrature, f));
+
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+        {
+          CellFlow &data = flow_cache[cell->active_cell_index()];
+          fe_values.reinit(cell);
+          data.volume.resize(cell_quadrature.size());
+          flow.evaluate(cell,
+                        cell_quadrature,
+                        fe_values.get_quadrature_points(),
+                        data.volume);
+          for (const unsigned int f : cell->face_indices())
+          {
+            fe_face_values.reinit(cell, f);
+            data.faces[f].resize(face_quadrature.size());
+            flow.evaluate(cell,
+                          reference_faces[f],
+                          fe_face_values.get_quadrature_points(),
+                          data.faces[f]);
+          }
+        }
+      have_flow = true;
+      update_kinetic_stress();
+      assemble_diffusion();
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::set_source(dealii::Function<dim> *s)
+    {
+      source = s;
+    }
+
+
+
+    template <int dim>
+    SegregationPoint<dim>
+    TransportSolver<dim>::make_point(
+      const double                  phi_value,
+      const FlowPointState<dim>    &flow,
+      const double                  sigma_k,
+      const dealii::Tensor<1, dim> &grad_sigma_k) const
+    {
+      SegregationPoint<dim> point;
+      point.concentration = phi_value;
+      point.flow          = flow;
+      binary_mixture_properties(mixture,
+                                phi_value,
+                                point.diameter,
+                                point.particle_density);
+      point.bulk_density   = mixture.solids_fraction * point.particle_density;
+      point.kinetic_stress = sigma_k;
+      point.kinetic_stress_gradient = grad_sigma_k;
+      return point;
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::total_mass() const
+    {
+      using namespace dealii;
+      FEValues<dim>       fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_JxW_values);
+      std::vector<double> values(cell_quadrature.size());
+      double              mass = 0.;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_values(ghosted_phi, values);
+          for (unsigned int q = 0; q < values.size(); ++q)
+            mass += values[q] * fe_values.JxW(q);
+        }
+      return Utilities::MPI::sum(mass, communicator);
+    }
+
+
+
+    template <int dim>
+    std::pair<double, double>
+    TransportSolver<dim>::bounds() const
+    {
+      using namespace dealii;
+      FEValues<dim>       fe_values(mapping, fe, limiter_points, update_values);
+      std::vector<double> values(limiter_points.size());
+      double lower = std::numeric_limits<double>::max(), upper = -lower;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          fe_values.get_function_values(ghosted_phi, values);
+          for (const double v : values)
+          {
+            lower = std::min(lower, v);
+            upper = std::max(upper, v);
+          }
+        }
+      return {Utilities::MPI::min(lower, communicator),
+              Utilities::MPI::max(upper, communicator)};
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::l2_error(const dealii::Function<dim> &exact) const
+    {
+      using namespace dealii;
+      Vector<float> cellwise(triangulation.n_active_cells());
+      VectorTools::integrate_difference(mapping,
+                                        dofs,
+                                        ghosted_phi,
+                                        exact,
+                                        cellwise,
+                                        QGauss<dim>(fe.degree + 3),
+                                        VectorTools::L2_norm);
+      return VectorTools::compute_global_error(triangulation,
+                                               cellwise,
+                                               VectorTools::L2_norm);
+    }
+
+
+
+    template <int dim>
+    std::vector<double>
+    TransportSolver<dim>::point_values(
+      const std::vector<dealii::Point<dim>> &points) const
+    {
+      using namespace dealii;
+      // Each rank evaluates the points in its own cells; a point on a face
+      // between two cells takes the value of the first cell found, so the
+      // result does not depend on the partition only up to the jump there.
+      std::vector<double> values(points.size(), 0.);
+      std::vector<double> found(points.size(), 0.);
+      for (unsigned int k = 0; k < points.size(); ++k)
+      {
+        try
+        {
+          const auto cell_and_point
+            = GridTools::find_active_cell_around_point(mapping,
+                                                       dofs,
+                                                       points[k]);
+          if (cell_and_point.first.state() == IteratorState::valid
+              && cell_and_point.first->is_locally_owned())
+          {
+            const Quadrature<dim> here(cell_and_point.second);
+            FEValues<dim>         fe_values(mapping, fe, here, update_values);
+            fe_values.reinit(cell_and_point.first);
+            std::vector<double> v(1);
+            fe_values.get_function_values(ghosted_phi, v);
+            values[k] = v[0];
+            found[k]  = 1.;
+          }
+        }
+        catch (...) // not in this rank's part of the mesh
+        {
+        }
+      }
+      Utilities::MPI::sum(values, communicator, values);
+      Utilities::MPI::sum(found, communicator, found);
+      for (unsigned int k = 0; k < points.size(); ++k)
+        if (found[k] > 0.)
+          values[k] /= found[k];
+      return values;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::concentration_values(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim> &quadrature,
+      std::vector<double>           &values) const
+    {
+      using namespace dealii;
+      const typename DoFHandler<dim>::active_cell_iterator
+        dof_cell(&triangulation, cell->level(), cell->index(), &dofs);
+      FEValues<dim> fe_values(mapping, fe, quadrature, update_values);
+      fe_values.reinit(dof_cell);
+      values.resize(quadrature.size());
+      fe_values.get_function_values(ghosted_phi, values);
+    }
+
+
+
+    template <int dim>
+    const LA::MPI::Vector &
+    TransportSolver<dim>::solution() const
+    {
+      return ghosted_phi;
+    }
+
+    template <int dim>
+    const dealii::DoFHandler<dim> &
+    TransportSolver<dim>::dof_handler() const
+    {
+      return dofs;
+    }
+
+    template <int dim>
+    dealii::types::global_dof_index
+    TransportSolver<dim>::n_dofs() const
+    {
+      return dofs.n_dofs();
+    }
+
+    template <int dim>
+    const TransportStatistics &
+    TransportSolver<dim>::statistics() const
+    {
+      return stats;
+    }
+
+
+
+    template <int dim>
+    TransportedComposition<dim>::TransportedComposition(
+      const rheology::Mixture    &mixture,
+      const TransportSolver<dim> &transport)
+        : mixture(mixture)
+        , transport(transport)
+    {
+    }
+
+
+
+    template <int dim>
+    void
+    TransportedComposition<dim>::mixture_properties(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim> &quadrature,
+      std::vector<double>           &diameter,
+      std::vector<double>           &density) const
+    {
+      std::vector<double> phi;
+      transport.concentration_values(cell, quadrature, phi);
+      diameter.resize(phi.size());
+      density.resize(phi.size());
+      for (unsigned int q = 0; q < phi.size(); ++q)
+        binary_mixture_properties(mixture, phi[q], diameter[q], density[q]);
+    }
+
+
+
+    template class TransportSolver<2>;
+    template class TransportedComposition<2>;
+  } // namespace transport
+} // namespace grainflow

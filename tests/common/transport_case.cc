@@ -1,0 +1,120 @@
+#include <deal.II/grid/grid_tools.h>
+
+#include <grainflow/geometry/mesh.h>
+#include <grainflow/rheology/friction_law.h>
+#include <grainflow/simulator/simulator.h>
+
+#include "common/transport_case.h"
+
+#include <sstream>
+
+namespace grainflow
+{
+  namespace testing
+  {
+    namespace
+    {
+      dealii::ParameterHandler &
+      declared(dealii::ParameterHandler &prm, const std::string &text)
+      {
+        simulator::declare_parameters(prm);
+        prm.parse_input_from_string(text);
+        return prm;
+      }
+    } // namespace
+
+    TransportCase::TransportCase(
+      const std::string &parameters,
+      const std::function<
+        void(dealii::parallel::distributed::Triangulation<2> &)> &make_mesh,
+      const dealii::Tensor<1, 2>                                 &gravity,
+      MPI_Comm                                                    communicator)
+        : triangulation(communicator)
+        , mapping(1)
+        , timer(communicator,
+                std::cout,
+                dealii::TimerOutput::never,
+                dealii::TimerOutput::wall_times)
+    {
+      declared(prm, parameters);
+      mixture = std::make_unique<rheology::Mixture>(
+        rheology::Mixture::parse_parameters(prm));
+      prm.enter_subsection("Rheology");
+      std::shared_ptr<const rheology::FrictionLaw> law
+        = rheology::create_friction_law(prm);
+      const auto regularisation
+        = rheology::Regularisation::parse_parameters(prm);
+      prm.leave_subsection();
+      viscosity
+        = std::make_unique<rheology::MixtureViscosity>(law, regularisation);
+      model = transport::SegregationModel<2>::parse_parameters(
+        prm,
+        transport::SegregationContext<2>{*mixture, *viscosity, gravity});
+      make_mesh(triangulation);
+      solver = std::make_unique<transport::TransportSolver<2>>(
+        transport::TransportParameters::parse_parameters(prm),
+        triangulation,
+        mapping,
+        *mixture,
+        model,
+        timer);
+      solver->setup();
+    }
+
+
+
+    unsigned int
+    TransportCase::run_to(const double end_time)
+    {
+      unsigned int steps = 0;
+      while (time < end_time * (1. - 1e-14))
+      {
+        const double dt = std::min(solver->stable_time_step(), end_time - time);
+        solver->advance(time, dt);
+        time += dt;
+        ++steps;
+      }
+      return steps;
+    }
+
+
+
+    unsigned int
+    TransportCase::run_to_steady(const double tolerance, const double max_time)
+    {
+      unsigned int    steps = 0;
+      LA::MPI::Vector previous;
+      while (time < max_time)
+      {
+        previous        = solver->solution();
+        const double dt = solver->stable_time_step();
+        solver->advance(time, dt);
+        time += dt;
+        ++steps;
+        previous -= solver->solution();
+        if (previous.linfty_norm() / dt < tolerance)
+          break;
+      }
+      return steps;
+    }
+
+
+
+    void
+    make_periodic_strip(dealii::parallel::distributed::Triangulation<2> &tria,
+                        const double                                     height,
+                        const unsigned int                               n,
+                        const double                                     y0)
+    {
+      geometry::make_strip(height, n, tria);
+      if (y0 != 0.)
+        dealii::GridTools::shift(dealii::Point<2>(0., y0), tria);
+      std::vector<dealii::GridTools::PeriodicFacePair<
+        typename dealii::parallel::distributed::Triangulation<
+          2>::cell_iterator>>
+        faces;
+      dealii::GridTools::collect_periodic_faces(tria, 0, 1, 0, faces);
+      tria.add_periodicity(faces);
+    }
+  } // namespace testing
+} // namespace grainflow

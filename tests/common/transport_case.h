@@ -1,0 +1,67 @@
+#ifndef grainflow_tests_transport_case_h
+#define grainflow_tests_transport_case_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/fe/mapping_q.h>
+
+#include <grainflow/rheology/mixture.h>
+#include <grainflow/rheology/viscosity.h>
+#include <grainflow/transport/segregation_closure.h>
+#include <grainflow/transport/transport_solver.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace grainflow
+{
+  namespace testing
+  {
+    /**
+     * A transport problem on a given mesh with a prescribed flow, built from
+     * parameter-file text (the Mixture, Rheology, Transport and Segregation
+     * sections of a grainflow .prm), for the T-cases of VALIDATION.md.
+     */
+    struct TransportCase
+    {
+      /// `make_mesh` fills the (empty) triangulation.
+      TransportCase(
+        const std::string &parameters,
+        const std::function<
+          void(dealii::parallel::distributed::Triangulation<2> &)> &make_mesh,
+        const dealii::Tensor<1, 2>                                 &gravity,
+        MPI_Comm communicator = MPI_COMM_WORLD);
+
+      /// Advance to `end_time` with the stable step (the last one shortened);
+      /// returns the number of steps.
+      unsigned int
+      run_to(const double end_time);
+
+      /// Step until max|phi_new - phi_old| / dt < `tolerance` (or
+      /// `max_time`); returns the number of steps.
+      unsigned int
+      run_to_steady(const double tolerance, const double max_time);
+
+      dealii::ParameterHandler                        prm;
+      dealii::parallel::distributed::Triangulation<2> triangulation;
+      dealii::MappingQ<2>                             mapping;
+      std::unique_ptr<rheology::Mixture>              mixture;
+      std::unique_ptr<rheology::MixtureViscosity>     viscosity;
+      transport::SegregationModel<2>                  model;
+      dealii::TimerOutput                             timer;
+      std::unique_ptr<transport::TransportSolver<2>>  solver;
+      double                                          time = 0.;
+    };
+
+    /// The strip [0, height/n] x [y0, y0 + height] of n cells, periodic in x.
+    void
+    make_periodic_strip(dealii::parallel::distributed::Triangulation<2> &tria,
+                        const double                                     height,
+                        const unsigned int                               n,
+                        const double y0 = 0.);
+  } // namespace testing
+} // namespace grainflow
+
+#endif
