@@ -1,7 +1,4 @@
-#include <deal.II/fe/fe_interface_values.h>
 #include <deal.II/fe/fe_values.h>
-#include <deal.II/lac/affine_constraints.h>
-#include <deal.II/meshworker/mesh_loop.h>
 
 #include <grainflow/transport/transport_solver.h>
 
@@ -11,60 +8,6 @@ namespace grainflow
   {
     namespace
     {
-      template <int dim>
-      struct HyperbolicScratch
-      {
-        HyperbolicScratch(const dealii::Mapping<dim>        &mapping,
-                          const dealii::FiniteElement<dim>  &fe,
-                          const dealii::Quadrature<dim>     &cell_quadrature,
-                          const dealii::Quadrature<dim - 1> &face_quadrature)
-            : fe_values(mapping,
-                        fe,
-                        cell_quadrature,
-                        dealii::update_values | dealii::update_gradients
-                          | dealii::update_quadrature_points
-                          | dealii::update_JxW_values)
-            , fe_interface_values(mapping,
-                                  fe,
-                                  face_quadrature,
-                                  dealii::update_values
-                                    | dealii::update_JxW_values
-                                    | dealii::update_normal_vectors)
-        {
-        }
-
-        HyperbolicScratch(const HyperbolicScratch &other)
-            : fe_values(other.fe_values.get_mapping(),
-                        other.fe_values.get_fe(),
-                        other.fe_values.get_quadrature(),
-                        other.fe_values.get_update_flags())
-            , fe_interface_values(other.fe_interface_values.get_mapping(),
-                                  other.fe_interface_values.get_fe(),
-                                  other.fe_interface_values.get_quadrature(),
-                                  other.fe_interface_values.get_update_flags())
-        {
-        }
-
-        dealii::FEValues<dim>          fe_values;
-        dealii::FEInterfaceValues<dim> fe_interface_values;
-        std::vector<double>            phi, phi_minus, phi_plus;
-      };
-
-      struct FaceCopy
-      {
-        std::vector<dealii::types::global_dof_index> indices;
-        dealii::Vector<double>                       values;
-      };
-
-      struct HyperbolicCopy
-      {
-        std::vector<dealii::types::global_dof_index> indices;
-        dealii::Vector<double>                       values;
-        /// faces[0, n_faces) are this cell's; the rest keep their memory
-        std::vector<FaceCopy> faces;
-        unsigned int          n_faces = 0;
-      };
-
       /// Gauss-Lobatto end weight on [0, 1], the w_1 of Zhang & Shu (2010)
       /// that sets the bound-preserving time step.
       double
@@ -93,33 +36,37 @@ namespace grainflow
     TransportSolver<dim>::assemble_hyperbolic_residual(
       const LA::MPI::Vector &phi_ghosted,
       const double           time,
-      LA::MPI::Vector       &rate)
+      LA::MPI::Vector       &residual)
     {
       using namespace dealii;
-      using Iterator = typename DoFHandler<dim>::active_cell_iterator;
       const SegregationClosure<dim> &closure = *model.closure;
       if (source != nullptr)
         source->set_time(time);
+      Evaluators &ev = *evaluators;
 
-      // Volume term: integral of F(phi) . grad v + s v, with
-      // F = phi u + phi (1 - phi) V (T1).
-      const auto cell_worker = [&](const Iterator         &cell,
-                                   HyperbolicScratch<dim> &scratch,
-                                   HyperbolicCopy         &copy)
+      // Each owned cell computes its own residual from its values and its
+      // neighbours' (ghosted), so nothing is written to other ranks' dofs.
+      // A face shared by two owned cells is evaluated from both sides; the
+      // two fluxes are equal and opposite (the flux formula is symmetric),
+      // which is what conserves mass.
+      const unsigned int n   = fe.n_dofs_per_cell();
+      const unsigned int n_q = face_quadrature.size();
+      for (const auto &cell : dofs.active_cell_iterators())
       {
-        scratch.fe_values.reinit(cell);
-        const unsigned int n = fe.n_dofs_per_cell();
-        copy.indices.resize(n);
-        cell->get_dof_indices(copy.indices);
-        copy.values.reinit(n);
-        copy.n_faces = 0;
-        scratch.phi.resize(cell_quadrature.size());
-        scratch.fe_values.get_function_values(phi_ghosted, scratch.phi);
-        const auto &flow    = flow_cache[cell->active_cell_index()].volume;
-        const auto &kinetic = kinetic_stress_cache[cell->active_cell_index()];
+        if (!cell->is_locally_owned())
+          continue;
+        const unsigned int index = cell->active_cell_index();
+        ev.local                 = 0.;
+
+        // Volume term: integral of F(phi) . grad v + s v, with
+        // F = phi u + phi (1 - phi) V (T1).
+        ev.cell.reinit(cell);
+        ev.cell.get_function_values(phi_ghosted, ev.phi);
+        const auto &flow    = flow_cache[index].volume;
+        const auto &kinetic = kinetic_stress_cache[index];
         for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
         {
-          const double         c     = scratch.phi[q];
+          const double         c     = ev.phi[q];
           const auto           point = make_point(c,
                                         flow[q],
                                         kinetic.volume[q],
@@ -127,112 +74,72 @@ namespace grainflow
           const Tensor<1, dim> flux
             = c * flow[q].velocity
               + c * (1. - c) * closure.velocity_scale(point);
-          const double s
-            = source == nullptr
-                ? 0.
-                : source->value(scratch.fe_values.quadrature_point(q));
+          const double s = source == nullptr
+                             ? 0.
+                             : source->value(ev.cell.quadrature_point(q));
           for (unsigned int i = 0; i < n; ++i)
-            copy.values(i) += (flux * scratch.fe_values.shape_grad(i, q)
-                               + s * scratch.fe_values.shape_value(i, q))
-                              * scratch.fe_values.JxW(q);
+            ev.local(i) += (flux * ev.cell.shape_grad(i, q)
+                            + s * ev.cell.shape_value(i, q))
+                           * ev.cell.JxW(q);
         }
-      };
 
-      // Interior and periodic faces: local Lax-Friedrichs flux
-      //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
-      // alpha >= |dF/dphi . n| = |u.n + (1 - 2 phi) V.n|. The flow state is
-      // the average of the two sides, so the flux does not depend on which
-      // cell the loop calls "first" (nor on the partition).
-      const auto face_worker = [&](const Iterator         &cell,
-                                   const unsigned int      f,
-                                   const unsigned int      sf,
-                                   const Iterator         &ncell,
-                                   const unsigned int      nf,
-                                   const unsigned int      nsf,
-                                   HyperbolicScratch<dim> &scratch,
-                                   HyperbolicCopy         &copy)
-      {
-        auto &fiv = scratch.fe_interface_values;
-        fiv.reinit(cell, f, sf, ncell, nf, nsf);
-        const unsigned int n_q = face_quadrature.size();
-        scratch.phi_minus.resize(n_q);
-        scratch.phi_plus.resize(n_q);
-        fiv.get_fe_face_values(0).get_function_values(phi_ghosted,
-                                                      scratch.phi_minus);
-        fiv.get_fe_face_values(1).get_function_values(phi_ghosted,
-                                                      scratch.phi_plus);
-        const auto &flow_minus = flow_cache[cell->active_cell_index()].faces[f];
-        const auto &flow_plus
-          = flow_cache[ncell->active_cell_index()].faces[nf];
-        const auto &ks_minus = kinetic_stress_cache[cell->active_cell_index()];
-        const auto &ks_plus  = kinetic_stress_cache[ncell->active_cell_index()];
-
-        if (copy.n_faces == copy.faces.size())
-          copy.faces.emplace_back();
-        FaceCopy &face = copy.faces[copy.n_faces++];
-        face.indices   = fiv.get_interface_dof_indices();
-        face.values.reinit(face.indices.size());
-        for (unsigned int q = 0; q < n_q; ++q)
+        // Interior and periodic faces: local Lax-Friedrichs flux
+        //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
+        // alpha >= |dF/dphi . n| = |u.n + (1 - 2 phi) V.n|, with the flow
+        // state averaged over the two sides. Walls and free surfaces: zero
+        // total normal flux, no term at all.
+        for (const unsigned int f : cell->face_indices())
         {
-          const Tensor<1, dim> &normal = fiv.normal(q);
-          const auto            state  = average(flow_minus[q], flow_plus[q]);
-          const double          sigma
-            = 0.5 * (ks_minus.faces[f][q] + ks_plus.faces[nf][q]);
-          const Tensor<1, dim> grad_sigma
-            = 0.5
-              * (ks_minus.faces_gradient[f][q] + ks_plus.faces_gradient[nf][q]);
-          const double cm = scratch.phi_minus[q], cp = scratch.phi_plus[q];
-          const double un = state.velocity * normal;
-          const double vm
-            = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
-              * normal;
-          const double vp
-            = closure.velocity_scale(make_point(cp, state, sigma, grad_sigma))
-              * normal;
-          const double alpha
-            = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
-          const double numerical_flux = 0.5
-                                          * (cm * un + cm * (1. - cm) * vm
-                                             + cp * un + cp * (1. - cp) * vp)
-                                        + 0.5 * alpha * (cm - cp);
-          for (unsigned int i = 0; i < face.indices.size(); ++i)
-            face.values(i)
-              -= numerical_flux * fiv.jump_in_shape_values(i, q) * fiv.JxW(q);
+          if (cell->at_boundary(f) && !cell->has_periodic_neighbor(f))
+            continue;
+          const auto         neighbor = cell->neighbor_or_periodic_neighbor(f);
+          const unsigned int nf       = cell->has_periodic_neighbor(f)
+                                          ? cell->periodic_neighbor_face_no(f)
+                                          : cell->neighbor_face_no(f);
+          ev.face.reinit(cell, f);
+          ev.neighbor_face.reinit(neighbor, nf);
+          ev.face.get_function_values(phi_ghosted, ev.phi_minus);
+          ev.neighbor_face.get_function_values(phi_ghosted, ev.phi_plus);
+          const auto &flow_minus = flow_cache[index].faces[f];
+          const auto &flow_plus
+            = flow_cache[neighbor->active_cell_index()].faces[nf];
+          const auto &ks_plus
+            = kinetic_stress_cache[neighbor->active_cell_index()];
+          for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const Tensor<1, dim> &normal = ev.face.normal_vector(q);
+            const auto            state  = average(flow_minus[q], flow_plus[q]);
+            const double          sigma
+              = 0.5 * (kinetic.faces[f][q] + ks_plus.faces[nf][q]);
+            const Tensor<1, dim> grad_sigma
+              = 0.5
+                * (kinetic.faces_gradient[f][q]
+                   + ks_plus.faces_gradient[nf][q]);
+            const double cm = ev.phi_minus[q], cp = ev.phi_plus[q];
+            const double un = state.velocity * normal;
+            const double vm
+              = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
+                * normal;
+            const double vp
+              = closure.velocity_scale(make_point(cp, state, sigma, grad_sigma))
+                * normal;
+            const double alpha
+              = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
+            const double numerical_flux
+              = 0.5
+                  * ((cm * un + cm * (1. - cm) * vm)
+                     + (cp * un + cp * (1. - cp) * vp))
+                + 0.5 * alpha * (cm - cp);
+            for (unsigned int i = 0; i < n; ++i)
+              ev.local(i)
+                -= numerical_flux * ev.face.shape_value(i, q) * ev.face.JxW(q);
+          }
         }
-      };
-
-      // Walls and free surfaces: zero total normal flux (T1), so no
-      // boundary term at all.
-      AffineConstraints<double> no_constraints;
-      no_constraints.close();
-      const auto copier = [&](const HyperbolicCopy &copy)
-      {
-        no_constraints.distribute_local_to_global(copy.values,
-                                                  copy.indices,
-                                                  rate);
-        for (unsigned int f = 0; f < copy.n_faces; ++f)
-          no_constraints.distribute_local_to_global(copy.faces[f].values,
-                                                    copy.faces[f].indices,
-                                                    rate);
-      };
-
-      rate = 0.;
-      HyperbolicScratch<dim> scratch(mapping,
-                                     fe,
-                                     cell_quadrature,
-                                     face_quadrature);
-      MeshWorker::mesh_loop(dofs.begin_active(),
-                            dofs.end(),
-                            cell_worker,
-                            copier,
-                            scratch,
-                            HyperbolicCopy(),
-                            MeshWorker::assemble_own_cells
-                              | MeshWorker::assemble_own_interior_faces_once
-                              | MeshWorker::assemble_ghost_faces_once,
-                            {},
-                            face_worker);
-      rate.compress(VectorOperation::add);
+        cell->get_dof_indices(ev.indices);
+        for (unsigned int i = 0; i < n; ++i)
+          residual(ev.indices[i]) = ev.local(i);
+      }
+      residual.compress(VectorOperation::insert);
     }
 
 

@@ -106,6 +106,33 @@ namespace grainflow
 
 
     template <int dim>
+    TransportSolver<dim>::Evaluators::Evaluators(
+      const dealii::Mapping<dim>        &mapping,
+      const dealii::FiniteElement<dim>  &fe,
+      const dealii::Quadrature<dim>     &cell_quadrature,
+      const dealii::Quadrature<dim - 1> &face_quadrature)
+        : cell(mapping,
+               fe,
+               cell_quadrature,
+               dealii::update_values | dealii::update_gradients
+                 | dealii::update_quadrature_points | dealii::update_JxW_values)
+        , face(mapping,
+               fe,
+               face_quadrature,
+               dealii::update_values | dealii::update_JxW_values
+                 | dealii::update_normal_vectors)
+        , neighbor_face(mapping, fe, face_quadrature, dealii::update_values)
+        , phi(cell_quadrature.size())
+        , phi_minus(face_quadrature.size())
+        , phi_plus(face_quadrature.size())
+        , local(fe.n_dofs_per_cell())
+        , indices(fe.n_dofs_per_cell())
+    {
+    }
+
+
+
+    template <int dim>
     void
     TransportSolver<dim>::setup()
     {
@@ -163,7 +190,16 @@ namespace grainflow
               = shape_integrals[cell->active_cell_index()](i);
         }
       shape_masses.compress(VectorOperation::insert);
-      work.assign(13, LA::MPI::Vector(owned_dofs, communicator));
+      work.assign(9, LA::MPI::Vector(owned_dofs, communicator));
+      limiter_shape_values.reinit(limiter_points.size(), n);
+      for (unsigned int k = 0; k < limiter_points.size(); ++k)
+        for (unsigned int j = 0; j < n; ++j)
+          limiter_shape_values(k, j)
+            = fe.shape_value(j, limiter_points.point(k));
+      evaluators = std::make_unique<Evaluators>(mapping,
+                                                fe,
+                                                cell_quadrature,
+                                                face_quadrature);
 
       flow_cache.assign(triangulation.n_active_cells(), CellFlow());
       kinetic_stress_cache.assign(triangulation.n_active_cells(),

@@ -216,6 +216,8 @@ namespace grainflow
       /// where the limiter enforces the bounds: Gauss x Gauss-Lobatto in
       /// each direction (Zhang & Shu 2010, section 3)
       const dealii::Quadrature<dim> limiter_points;
+      /// shape function values at the limiter points (reference cell)
+      dealii::FullMatrix<double> limiter_shape_values;
 
       dealii::IndexSet owned_dofs;
       dealii::IndexSet relevant_dofs;
@@ -247,7 +249,24 @@ namespace grainflow
       double          implicit_a_dt       = 0.;
       /// stage and work vectors of the time steppers, allocated once
       std::vector<LA::MPI::Vector> work;
-      bool                         diffusion_active = false;
+
+      /// finite element evaluators and scratch arrays of the explicit
+      /// operator, built once in setup()
+      struct Evaluators
+      {
+        Evaluators(const dealii::Mapping<dim>        &mapping,
+                   const dealii::FiniteElement<dim>  &fe,
+                   const dealii::Quadrature<dim>     &cell_quadrature,
+                   const dealii::Quadrature<dim - 1> &face_quadrature);
+        dealii::FEValues<dim>                        cell;
+        dealii::FEFaceValues<dim>                    face;
+        dealii::FEFaceValues<dim>                    neighbor_face;
+        std::vector<double>                          phi, phi_minus, phi_plus;
+        dealii::Vector<double>                       local;
+        std::vector<dealii::types::global_dof_index> indices;
+      };
+      std::unique_ptr<Evaluators> evaluators;
+      bool                        diffusion_active = false;
 
       dealii::Function<dim> *source = nullptr;
       TransportStatistics    stats;
