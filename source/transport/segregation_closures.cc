@@ -27,13 +27,19 @@ namespace grainflow
         return -gravity / gravity.norm();
       }
 
-      /// grad p / rho_b: the gravity the contact network transmits; equals
-      /// g cos(theta) across a chute (seed 003 (2.12b), seed 000 g_y).
+      /// The part of g along grad p, the direction in which the contact
+      /// network carries the weight: g cos(theta) into a chute (seed 003
+      /// (2.12b), seed 000 g_y); all of g where the pressure is flat.
       template <int dim>
       Tensor<1, dim>
-      transmitted_gravity(const SegregationPoint<dim> &point)
+      normal_gravity(const SegregationPoint<dim> &point,
+                     const Tensor<1, dim>        &gravity)
       {
-        return point.flow.pressure_gradient / point.bulk_density;
+        const double norm = point.flow.pressure_gradient.norm();
+        if (norm == 0.)
+          return gravity;
+        const Tensor<1, dim> n = point.flow.pressure_gradient / norm;
+        return (gravity * n) * n;
       }
 
       template <typename T>
@@ -244,8 +250,8 @@ namespace grainflow
       class KineticStressPartition : public SegregationClosure<dim>
       {
       public:
-        KineticStressPartition(dealii::ParameterHandler &prm,
-                               const SegregationContext<dim> &)
+        KineticStressPartition(dealii::ParameterHandler      &prm,
+                               const SegregationContext<dim> &context)
             : b_c(partition_coefficient(prm, "b_c"))
             , b_k(partition_coefficient(prm, "b_k"))
             , c_D(positive(prm, "c_D", "Kinetic stress partition"))
@@ -283,7 +289,7 @@ namespace grainflow
         {
           return (b_c - b_k) / (point.bulk_density * c_D)
                    * point.kinetic_stress_gradient
-                 - b_c / c_D * transmitted_gravity(point);
+                 - b_c / c_D * normal_gravity(point, gravity);
         }
         bool
         carries_diffusion() const override
@@ -309,7 +315,8 @@ namespace grainflow
         }
 
       private:
-        const double b_c, b_k, c_D, d;
+        const double         b_c, b_k, c_D, d;
+        const Tensor<1, dim> gravity;
       };
 
 
@@ -412,6 +419,7 @@ namespace grainflow
             , effective_temperature(
                 positive(prm, "Effective temperature", "Buoyancy drag"))
             , viscosity(context.viscosity)
+            , gravity(context.gravity)
             , mass_difference(
                 dealii::numbers::PI / 6.
                 * (context.mixture.species[0].density
@@ -437,7 +445,7 @@ namespace grainflow
         Tensor<1, dim>
         velocity_scale(const SegregationPoint<dim> &point) const override
         {
-          return mass_difference * transmitted_gravity(point) / drag(point);
+          return mass_difference * normal_gravity(point, gravity) / drag(point);
         }
         bool
         carries_diffusion() const override
@@ -479,6 +487,7 @@ namespace grainflow
         const double                      c;
         const double                      effective_temperature;
         const rheology::MixtureViscosity &viscosity;
+        const Tensor<1, dim>              gravity;
         const double                      mass_difference;
       };
 

@@ -100,6 +100,24 @@ namespace grainflow
 
 
 
+    LogisticProfile::LogisticProfile(const double Pe,
+                                     const double phi_0,
+                                     const double h)
+        : Pe(Pe)
+        , h(h)
+        , C((std::exp(Pe) - std::exp(Pe * phi_0)) / (std::exp(Pe * phi_0) - 1.))
+    {
+    }
+
+    double
+    LogisticProfile::value(const dealii::Point<2> &p, const unsigned int) const
+    {
+      const double e = std::exp(Pe * p[1] / h);
+      return e / (C + e);
+    }
+
+
+
     void
     make_periodic_strip(dealii::parallel::distributed::Triangulation<2> &tria,
                         const double                                     height,

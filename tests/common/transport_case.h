@@ -55,6 +55,22 @@ namespace grainflow
       double                                          time = 0.;
     };
 
+    /**
+     * The zero-flux profile of a phi (1 - phi) flux against constant
+     * diffusion on [0, h] with mean phi_0 (T1, and T4 with Pe < 0):
+     * phi(z) = e^{Pe z/h} / (C + e^{Pe z/h}).
+     */
+    class LogisticProfile : public dealii::Function<2>
+    {
+    public:
+      LogisticProfile(const double Pe, const double phi_0, const double h);
+      double
+      value(const dealii::Point<2> &p, const unsigned int = 0) const override;
+
+    private:
+      const double Pe, h, C;
+    };
+
     /// The strip [0, height/n] x [y0, y0 + height] of n cells, periodic in x.
     void
     make_periodic_strip(dealii::parallel::distributed::Triangulation<2> &tria,

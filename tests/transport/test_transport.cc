@@ -44,27 +44,6 @@ namespace
     return s.str();
   }
 
-  /// T1: phi(z) = e^{Pe z/h} / (C + e^{Pe z/h}).
-  class GrayChugunovProfile : public dealii::Function<2>
-  {
-  public:
-    GrayChugunovProfile(const double Pe, const double phi_0, const double h)
-        : Pe(Pe)
-        , h(h)
-        , C((std::exp(Pe) - std::exp(Pe * phi_0)) / (std::exp(Pe * phi_0) - 1.))
-    {
-    }
-    double
-    value(const dealii::Point<2> &p, const unsigned int = 0) const override
-    {
-      const double e = std::exp(Pe * p[1] / h);
-      return e / (C + e);
-    }
-
-  private:
-    const double Pe, h, C;
-  };
-
   struct T1Result
   {
     double       error;
@@ -91,7 +70,8 @@ namespace
     c.solver->set_concentration(dealii::Functions::ConstantFunction<2>(phi_0));
     const double       mass_0 = c.solver->total_mass();
     const unsigned int steps  = c.run_to_steady(1e-7 * q / h, 50. * h / q);
-    return {c.solver->l2_error(GrayChugunovProfile(Pe, phi_0, h)),
+    return {c.solver->l2_error(
+              grainflow::testing::LogisticProfile(Pe, phi_0, h)),
             std::abs(c.solver->total_mass() - mass_0) / mass_0,
             steps};
   }

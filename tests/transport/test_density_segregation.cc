@@ -1,0 +1,271 @@
+// Density segregation T4 (S5, VALIDATION.md) and T5 (S4 with a prescribed
+// kinetic stress, seed 001 eq. (16)), the latter against an independent
+// finite-volume method-of-lines solution built here.
+#include <deal.II/base/function.h>
+#include <deal.II/base/function_parser.h>
+
+#include "common/run_case.h"
+#include "common/transport_case.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+
+using grainflow::testing::make_periodic_strip;
+using grainflow::testing::TransportCase;
+
+namespace
+{
+  // Seed 001 vertical chute (VALIDATION.md T5): walls at y = +-W/2.
+  const double W = 0.05, f = 0.6, rho_light = 2520., q = 1e-3, D = 2e-7;
+  const double A = 3.6e-2, B_prime = 250.;
+
+  double
+  kinetic_stress_gradient(const double y)
+  {
+    return (y > 0. ? 1. : -1.) * A * B_prime * std::exp(B_prime * std::abs(y));
+  }
+
+  /**
+   * Reference: cell-centred finite volumes for (16) in 1D,
+   *   d phi/dt + d/dy [ q/(rho_l f) phi (1 - phi) sigma_k' - D phi' ] = 0,
+   * central face values, zero flux at the walls, classical RK4. Returns the
+   * cell averages at each time in `times`.
+   */
+  std::vector<std::vector<double>>
+  method_of_lines(const unsigned int n, const std::vector<double> &times)
+  {
+    const double        dy = W / n;
+    std::vector<double> face_gradient(n + 1);
+    for (unsigned int j = 0; j <= n; ++j)
+      face_gradient[j] = kinetic_stress_gradient(-W / 2 + j * dy);
+    const double coefficient = q / (rho_light * f);
+    const auto   rate
+      = [&](const std::vector<double> &phi, std::vector<double> &k)
+    {
+      std::vector<double> flux(n + 1, 0.);
+      for (unsigned int j = 1; j < n; ++j)
+      {
+        const double c = 0.5 * (phi[j - 1] + phi[j]);
+        flux[j]        = coefficient * c * (1. - c) * face_gradient[j]
+                  - D * (phi[j] - phi[j - 1]) / dy;
+      }
+      for (unsigned int j = 0; j < n; ++j)
+        k[j] = -(flux[j + 1] - flux[j]) / dy;
+    };
+    // explicit stability: 4 D / dy^2 and the advective rate, with margin
+    const double        max_speed = coefficient * std::abs(face_gradient[n]);
+    const double        dt_limit  = 1. / (2. * D / (dy * dy) + max_speed / dy);
+    std::vector<double> phi(n, 0.5), k1(n), k2(n), k3(n), k4(n), tmp(n);
+    std::vector<std::vector<double>> result;
+    double                           t = 0.;
+    for (const double end : times)
+    {
+      const unsigned int steps = std::ceil((end - t) / dt_limit);
+      const double       dt    = (end - t) / steps;
+      for (unsigned int s = 0; s < steps; ++s)
+      {
+        rate(phi, k1);
+        for (unsigned int j = 0; j < n; ++j)
+          tmp[j] = phi[j] + 0.5 * dt * k1[j];
+        rate(tmp, k2);
+        for (unsigned int j = 0; j < n; ++j)
+          tmp[j] = phi[j] + 0.5 * dt * k2[j];
+        rate(tmp, k3);
+        for (unsigned int j = 0; j < n; ++j)
+          tmp[j] = phi[j] + dt * k3[j];
+        rate(tmp, k4);
+        for (unsigned int j = 0; j < n; ++j)
+          phi[j] += dt / 6. * (k1[j] + 2. * k2[j] + 2. * k3[j] + k4[j]);
+      }
+      t = end;
+      result.push_back(phi);
+    }
+    return result;
+  }
+
+  /**
+   * T4: 2 mm steel (7800) and glass (2500) beads under a load p_0 on a
+   * layer h inclined at theta; gdot uniform. The zero-flux profile of S5 is
+   * logistic, d ln(phi/(1 - phi))/dy = -(m_H - m_L) g cos(theta) / T_E.
+   */
+  struct DensityEquilibrium
+  {
+    const double h = 0.04, theta = 25. * M_PI / 180., g = 9.81, d = 2e-3;
+    const double rho_H = 7800., rho_L = 2500., f_s = 0.6, p_0 = 200.;
+    const double shear_rate = 20., T_E = 1.6e-6;
+
+    double
+    mass_difference() const
+    {
+      return M_PI / 6. * d * d * d * (rho_H - rho_L);
+    }
+    /// Pe of the logistic profile (negative: heavy grains at the base)
+    double
+    peclet() const
+    {
+      return -mass_difference() * g * std::cos(theta) * h / T_E;
+    }
+    std::string
+    parameters() const
+    {
+      std::ostringstream s;
+      s << std::setprecision(17) << "subsection Mixture\n"
+        << " set Solids fraction = " << f_s << "\n"
+        << " set Particle diameters = " << d << ", " << d << "\n"
+        << " set Particle densities = " << rho_H << ", " << rho_L << "\n"
+        << " set Initial concentrations = 0.5, 0.5\n"
+        << "end\n"
+        << "subsection Segregation\n"
+        << " set Closure = buoyancy drag\n"
+        << " subsection Buoyancy drag\n"
+        << "  set Effective temperature = " << T_E << "\n end\n"
+        << "end\n";
+      return s.str();
+    }
+  };
+} // namespace
+
+
+
+TEST(T4, DensityEquilibriumLogisticProfile)
+{
+  const DensityEquilibrium   e;
+  const dealii::Tensor<1, 2> gravity(
+    {e.g * std::sin(e.theta), -e.g * std::cos(e.theta)});
+  const double        rho_b = e.f_s * 0.5 * (e.rho_H + e.rho_L);
+  std::vector<double> errors;
+  for (const unsigned int n : {16u, 32u})
+  {
+    TransportCase c(
+      e.parameters(),
+      [&](auto &tria)
+      {
+        make_periodic_strip(tria, e.h, n);
+      },
+      gravity);
+    std::ostringstream pressure;
+    pressure << std::setprecision(17) << e.p_0 << " + "
+             << rho_b * e.g * std::cos(e.theta) << " * (" << e.h << " - y)";
+    auto p = std::make_shared<dealii::FunctionParser<2>>(1, 0., 1e-7);
+    p->initialize("x,y", pressure.str(), {});
+    c.solver->set_flow(grainflow::transport::PrescribedFlowField<2>(
+      nullptr,
+      std::make_shared<dealii::Functions::ConstantFunction<2>>(e.shear_rate),
+      p));
+    c.solver->set_concentration(dealii::Functions::ConstantFunction<2>(0.5));
+    const double       mass_0 = c.solver->total_mass();
+    const unsigned int steps  = c.run_to_steady(1e-9, 5000.);
+    errors.push_back(
+      c.solver->l2_error(
+        grainflow::testing::LogisticProfile(e.peclet(), 0.5, e.h))
+      / std::sqrt(e.h * e.h / n));
+    const auto bounds = c.solver->bounds();
+    std::cout << "T4 cells " << n << " Pe " << e.peclet() << " steps " << steps
+              << " t " << c.time << " s, RMS error " << errors.back()
+              << ", phi_H at base/top " << bounds.second << ' ' << bounds.first
+              << ", mass drift "
+              << std::abs(c.solver->total_mass() - mass_0) / mass_0
+              << std::endl;
+    EXPECT_LT(c.time, 5000.) << "no steady state";
+    EXPECT_LT(std::abs(c.solver->total_mass() - mass_0) / mass_0, 1e-11);
+  }
+  const double order = grainflow::testing::observed_order(errors[0], errors[1]);
+  std::cout << "T4 order " << order << std::endl;
+  EXPECT_GT(order, 1.9);
+  EXPECT_LT(errors.back(), 2e-4);
+}
+
+
+
+namespace
+{
+  std::string
+  t5_parameters(const unsigned int degree)
+  {
+    std::ostringstream s;
+    s << "subsection Mixture\n"
+      << " set Solids fraction = " << f << "\n"
+      << " set Particle diameters = 2e-3, 2e-3\n"
+      << " set Particle densities = " << rho_light << ", 7800\n"
+      << " set Initial concentrations = 0.5, 0.5\n"
+      << "end\n"
+      << "subsection Transport\n set Degree = " << degree << "\nend\n"
+      << "subsection Segregation\n"
+      << " set Closure = kinetic stress density\n"
+      << " subsection Kinetic stress density\n"
+      << "  set B = 0.8\n  set c_D = 800\n  set d = 1.6e-4\n end\n"
+      << " subsection Kinetic stress\n  set Model = prescribed\n"
+      << "  subsection Prescribed\n"
+      << "   set Function expression = 3.6e-2*exp(250*abs(y))\n  end\n"
+      << " end\n"
+      << "end\n";
+    return s.str();
+  }
+} // namespace
+
+
+
+TEST(T5, SeedOneVerticalChuteAgainstMethodOfLines)
+{
+  const std::vector<double> times = {100., 300.};
+  // the reference, and its own convergence: halving dy changes it by less
+  // than a tenth of the tolerance
+  const auto reference = method_of_lines(2000, times);
+  const auto coarse    = method_of_lines(1000, times);
+  for (unsigned int k = 0; k < times.size(); ++k)
+  {
+    double change = 0.;
+    for (unsigned int j = 0; j < 1000; ++j)
+      change
+        = std::max(change,
+                   std::abs(
+                     coarse[k][j]
+                     - 0.5 * (reference[k][2 * j] + reference[k][2 * j + 1])));
+    std::cout << "T5 reference t = " << times[k]
+              << " s: change under refinement " << change << std::endl;
+    EXPECT_LT(change, 1e-4);
+  }
+
+  for (const unsigned int n : {100u})
+  {
+    TransportCase c(
+      t5_parameters(2),
+      [&](auto &tria)
+      {
+        make_periodic_strip(tria, W, n, -W / 2);
+      },
+      dealii::Tensor<1, 2>({-9.81, 0.}));
+    c.solver->set_flow(
+      grainflow::transport::PrescribedFlowField<2>(nullptr, nullptr, nullptr));
+    c.solver->set_concentration(dealii::Functions::ConstantFunction<2>(0.5));
+    const double mass_0 = c.solver->total_mass();
+    for (unsigned int k = 0; k < times.size(); ++k)
+    {
+      c.run_to(times[k]);
+      std::vector<dealii::Point<2>> centres;
+      const unsigned int            n_ref = reference[k].size();
+      for (unsigned int j = 0; j < n_ref; ++j)
+        centres.emplace_back(0.5 * W / n, -W / 2 + (j + 0.5) * W / n_ref);
+      const auto values     = c.solver->point_values(centres);
+      double     difference = 0., wall = 0., centre = 0.;
+      for (unsigned int j = 0; j < n_ref; ++j)
+        difference
+          = std::max(difference, std::abs(values[j] - reference[k][j]));
+      wall   = values[0];
+      centre = values[n_ref / 2];
+      std::cout << "T5 cells " << n << " t = " << times[k]
+                << " s: max |phi_l - reference| " << difference
+                << ", phi_l at the wall " << wall << ", at the centre "
+                << centre << ", mass drift "
+                << std::abs(c.solver->total_mass() - mass_0) / mass_0
+                << std::endl;
+      EXPECT_LT(difference, 1e-3);
+      // lighter grains go to the walls
+      EXPECT_GT(wall, 0.9);
+      EXPECT_LT(centre, 0.5);
+    }
+  }
+}
