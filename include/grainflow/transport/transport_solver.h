@@ -114,6 +114,20 @@ namespace grainflow
       /// || phi - exact ||_L2
       double
       l2_error(const dealii::Function<dim> &exact) const;
+      /// mean phi in `n_bins` equal slabs of the coordinate `axis` over
+      /// [lower, upper] (for S(t), seed 003 (4.1))
+      std::vector<double>
+      bin_averages(const unsigned int axis,
+                   const double       lower,
+                   const double       upper,
+                   const unsigned int n_bins) const;
+      /// centres of mass along `axis` of species 0 (phi) and 1 (1 - phi)
+      std::pair<double, double>
+      centres_of_mass(const unsigned int axis) const;
+      /// the kinetic stress field (K1, K2; zero otherwise), ghosted
+      const LA::MPI::Vector &
+      kinetic_stress() const;
+
       /// phi at points (each owned by some rank; result on every rank)
       std::vector<double>
       point_values(const std::vector<dealii::Point<dim>> &points) const;

@@ -1,0 +1,54 @@
+#ifndef grainflow_transport_segregation_measures_h
+#define grainflow_transport_segregation_measures_h
+
+#include <vector>
+
+namespace grainflow
+{
+  namespace transport
+  {
+    /**
+     * S = sqrt(sum_j (phi_j - <phi>)^2 / (N_bin - 1)) over bin averages
+     * (PHYSICS.md "Segregation measures"; seed 003 (4.1), seed 001 (3)).
+     */
+    double
+    segregation_index(const std::vector<double> &bin_concentrations);
+
+    /**
+     * alpha = (1 - (C_L - C_S)/(C_L,0 - C_S,0)) / 2 from the centres of mass
+     * of the two species (seed 002 (11)); NaN when the initial centres
+     * coincide (a uniform start), where alpha is not defined.
+     */
+    double
+    degree_of_segregation(const double large_centre,
+                          const double small_centre,
+                          const double initial_large_centre,
+                          const double initial_small_centre);
+
+    /// y = final_value - amplitude exp(-t / time_scale)
+    struct ExponentialFit
+    {
+      double final_value = 0.;
+      double amplitude   = 0.;
+      double time_scale  = 0.;
+      /// root-mean-square residual of the fit
+      double residual = 0.;
+    };
+
+    /**
+     * Least-squares fit of y(t) = S_f - S_o exp(-t/tau): S* of seed 003 (4.2)
+     * with the delay t_d absorbed in S_o; `through_origin` fixes S_o = S_f,
+     * alpha_f (1 - exp(-t/tau_s)) of seed 002 (12). For each tau the model
+     * is linear in the others, so tau is found by golden-section search on
+     * log tau over [tau_min, tau_max].
+     */
+    ExponentialFit
+    fit_saturating_exponential(const std::vector<double> &t,
+                               const std::vector<double> &y,
+                               const bool                 through_origin,
+                               const double               tau_min,
+                               const double               tau_max);
+  } // namespace transport
+} // namespace grainflow
+
+#endif
