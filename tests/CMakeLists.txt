@@ -83,9 +83,9 @@ set_tests_properties(output_files PROPERTIES LABELS regression)
 
 # Transport T1-T6 (VALIDATION.md).
 grainflow_gtest(transport_tests transport/test_transport.cc
-  transport/test_density_segregation.cc
+  transport/test_density_segregation.cc transport/test_coupled_chute.cc
   common/transport_case.cc common/run_case.cc)
-foreach(_case T1 T2 T3 T4 T5)
+foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute)
   add_test(NAME transport_${_case}
     COMMAND transport_tests --gtest_filter=${_case}*)
   set_tests_properties(transport_${_case} PROPERTIES

@@ -131,9 +131,11 @@ namespace grainflow
 
     template <int dim>
     void
-    FlowOutput<dim>::write_fields(const flow::FlowSolver<dim> &solver,
-                                  const double                 time,
-                                  const unsigned int           index)
+    FlowOutput<dim>::write_fields(
+      const flow::FlowSolver<dim>           &solver,
+      const double                           time,
+      const unsigned int                     index,
+      const transport::TransportSolver<dim> *transport)
     {
       using namespace dealii;
       if (!parameters.write_vtu && !parameters.write_hdf5)
@@ -156,6 +158,15 @@ namespace grainflow
                                DataOut<dim>::type_dof_data,
                                interpretation);
       data_out.add_data_vector(solver.solution(), rheology);
+      if (transport != nullptr)
+      {
+        data_out.add_data_vector(transport->dof_handler(),
+                                 transport->solution(),
+                                 "phi");
+        data_out.add_data_vector(transport->dof_handler(),
+                                 transport->kinetic_stress(),
+                                 "kinetic_stress");
+      }
       Vector<float> subdomain(
         solver.dof_handler().get_triangulation().n_active_cells());
       const auto &tria = solver.dof_handler().get_triangulation();

@@ -1,3 +1,4 @@
+#include <deal.II/base/function_parser.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
 
@@ -128,7 +129,10 @@ namespace grainflow
         , output_parameters(io::OutputParameters::parse_parameters(prm))
         , refinement_level(refinement_level_of(prm))
         , gravity(prm.get_double("Gravity"))
+        , transport_parameters(
+            transport::TransportParameters::parse_parameters(prm))
         , triangulation(communicator)
+        , transport_mapping(2)
     {
       the_scene      = geometry::create_scene<dim>(prm,
                                               geometry::SceneContext{mixture,
@@ -137,6 +141,55 @@ namespace grainflow
       boundary_names = the_scene->create_mesh(triangulation, refinement_level);
       composition
         = std::make_unique<rheology::UniformComposition<dim>>(mixture);
+
+      prm.enter_subsection("Segregation");
+      const bool transported = prm.get("Closure") != "none";
+      prm.leave_subsection();
+      if (transported)
+      {
+        require_input(mixture.species.size() == 2,
+                      "Mixture/Particle diameters",
+                      "segregation transport needs a binary mixture (two "
+                      "species)");
+        segregation = std::make_unique<transport::SegregationModel<dim>>(
+          transport::SegregationModel<dim>::parse_parameters(
+            prm,
+            transport::SegregationContext<dim>{mixture,
+                                               *viscosity,
+                                               the_scene->gravity()}));
+        const std::string expression
+          = transport_parameters.initial_concentration;
+        if (expression.empty())
+          initial_concentration
+            = std::make_unique<dealii::Functions::ConstantFunction<dim>>(
+              mixture.initial_concentrations[0]);
+        else
+        {
+          auto parsed = std::make_unique<dealii::FunctionParser<dim>>(1);
+          try
+          {
+            parsed->initialize("x,y", expression, {});
+          }
+          catch (const std::exception &)
+          {
+            throw InputError("Transport/Initial concentration",
+                             "cannot parse '" + expression + "'");
+          }
+          initial_concentration = std::move(parsed);
+        }
+      }
+    }
+
+
+
+    template <int dim>
+    bool
+    Simulator<dim>::rheology_follows_concentration() const
+    {
+      const auto &s = mixture.species;
+      return segregation && transport_parameters.two_way_coupling
+             && (s[0].diameter != s[1].diameter
+                 || s[0].density != s[1].density);
     }
 
 
@@ -165,6 +218,26 @@ namespace grainflow
         io::create_directories(output_parameters.directory);
       MPI_Barrier(communicator);
 
+      // the transport first: with two-way coupling the flow reads d_mix and
+      // rho_mix from it
+      if (segregation)
+      {
+        transport = std::make_unique<transport::TransportSolver<dim>>(
+          transport_parameters,
+          triangulation,
+          transport_mapping,
+          mixture,
+          *segregation,
+          *timer);
+        transport->setup();
+        transport->set_concentration(*initial_concentration);
+        if (rheology_follows_concentration())
+          composition
+            = std::make_unique<transport::TransportedComposition<dim>>(
+              mixture,
+              *transport);
+      }
+
       const auto conditions
         = the_scene->flow_boundary_conditions(boundary_names);
       flow = std::make_unique<flow::FlowSolver<dim>>(flow_parameters,
@@ -187,16 +260,19 @@ namespace grainflow
             << summary.n_cells << " cells, " << summary.n_dofs << " DoFs on "
             << Utilities::MPI::n_mpi_processes(communicator) << " rank(s), "
             << (flow_parameters.inertia ? "with" : "without") << " inertia, "
-            << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n'
-            << "  segregation: off (uniform mixture: d_mix = "
-            << mixture.initial_diameter()
-            << " m, rho_mix = " << mixture.initial_density()
-            << " kg/m^3), so the flow is solved "
-            << (time_stepping.steady ? "once" : "once per time step") << '\n'
-            << "  output: " << output_parameters.directory << std::endl;
+            << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n';
+      if (!segregation)
+        pcout << "  segregation: off (uniform mixture: d_mix = "
+              << mixture.initial_diameter()
+              << " m, rho_mix = " << mixture.initial_density()
+              << " kg/m^3), so the flow is solved "
+              << (time_stepping.steady ? "once" : "once per time step") << '\n';
+      pcout << "  output: " << output_parameters.directory << std::endl;
 
       io::FlowOutput<dim> output(output_parameters, communicator);
-      if (time_stepping.steady)
+      if (segregation)
+        run_segregation(summary, output);
+      else if (time_stepping.steady)
       {
         summary.solves.push_back(flow->solve_steady());
         summary.n_flow_solves = 1;

@@ -13,8 +13,8 @@ namespace grainflow
     {
       if (phi.size() < 2)
         return 0.;
-      const double mean =
-        std::accumulate(phi.begin(), phi.end(), 0.) / phi.size();
+      const double mean
+        = std::accumulate(phi.begin(), phi.end(), 0.) / phi.size();
       double sum = 0.;
       for (const double p : phi)
         sum += (p - mean) * (p - mean);
@@ -30,8 +30,9 @@ namespace grainflow
                           const double initial_small_centre)
     {
       const double initial = initial_large_centre - initial_small_centre;
-      if (std::abs(initial) < 1e-12 * (std::abs(initial_large_centre) +
-                                       std::abs(initial_small_centre) + 1e-300))
+      if (std::abs(initial) < 1e-12
+                                * (std::abs(initial_large_centre)
+                                   + std::abs(initial_small_centre) + 1e-300))
         return std::numeric_limits<double>::quiet_NaN();
       return 0.5 * (1. - (large_centre - small_centre) / initial);
     }
@@ -84,8 +85,8 @@ namespace grainflow
         double sum = 0.;
         for (unsigned int k = 0; k < t.size(); ++k)
         {
-          const double r = fit.final_value -
-                           fit.amplitude * std::exp(-t[k] / tau) - y[k];
+          const double r
+            = fit.final_value - fit.amplitude * std::exp(-t[k] / tau) - y[k];
           sum += r * r;
         }
         fit.residual = std::sqrt(sum / std::max<std::size_t>(t.size(), 1));
@@ -104,14 +105,16 @@ namespace grainflow
     {
       // the residual is unimodal in log tau for data of this shape; a coarse
       // scan first guards against a local minimum at the ends
-      const unsigned int n_scan = 60;
+      const unsigned int n_scan   = 60;
       double             best_log = std::log(tau_min);
       double             best     = std::numeric_limits<double>::max();
       for (unsigned int k = 0; k <= n_scan; ++k)
       {
-        const double log_tau = std::log(tau_min) +
-                               (std::log(tau_max) - std::log(tau_min)) * k / n_scan;
-        const double r = fit_for(t, y, through_origin, std::exp(log_tau)).residual;
+        const double log_tau
+          = std::log(tau_min)
+            + (std::log(tau_max) - std::log(tau_min)) * k / n_scan;
+        const double r
+          = fit_for(t, y, through_origin, std::exp(log_tau)).residual;
         if (r < best)
         {
           best     = r;
@@ -124,8 +127,8 @@ namespace grainflow
       for (unsigned int iteration = 0; iteration < 100; ++iteration)
       {
         const double c = b - golden * (b - a), d = a + golden * (b - a);
-        if (fit_for(t, y, through_origin, std::exp(c)).residual <
-            fit_for(t, y, through_origin, std::exp(d)).residual)
+        if (fit_for(t, y, through_origin, std::exp(c)).residual
+            < fit_for(t, y, through_origin, std::exp(d)).residual)
           b = d;
         else
           a = c;

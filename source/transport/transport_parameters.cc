@@ -31,6 +31,25 @@ namespace grainflow
                         Patterns::Double(0.),
                         "Relative tolerance of the implicit diffusion solves "
                         "(it bounds the mass error they make).");
+      prm.declare_entry("Two-way coupling",
+                        "true",
+                        Patterns::Bool(),
+                        "d_mix(phi) and rho_mix(phi) (R3, R4) enter the "
+                        "inertial number and the bulk density of the flow.");
+      prm.declare_entry("Reflow tolerance",
+                        "0.02",
+                        Patterns::Double(0.),
+                        "Re-solve the flow when max|phi - phi at the last "
+                        "flow solve| exceeds this (0: at every step).");
+      prm.declare_entry("Initial concentration",
+                        "",
+                        Patterns::Anything(),
+                        "phi_0(x, y) of species 0 as an expression; empty: "
+                        "the uniform Mixture/Initial concentrations.");
+      prm.declare_entry("Bins",
+                        "20",
+                        Patterns::Integer(2),
+                        "Slabs across the layer (along y) for S(t).");
       prm.leave_subsection();
     }
 
@@ -41,10 +60,14 @@ namespace grainflow
     {
       prm.enter_subsection("Transport");
       TransportParameters p;
-      p.degree              = prm.get_integer("Degree");
-      p.courant_number      = prm.get_double("Courant number");
-      p.limiter             = prm.get_bool("Limiter");
-      p.diffusion_tolerance = prm.get_double("Diffusion tolerance");
+      p.degree                = prm.get_integer("Degree");
+      p.courant_number        = prm.get_double("Courant number");
+      p.limiter               = prm.get_bool("Limiter");
+      p.diffusion_tolerance   = prm.get_double("Diffusion tolerance");
+      p.two_way_coupling      = prm.get_bool("Two-way coupling");
+      p.reflow_tolerance      = prm.get_double("Reflow tolerance");
+      p.initial_concentration = prm.get("Initial concentration");
+      p.n_bins                = prm.get_integer("Bins");
       prm.leave_subsection();
       return p;
     }

@@ -448,8 +448,8 @@ namespace grainflow
       FEValues<dim>       fe_values(mapping,
                               fe,
                               cell_quadrature,
-                              update_values | update_quadrature_points |
-                                update_JxW_values);
+                              update_values | update_quadrature_points
+                                | update_JxW_values);
       std::vector<double> values(cell_quadrature.size());
       std::vector<double> mass(n_bins, 0.), volume(n_bins, 0.);
       for (const auto &cell : dofs.active_cell_iterators())
@@ -460,8 +460,7 @@ namespace grainflow
           for (unsigned int q = 0; q < values.size(); ++q)
           {
             const double x = fe_values.quadrature_point(q)[axis];
-            const int    bin =
-              std::floor((x - lower) / (upper - lower) * n_bins);
+            const int bin  = std::floor((x - lower) / (upper - lower) * n_bins);
             if (bin < 0 || bin >= static_cast<int>(n_bins))
               continue;
             mass[bin] += values[q] * fe_values.JxW(q);
@@ -485,8 +484,8 @@ namespace grainflow
       FEValues<dim>       fe_values(mapping,
                               fe,
                               cell_quadrature,
-                              update_values | update_quadrature_points |
-                                update_JxW_values);
+                              update_values | update_quadrature_points
+                                | update_JxW_values);
       std::vector<double> values(cell_quadrature.size());
       // sums of phi x, phi, (1 - phi) x, (1 - phi)
       std::vector<double> sums(4, 0.);

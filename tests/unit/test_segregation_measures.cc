@@ -26,8 +26,8 @@ TEST(SegregationMeasures, DegreeOfSegregation)
 
 TEST(SegregationMeasures, FitRecoversKnownParameters)
 {
-  std::vector<double> t, s, a;
-  std::mt19937        random(1);
+  std::vector<double>              t, s, a;
+  std::mt19937                     random(1);
   std::normal_distribution<double> noise(0., 1e-3);
   for (unsigned int k = 0; k <= 200; ++k)
   {

@@ -6,6 +6,7 @@
 
 #include <grainflow/flow/flow_solver.h>
 #include <grainflow/geometry/scene.h>
+#include <grainflow/transport/transport_solver.h>
 
 #include <string>
 #include <utility>
@@ -43,11 +44,12 @@ namespace grainflow
       FlowOutput(const OutputParameters &parameters, MPI_Comm communicator);
 
       /// Fields of the current flow solution at `time` (output number
-      /// `index`).
+      /// `index`), and phi and sigma_k when `transport` is given.
       void
-      write_fields(const flow::FlowSolver<dim> &solver,
-                   const double                 time,
-                   const unsigned int           index);
+      write_fields(const flow::FlowSolver<dim>           &solver,
+                   const double                           time,
+                   const unsigned int                     index,
+                   const transport::TransportSolver<dim> *transport = nullptr);
 
       /// The scene's line profiles, with the exact solution where known.
       void

@@ -11,6 +11,10 @@
 #include <grainflow/io/flow_output.h>
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
+#include <grainflow/transport/segregation_measures.h>
+#include <grainflow/transport/transport_solver.h>
+
+#include <deal.II/fe/mapping_q.h>
 
 #include <memory>
 #include <optional>
@@ -48,6 +52,20 @@ namespace grainflow
       unsigned int                                n_time_steps  = 0;
       std::vector<flow::NonlinearSolveStatistics> solves;
       double                                      wall_time = 0.;
+
+      /// segregation runs: the time series and the fits at the end
+      struct SegregationSample
+      {
+        double time, segregation_index, degree_of_segregation, mass;
+      };
+      std::vector<SegregationSample> segregation;
+      transport::ExponentialFit      segregation_index_fit;
+      transport::ExponentialFit      degree_of_segregation_fit;
+      unsigned int                   n_transport_steps = 0;
+      /// the flow's u_x profile along y at the start and the end
+      std::vector<double> initial_velocity_profile, final_velocity_profile;
+      /// centres of mass along y of species 0 and 1 at the end
+      std::pair<double, double> final_centres;
     };
 
     /**
@@ -73,6 +91,14 @@ namespace grainflow
       scene() const;
 
     private:
+      /// the time loop of a run with segregation transport
+      void
+      run_segregation(RunSummary &summary, io::FlowOutput<dim> &output);
+      /// true if phi changes the flow (two-way coupling and species that
+      /// differ in d or rho_p)
+      bool
+      rheology_follows_concentration() const;
+
       MPI_Comm                   communicator;
       dealii::ConditionalOStream pcout;
       const bool                 verbose;
@@ -84,12 +110,18 @@ namespace grainflow
       const io::OutputParameters                        output_parameters;
       const unsigned int                                refinement_level;
       const double                                      gravity;
+      const transport::TransportParameters              transport_parameters;
 
       std::unique_ptr<geometry::Scene<dim>>             the_scene;
       dealii::parallel::distributed::Triangulation<dim> triangulation;
       geometry::BoundaryNames                           boundary_names;
       std::unique_ptr<rheology::CompositionField<dim>>  composition;
       std::unique_ptr<flow::FlowSolver<dim>>            flow;
+      /// null when Segregation/Closure = none: no transport
+      std::unique_ptr<transport::SegregationModel<dim>> segregation;
+      std::unique_ptr<dealii::Function<dim>>            initial_concentration;
+      dealii::MappingQ<dim>                             transport_mapping;
+      std::unique_ptr<transport::TransportSolver<dim>>  transport;
       /// made once the input is known good: a timer destroyed while an
       /// InputError unwinds would print a warning over the message
       std::unique_ptr<dealii::TimerOutput> timer;

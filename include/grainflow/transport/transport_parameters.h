@@ -3,6 +3,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <string>
+
 namespace grainflow
 {
   namespace transport
@@ -19,6 +21,15 @@ namespace grainflow
       bool limiter;
       /// relative tolerance of the implicit diffusion solves
       double diffusion_tolerance;
+
+      /// Simulator coupling: d_mix(phi) and rho_mix(phi) enter the flow
+      bool two_way_coupling;
+      /// re-solve the flow when max|phi - phi at the last flow solve| exceeds
+      double reflow_tolerance;
+      /// phi_0(x, y) of species 0; empty: the Mixture's initial value
+      std::string initial_concentration;
+      /// slabs across the layer (y) for S(t)
+      unsigned int n_bins;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -1,0 +1,252 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <grainflow/io/atomic_file.h>
+#include <grainflow/simulator/simulator.h>
+#include <grainflow/transport/flow_field.h>
+
+#include <iomanip>
+#include <limits>
+
+namespace grainflow
+{
+  namespace simulator
+  {
+    namespace
+    {
+      /// [min, max] of the coordinate `axis` over the mesh
+      template <int dim>
+      std::pair<double, double>
+      extent(const dealii::parallel::distributed::Triangulation<dim> &tria,
+             const unsigned int                                       axis)
+      {
+        double lower = std::numeric_limits<double>::max(), upper = -lower;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (const unsigned int v : cell->vertex_indices())
+            {
+              lower = std::min(lower, cell->vertex(v)[axis]);
+              upper = std::max(upper, cell->vertex(v)[axis]);
+            }
+        return {dealii::Utilities::MPI::min(lower, tria.get_communicator()),
+                dealii::Utilities::MPI::max(upper, tria.get_communicator())};
+      }
+    } // namespace
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::run_segregation(RunSummary          &summary,
+                                    io::FlowOutput<dim> &output)
+    {
+      using namespace dealii;
+      const bool  follows = rheology_follows_concentration();
+      const auto &species = mixture.species;
+
+      // What is active and why (DESIGN: the log says at start what runs).
+      pcout << "  segregation: " << segregation->closure->summary() << '\n'
+            << "  diffusion: "
+            << (segregation->closure->carries_diffusion()
+                  ? std::string("the closure's own")
+                : segregation->diffusion ? segregation->diffusion->summary()
+                                         : std::string("none"))
+            << '\n'
+            << "  kinetic stress: "
+            << (segregation->kinetic_stress
+                  ? segregation->kinetic_stress->summary()
+                  : std::string("not computed (the closure does not read it)"))
+            << '\n'
+            << "  transport: discontinuous Q" << transport_parameters.degree
+            << ", " << transport->n_dofs() << " DoFs, Courant number "
+            << transport_parameters.courant_number << ", limiter "
+            << (transport_parameters.limiter ? "on" : "off") << '\n'
+            << "  coupling: ";
+      if (follows)
+        pcout << "two-way (d_mix, rho_mix follow phi); the flow is re-solved "
+                 "when max|phi - phi at the last flow solve| > "
+              << transport_parameters.reflow_tolerance << '\n';
+      else
+        pcout << (transport_parameters.two_way_coupling
+                    ? "none needed: both species have the same d and rho_p"
+                    : "one-way (Transport/Two-way coupling = false)")
+              << ", so the flow is solved "
+              << (time_stepping.steady ? "once" : "once per flow step") << '\n';
+      if (species[0].density == species[1].density)
+        pcout << "  equal particle densities: rho_b does not follow phi\n";
+      pcout << std::flush;
+
+      const transport::SolvedFlowField<dim> flow_field(*flow);
+      LA::MPI::Vector                       phi_at_flow_solve;
+      const auto solve_flow = [&](const double time_step)
+      {
+        summary.solves.push_back(time_stepping.steady
+                                   ? flow->solve_steady()
+                                   : flow->solve_time_step(time_step));
+        ++summary.n_flow_solves;
+        transport->set_flow(flow_field);
+        phi_at_flow_solve = transport->solution();
+      };
+
+      const auto [y_min, y_max] = extent(triangulation, 1);
+      const auto [x_min, x_max] = extent(triangulation, 0);
+      std::vector<Point<dim>> profile_points;
+      for (unsigned int k = 0; k <= 20; ++k)
+        profile_points.emplace_back(0.5 * (x_min + x_max),
+                                    y_min + (y_max - y_min) * k / 20.);
+      const auto velocity_profile = [&]()
+      {
+        std::vector<double> u;
+        for (const auto &v : flow->point_values(profile_points))
+          u.push_back(v.velocity[0]);
+        return u;
+      };
+
+      const auto initial_centres = transport->centres_of_mass(1);
+      const auto sample          = [&](const double time)
+      {
+        const auto centres = transport->centres_of_mass(1);
+        summary.segregation.push_back(
+          {time,
+           transport::segregation_index(
+             transport
+               ->bin_averages(1, y_min, y_max, transport_parameters.n_bins)),
+           transport::degree_of_segregation(centres.first,
+                                            centres.second,
+                                            initial_centres.first,
+                                            initial_centres.second),
+           transport->total_mass()});
+      };
+
+      if (time_stepping.steady)
+        solve_flow(0.);
+      else
+        transport->set_flow(flow_field);
+      summary.initial_velocity_profile = velocity_profile();
+      output.write_fields(*flow, 0., 0, transport.get());
+      sample(0.);
+
+      double       time = 0., flow_time = 0.;
+      unsigned int step = 0, output_index = 0;
+      while (time < time_stepping.end_time * (1. - 1e-12))
+      {
+        // Quasi-steady flow: the transport steps on its own (CFL) step and
+        // the flow follows when phi has changed enough. Transient flow: one
+        // BDF2 step, then transport sub-steps over it.
+        double advance_to = time_stepping.end_time;
+        if (!time_stepping.steady)
+        {
+          const double dt_flow
+            = std::min(time_stepping.time_step, time_stepping.end_time - time);
+          solve_flow(dt_flow);
+          flow_time += dt_flow;
+          advance_to = flow_time;
+        }
+        do
+        {
+          const double dt
+            = std::min(transport->stable_time_step(), advance_to - time);
+          transport->advance(time, dt);
+          time += dt;
+          ++step;
+          sample(time);
+          if (step % output_parameters.interval == 0)
+          {
+            output.write_fields(*flow, time, ++output_index, transport.get());
+            pcout << "  step " << step << ", t = " << time << " s, dt = " << dt
+                  << " s, S = " << summary.segregation.back().segregation_index
+                  << ", flow solves " << summary.n_flow_solves << std::endl;
+          }
+          if (time_stepping.steady && follows)
+          {
+            LA::MPI::Vector change(transport->solution());
+            change -= phi_at_flow_solve;
+            if (change.linfty_norm() > transport_parameters.reflow_tolerance)
+              solve_flow(0.);
+          }
+        } while (time < advance_to * (1. - 1e-12));
+      }
+      summary.n_transport_steps      = step;
+      summary.final_velocity_profile = velocity_profile();
+      summary.final_centres          = transport->centres_of_mass(1);
+      output.write_fields(*flow, time, ++output_index, transport.get());
+
+      // fits at the end: S* (seed 003 (4.2)) and alpha (seed 002 (12))
+      std::vector<double> t, S, alpha;
+      bool                alpha_defined = true;
+      for (const auto &s : summary.segregation)
+      {
+        t.push_back(s.time);
+        S.push_back(s.segregation_index);
+        alpha.push_back(s.degree_of_segregation);
+        alpha_defined = alpha_defined && std::isfinite(s.degree_of_segregation);
+      }
+      const double tau_min = std::max(t.size() > 1 ? t[1] : 1., 1e-12);
+      const double tau_max = 100. * time_stepping.end_time;
+      summary.segregation_index_fit
+        = transport::fit_saturating_exponential(t, S, false, tau_min, tau_max);
+      if (alpha_defined)
+        summary.degree_of_segregation_fit
+          = transport::fit_saturating_exponential(t,
+                                                  alpha,
+                                                  true,
+                                                  tau_min,
+                                                  tau_max);
+
+      if (Utilities::MPI::this_mpi_process(communicator) == 0)
+      {
+        io::write_atomically(
+          output_parameters.directory + "/segregation.csv",
+          [&](std::ostream &out)
+          {
+            out << "# time [s], S (seed 003 (4.1)), alpha (seed 002 (11); nan "
+                   "for a uniform start), total mass of phi\n"
+                << std::setprecision(10);
+            for (const auto &s : summary.segregation)
+              out << s.time << ',' << s.segregation_index << ','
+                  << s.degree_of_segregation << ',' << s.mass << '\n';
+          });
+        io::write_atomically(
+          output_parameters.directory + "/segregation_fit.csv",
+          [&](std::ostream &out)
+          {
+            const auto &f = summary.segregation_index_fit;
+            const auto &a = summary.degree_of_segregation_fit;
+            out << "# fit, final value, amplitude, time scale [s], rms "
+                   "residual\n"
+                << "S_f - S_o exp(-t/tau_c)," << f.final_value << ','
+                << f.amplitude << ',' << f.time_scale << ',' << f.residual
+                << '\n';
+            if (alpha_defined)
+              out << "alpha_f (1 - exp(-t/tau_s))," << a.final_value << ','
+                  << a.amplitude << ',' << a.time_scale << ',' << a.residual
+                  << '\n';
+          });
+      }
+
+      const auto  &stats  = transport->statistics();
+      const double mass_0 = summary.segregation.front().mass;
+      pcout << "  segregation fit: S_f = "
+            << summary.segregation_index_fit.final_value
+            << ", tau_c = " << summary.segregation_index_fit.time_scale << " s";
+      if (alpha_defined)
+        pcout << "; alpha_f = " << summary.degree_of_segregation_fit.final_value
+              << ", tau_s = " << summary.degree_of_segregation_fit.time_scale
+              << " s";
+      pcout << "\n  mass of phi: relative change "
+            << std::abs(summary.segregation.back().mass - mass_0) / mass_0
+            << '\n'
+            << "  transport work: " << stats.time_steps << " steps, "
+            << stats.diffusion_solves << " diffusion solves ("
+            << stats.diffusion_iterations << " CG iterations, "
+            << stats.preconditioner_builds << " AMG builds), "
+            << stats.kinetic_stress_updates << " kinetic-stress evaluations, "
+            << stats.limited_cells << " limited cells" << std::endl;
+    }
+
+
+
+    template void
+    Simulator<2>::run_segregation(RunSummary &, io::FlowOutput<2> &);
+  } // namespace simulator
+} // namespace grainflow
