@@ -79,6 +79,7 @@ namespace grainflow
             : angle(prm.get_double("Inclination angle") * PI / 180.)
             , depth(prm.get_double("Depth"))
             , n_cells(prm.get_integer("Cells across depth"))
+            , cell_aspect_ratio(prm.get_double("Strip cell aspect ratio"))
             , mesh_file(prm.get("Mesh file"))
             , gravity_magnitude(context.gravity)
             , solids_fraction(context.mixture.solids_fraction)
@@ -125,7 +126,8 @@ namespace grainflow
             [this](const BoundaryNames &names)
             {
               return flow_boundary_conditions(names);
-            });
+            },
+            cell_aspect_ratio);
         }
 
         FlowBoundaryConditions<dim>
@@ -181,6 +183,7 @@ namespace grainflow
       private:
         const double       angle, depth;
         const unsigned int n_cells;
+        const double       cell_aspect_ratio;
         const std::string  mesh_file;
         const double gravity_magnitude, solids_fraction, diameter, density;
         double       inertial_number;
@@ -201,6 +204,14 @@ namespace grainflow
                           "0.04",
                           Patterns::Double(0.),
                           "Flow depth h normal to the slope, in m.");
+        prm.declare_entry("Strip cell aspect ratio",
+                          "1",
+                          Patterns::Double(1.),
+                          "Length along the flow over height of the cells of "
+                          "the built-in strip; the flow is uniform along it, "
+                          "and long cells relax the explicit step of the "
+                          "segregation transport, which the flow along the "
+                          "strip sets.");
         prm.declare_entry("Cells across depth",
                           "8",
                           Patterns::Integer(1),

@@ -134,9 +134,14 @@ namespace grainflow
     BoundaryNames
     make_strip(const double                height,
                const unsigned int          n_y,
-               dealii::Triangulation<dim> &triangulation)
+               dealii::Triangulation<dim> &triangulation,
+               const double                aspect_ratio)
     {
-      return make_rectangle(height / n_y, height, 1, n_y, triangulation);
+      return make_rectangle(aspect_ratio * height / n_y,
+                            height,
+                            1,
+                            n_y,
+                            triangulation);
     }
 
 
@@ -176,6 +181,9 @@ namespace grainflow
                       const unsigned int,
                       dealii::Triangulation<2> &);
     template BoundaryNames
-    make_strip<2>(const double, const unsigned int, dealii::Triangulation<2> &);
+    make_strip<2>(const double,
+                  const unsigned int,
+                  dealii::Triangulation<2> &,
+                  const double);
   } // namespace geometry
 } // namespace grainflow

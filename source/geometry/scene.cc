@@ -103,11 +103,15 @@ namespace grainflow
       const std::string                                 &mesh_file_entry,
       const std::vector<std::string>                    &required_names,
       const std::function<FlowBoundaryConditions<dim>(const BoundaryNames &)>
-        &conditions)
+                  &conditions,
+      const double cell_aspect_ratio)
     {
       BoundaryNames names;
       if (mesh_file.empty())
-        names = make_strip(height, n_cells << level, triangulation);
+        names = make_strip(height,
+                           n_cells << level,
+                           triangulation,
+                           cell_aspect_ratio);
       else
       {
         // Read into a serial mesh first so that a bad file is reported
@@ -161,7 +165,8 @@ namespace grainflow
       const std::string &,
       const std::string &,
       const std::vector<std::string> &,
-      const std::function<FlowBoundaryConditions<2>(const BoundaryNames &)> &);
+      const std::function<FlowBoundaryConditions<2>(const BoundaryNames &)> &,
+      const double);
     template FlowBoundaryConditions<2>::Velocity
     no_slip<2>(const dealii::types::boundary_id, const std::vector<bool> &);
   } // namespace geometry

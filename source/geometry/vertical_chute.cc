@@ -155,6 +155,7 @@ namespace grainflow
                       const SceneContext       &context)
             : width(prm.get_double("Width"))
             , n_cells(prm.get_integer("Cells across width"))
+            , cell_aspect_ratio(prm.get_double("Strip cell aspect ratio"))
             , mesh_file(prm.get("Mesh file"))
             , gravity_magnitude(context.gravity)
             , solids_fraction(context.mixture.solids_fraction)
@@ -229,7 +230,8 @@ namespace grainflow
             [this](const BoundaryNames &names)
             {
               return flow_boundary_conditions(names);
-            });
+            },
+            cell_aspect_ratio);
           dealii::Tensor<1, dim> shift;
           shift[1] = -width / 2.;
           dealii::GridTools::shift(shift, triangulation);
@@ -298,6 +300,7 @@ namespace grainflow
       private:
         const double       width;
         const unsigned int n_cells;
+        const double       cell_aspect_ratio;
         const std::string  mesh_file;
         const double gravity_magnitude, solids_fraction, diameter, density;
         const double wall_velocity;
@@ -329,6 +332,14 @@ namespace grainflow
                           "Speed U along x of the confining wall at y = W/2, "
                           "in m/s (0: both walls at rest, VALIDATION F2; with "
                           "Gravity = 0: plane Couette flow).");
+        prm.declare_entry("Strip cell aspect ratio",
+                          "1",
+                          Patterns::Double(1.),
+                          "Length along the flow over height of the cells of "
+                          "the built-in strip; the flow is uniform along it, "
+                          "and long cells relax the explicit step of the "
+                          "segregation transport, which the flow along the "
+                          "strip sets.");
         prm.declare_entry("Cells across width",
                           "8",
                           Patterns::Integer(1),

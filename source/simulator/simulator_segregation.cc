@@ -206,6 +206,26 @@ namespace grainflow
               out << s.time << ',' << s.segregation_index << ','
                   << s.degree_of_segregation << ',' << s.mass << '\n';
           });
+        // phi(y, t) in the slabs, at most about 200 times
+        io::write_atomically(
+          output_parameters.directory + "/segregation_profiles.csv",
+          [&](std::ostream &out)
+          {
+            out << "# time [s], then mean phi of species 0 in "
+                << transport_parameters.n_bins << " slabs from y = " << y_min
+                << " to " << y_max << " m\n"
+                << std::setprecision(8);
+            const std::size_t n      = summary.segregation.size();
+            const std::size_t stride = std::max<std::size_t>(1, n / 200);
+            for (std::size_t k = 0; k < n; ++k)
+              if (k % stride == 0 || k + 1 == n)
+              {
+                out << summary.segregation[k].time;
+                for (const double b : summary.segregation[k].bins)
+                  out << ',' << b;
+                out << '\n';
+              }
+          });
         io::write_atomically(
           output_parameters.directory + "/segregation_fit.csv",
           [&](std::ostream &out)

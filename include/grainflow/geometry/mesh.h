@@ -37,15 +37,18 @@ namespace grainflow
                    dealii::Triangulation<dim> &triangulation);
 
     /**
-     * A strip one square cell wide: [0, height/n_y] x [0, height] of n_y
-     * cells, for flows that are uniform along x and periodic in it, so that
-     * the cost scales with the resolution across the flow only.
+     * A strip one cell wide: [0, a height/n_y] x [0, height] of n_y cells
+     * with aspect ratio a (1: square), for flows that are uniform along x
+     * and periodic in it, so that the cost scales with the resolution across
+     * the flow only. Long cells (a > 1) relax the explicit transport step,
+     * which the flow along the strip sets.
      */
     template <int dim>
     BoundaryNames
     make_strip(const double                height,
                const unsigned int          n_y,
-               dealii::Triangulation<dim> &triangulation);
+               dealii::Triangulation<dim> &triangulation,
+               const double                aspect_ratio = 1.);
 
     /**
      * Make the faces on `boundary` follow the circle (sphere) around `center`

@@ -127,7 +127,8 @@ namespace grainflow
       const std::string                                 &mesh_file_entry,
       const std::vector<std::string>                    &required_names,
       const std::function<FlowBoundaryConditions<dim>(const BoundaryNames &)>
-        &conditions);
+                  &conditions,
+      const double cell_aspect_ratio = 1.);
 
     /// The function "velocity on these components is zero".
     template <int dim>

@@ -57,6 +57,8 @@ namespace grainflow
       struct SegregationSample
       {
         double time, segregation_index, degree_of_segregation, mass;
+        /// mean phi in the slabs across the layer (bottom to top)
+        std::vector<double> bins;
       };
       std::vector<SegregationSample> segregation;
       transport::ExponentialFit      segregation_index_fit;
