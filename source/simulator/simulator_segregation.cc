@@ -106,16 +106,19 @@ namespace grainflow
       const auto sample          = [&](const double time)
       {
         const auto centres = transport->centres_of_mass(1);
+        const auto bins    = transport->bin_averages(1,
+                                                  y_min,
+                                                  y_max,
+                                                  transport_parameters.n_bins);
         summary.segregation.push_back(
           {time,
-           transport::segregation_index(
-             transport
-               ->bin_averages(1, y_min, y_max, transport_parameters.n_bins)),
+           transport::segregation_index(bins),
            transport::degree_of_segregation(centres.first,
                                             centres.second,
                                             initial_centres.first,
                                             initial_centres.second),
-           transport->total_mass()});
+           transport->total_mass(),
+           bins});
       };
 
       if (time_stepping.steady)
