@@ -116,7 +116,8 @@ namespace grainflow
            transport::degree_of_segregation(centres.first,
                                             centres.second,
                                             initial_centres.first,
-                                            initial_centres.second),
+                                            initial_centres.second,
+                                            y_max - y_min),
            transport->total_mass(),
            bins});
       };

@@ -27,12 +27,11 @@ namespace grainflow
     degree_of_segregation(const double large_centre,
                           const double small_centre,
                           const double initial_large_centre,
-                          const double initial_small_centre)
+                          const double initial_small_centre,
+                          const double length)
     {
       const double initial = initial_large_centre - initial_small_centre;
-      if (std::abs(initial) < 1e-12
-                                * (std::abs(initial_large_centre)
-                                   + std::abs(initial_small_centre) + 1e-300))
+      if (std::abs(initial) < 1e-9 * length)
         return std::numeric_limits<double>::quiet_NaN();
       return 0.5 * (1. - (large_centre - small_centre) / initial);
     }

@@ -19,9 +19,12 @@ TEST(SegregationMeasures, IndexOfKnownBins)
 TEST(SegregationMeasures, DegreeOfSegregation)
 {
   // large grains start 10 mm below the small ones and end 10 mm above
-  EXPECT_NEAR(degree_of_segregation(0.03, 0.02, 0.02, 0.03), 1., 1e-14);
-  EXPECT_NEAR(degree_of_segregation(0.02, 0.03, 0.02, 0.03), 0., 1e-14);
-  EXPECT_TRUE(std::isnan(degree_of_segregation(0.02, 0.02, 0.025, 0.025)));
+  EXPECT_NEAR(degree_of_segregation(0.03, 0.02, 0.02, 0.03, 0.04), 1., 1e-14);
+  EXPECT_NEAR(degree_of_segregation(0.02, 0.03, 0.02, 0.03, 0.04), 0., 1e-14);
+  EXPECT_TRUE(
+    std::isnan(degree_of_segregation(0.02, 0.02, 0.025, 0.025, 0.04)));
+  // a channel symmetric about y = 0: both centres at 0 up to round-off
+  EXPECT_TRUE(std::isnan(degree_of_segregation(0., 0., 1e-18, -1e-18, 0.05)));
 }
 
 TEST(SegregationMeasures, FitRecoversKnownParameters)

@@ -17,13 +17,15 @@ namespace grainflow
     /**
      * alpha = (1 - (C_L - C_S)/(C_L,0 - C_S,0)) / 2 from the centres of mass
      * of the two species (seed 002 (11)); NaN when the initial centres
-     * coincide (a uniform start), where alpha is not defined.
+     * coincide to 1e-9 of `length` (the extent of the layer): a uniform
+     * start, where alpha is not defined.
      */
     double
     degree_of_segregation(const double large_centre,
                           const double small_centre,
                           const double initial_large_centre,
-                          const double initial_small_centre);
+                          const double initial_small_centre,
+                          const double length);
 
     /// y = final_value - amplitude exp(-t / time_scale)
     struct ExponentialFit
