@@ -17,7 +17,7 @@ function(grainflow_gtest name)
 endfunction()
 
 grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc
-  unit/test_mesh.cc unit/test_segregation_measures.cc)
+  unit/test_mesh.cc unit/test_segregation_measures.cc unit/test_closures.cc)
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
 
@@ -33,8 +33,12 @@ endforeach()
 grainflow_gtest(flow_mpi_tests mpi/test_parallel.cc common/run_case.cc)
 add_test(NAME mpi_F5
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
-    $<TARGET_FILE:flow_mpi_tests>)
+    $<TARGET_FILE:flow_mpi_tests> --gtest_filter=F5*)
 set_tests_properties(mpi_F5 PROPERTIES LABELS mpi PROCESSORS 2)
+add_test(NAME mpi_transport
+  COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
+    $<TARGET_FILE:flow_mpi_tests> --gtest_filter=TransportParallel*)
+set_tests_properties(mpi_transport PROPERTIES LABELS mpi PROCESSORS 2)
 
 # Bad input: exit status 2, a message naming file/line/entry, nothing written.
 file(GLOB _bad_inputs ${CMAKE_SOURCE_DIR}/tests/bad_input/*.prm)

@@ -256,6 +256,7 @@ namespace grainflow
             , b_k(partition_coefficient(prm, "b_k"))
             , c_D(positive(prm, "c_D", "Kinetic stress partition"))
             , d(non_negative(prm, "d", "Kinetic stress partition"))
+            , gravity(context.gravity)
         {
         }
 

@@ -66,3 +66,27 @@ TEST(F5, ManufacturedFlowOneAndTwoRanks)
                 set_entry("Scene/Refinement level", "2"),
                 0.04);
 }
+
+
+
+TEST(TransportParallel, SegregatingChuteOnTwoRanksEqualsOneRank)
+{
+  // S3 + K2 on the coupled chute: the face fluxes between ranks, the K2
+  // upwind solve, the diffusion solves and the flow re-solves
+  ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
+    << "run this test with mpirun -np 2";
+  const std::string prm       = "prm/size_segregation_chute.prm";
+  const std::string overrides = set_entry("Time stepping/End time", "0.5");
+  const auto        p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
+  const auto        s = make_case(prm, overrides, MPI_COMM_SELF)->run();
+  EXPECT_EQ(p.n_transport_steps, s.n_transport_steps);
+  EXPECT_EQ(p.n_flow_solves, s.n_flow_solves);
+  const auto &a = p.segregation.back(), &b = s.segregation.back();
+  std::cout << "transport on 2 ranks / 1 rank: S " << a.segregation_index
+            << " / " << b.segregation_index << ", mass " << a.mass << " / "
+            << b.mass << ", large-grain centre " << p.final_centres.first
+            << " / " << s.final_centres.first << std::endl;
+  EXPECT_NEAR(a.segregation_index, b.segregation_index, 1e-8);
+  EXPECT_NEAR(a.mass, b.mass, 1e-12 * b.mass);
+  EXPECT_NEAR(p.final_centres.first, s.final_centres.first, 1e-9);
+}
