@@ -259,9 +259,10 @@ namespace grainflow
                             face_worker);
       mass_matrix.compress(VectorOperation::add);
       diffusion_matrix.compress(VectorOperation::add);
-      // the implicit matrix and its preconditioner are rebuilt on next use
-      implicit_a_dt       = 0.;
-      preconditioner_a_dt = 0.;
+      // the implicit matrix is rebuilt on next use; its AMG is kept while
+      // only phi changed D (it still preconditions CG well), and rebuilt
+      // when the flow changes (set_flow) or the step does
+      implicit_a_dt = 0.;
     }
 
 

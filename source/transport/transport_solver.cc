@@ -332,6 +332,7 @@ namespace grainflow
       have_flow = true;
       update_kinetic_stress();
       assemble_diffusion();
+      preconditioner_a_dt = 0.;
     }
 
 
