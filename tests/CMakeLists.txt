@@ -17,7 +17,8 @@ function(grainflow_gtest name)
 endfunction()
 
 grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc
-  unit/test_mesh.cc unit/test_segregation_measures.cc unit/test_closures.cc)
+  unit/test_mesh.cc unit/test_segregation_measures.cc unit/test_closures.cc
+  common/transport_case.cc)
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
 

@@ -42,21 +42,16 @@ namespace grainflow
       const std::string diffusion_path = "Segregation/Diffusion";
       const std::string kinetic_path   = "Segregation/Kinetic stress";
 
-      /// D constant.
+      /// A D that is one number: the constant and the d/c_D models differ
+      /// only in how they read it.
       template <int dim>
-      class ConstantDiffusion : public DiffusionModel<dim>
+      class UniformDiffusion : public DiffusionModel<dim>
       {
       public:
-        ConstantDiffusion(dealii::ParameterHandler &prm,
-                          const SegregationContext<dim> &)
-            : D(
-              checked(prm, "Diffusivity", diffusion_path + "/Constant", false))
+        UniformDiffusion(const double D, const std::string &formula)
+            : D(D)
+            , formula(formula)
         {
-        }
-        static void
-        declare(dealii::ParameterHandler &prm)
-        {
-          prm.declare_entry("Diffusivity", "0", Double(), "D, m^2/s.");
         }
         double
         diffusivity(const SegregationPoint<dim> &) const override
@@ -71,22 +66,44 @@ namespace grainflow
         std::string
         summary() const override
         {
-          return "constant D = " + str(D) + " m^2/s";
+          return formula + " = " + str(D) + " m^2/s";
         }
 
       private:
-        const double D;
+        const double      D;
+        const std::string formula;
+      };
+
+      /// D constant.
+      template <int dim>
+      class ConstantDiffusion : public UniformDiffusion<dim>
+      {
+      public:
+        ConstantDiffusion(dealii::ParameterHandler &prm,
+                          const SegregationContext<dim> &)
+            : UniformDiffusion<dim>(
+              checked(prm, "Diffusivity", diffusion_path + "/Constant", false),
+              "constant D")
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("Diffusivity", "0", Double(), "D, m^2/s.");
+        }
       };
 
       /// D = d / c_D (seed 003 (2.12c)) for closures without their own.
       template <int dim>
-      class RatioDiffusion : public DiffusionModel<dim>
+      class RatioDiffusion : public UniformDiffusion<dim>
       {
       public:
         RatioDiffusion(dealii::ParameterHandler &prm,
                        const SegregationContext<dim> &)
-            : D(checked(prm, "d", diffusion_path + "/Ratio", false)
-                / checked(prm, "c_D", diffusion_path + "/Ratio", true))
+            : UniformDiffusion<dim>(
+              checked(prm, "d", diffusion_path + "/Ratio", false)
+                / checked(prm, "c_D", diffusion_path + "/Ratio", true),
+              "D = d/c_D")
         {
         }
         static void
@@ -95,24 +112,6 @@ namespace grainflow
           prm.declare_entry("d", "1.26e-5", Double(), "d, m^2/s^2.");
           prm.declare_entry("c_D", "6.3", Double(), "c_D, 1/s.");
         }
-        double
-        diffusivity(const SegregationPoint<dim> &) const override
-        {
-          return D;
-        }
-        bool
-        varies() const override
-        {
-          return false;
-        }
-        std::string
-        summary() const override
-        {
-          return "D = d/c_D = " + str(D) + " m^2/s";
-        }
-
-      private:
-        const double D;
       };
 
       /// D = C gdot d_mix^2 (Fan et al. 2014; C = 0.042).

@@ -370,25 +370,39 @@ namespace grainflow
 
 
     template <int dim>
-    double
-    TransportSolver<dim>::total_mass() const
+    void
+    TransportSolver<dim>::for_each_point(const PointVisitor &visit) const
     {
       using namespace dealii;
       FEValues<dim>       fe_values(mapping,
                               fe,
                               cell_quadrature,
-                              update_values | update_JxW_values);
+                              update_values | update_quadrature_points
+                                | update_JxW_values);
       std::vector<double> values(cell_quadrature.size());
-      double              mass = 0.;
       for (const auto &cell : dofs.active_cell_iterators())
         if (cell->is_locally_owned())
         {
           fe_values.reinit(cell);
           fe_values.get_function_values(ghosted_phi, values);
           for (unsigned int q = 0; q < values.size(); ++q)
-            mass += values[q] * fe_values.JxW(q);
+            visit(fe_values.quadrature_point(q), values[q], fe_values.JxW(q));
         }
-      return Utilities::MPI::sum(mass, communicator);
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::total_mass() const
+    {
+      double mass = 0.;
+      for_each_point(
+        [&](const auto &, const double phi_q, const double JxW)
+        {
+          mass += phi_q * JxW;
+        });
+      return dealii::Utilities::MPI::sum(mass, communicator);
     }
 
 
@@ -445,31 +459,19 @@ namespace grainflow
                                        const double       upper,
                                        const unsigned int n_bins) const
     {
-      using namespace dealii;
-      FEValues<dim>       fe_values(mapping,
-                              fe,
-                              cell_quadrature,
-                              update_values | update_quadrature_points
-                                | update_JxW_values);
-      std::vector<double> values(cell_quadrature.size());
       std::vector<double> mass(n_bins, 0.), volume(n_bins, 0.);
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
+      for_each_point(
+        [&](const dealii::Point<dim> &x, const double phi_q, const double JxW)
         {
-          fe_values.reinit(cell);
-          fe_values.get_function_values(ghosted_phi, values);
-          for (unsigned int q = 0; q < values.size(); ++q)
-          {
-            const double x = fe_values.quadrature_point(q)[axis];
-            const int bin  = std::floor((x - lower) / (upper - lower) * n_bins);
-            if (bin < 0 || bin >= static_cast<int>(n_bins))
-              continue;
-            mass[bin] += values[q] * fe_values.JxW(q);
-            volume[bin] += fe_values.JxW(q);
-          }
-        }
-      Utilities::MPI::sum(mass, communicator, mass);
-      Utilities::MPI::sum(volume, communicator, volume);
+          const int bin
+            = std::floor((x[axis] - lower) / (upper - lower) * n_bins);
+          if (bin < 0 || bin >= static_cast<int>(n_bins))
+            return;
+          mass[bin] += phi_q * JxW;
+          volume[bin] += JxW;
+        });
+      dealii::Utilities::MPI::sum(mass, communicator, mass);
+      dealii::Utilities::MPI::sum(volume, communicator, volume);
       for (unsigned int b = 0; b < n_bins; ++b)
         mass[b] = volume[b] > 0. ? mass[b] / volume[b] : 0.;
       return mass;
@@ -481,31 +483,17 @@ namespace grainflow
     std::pair<double, double>
     TransportSolver<dim>::centres_of_mass(const unsigned int axis) const
     {
-      using namespace dealii;
-      FEValues<dim>       fe_values(mapping,
-                              fe,
-                              cell_quadrature,
-                              update_values | update_quadrature_points
-                                | update_JxW_values);
-      std::vector<double> values(cell_quadrature.size());
       // sums of phi x, phi, (1 - phi) x, (1 - phi)
       std::vector<double> sums(4, 0.);
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
+      for_each_point(
+        [&](const dealii::Point<dim> &x, const double phi_q, const double JxW)
         {
-          fe_values.reinit(cell);
-          fe_values.get_function_values(ghosted_phi, values);
-          for (unsigned int q = 0; q < values.size(); ++q)
-          {
-            const double x = fe_values.quadrature_point(q)[axis];
-            const double w = fe_values.JxW(q);
-            sums[0] += values[q] * x * w;
-            sums[1] += values[q] * w;
-            sums[2] += (1. - values[q]) * x * w;
-            sums[3] += (1. - values[q]) * w;
-          }
-        }
-      Utilities::MPI::sum(sums, communicator, sums);
+          sums[0] += phi_q * x[axis] * JxW;
+          sums[1] += phi_q * JxW;
+          sums[2] += (1. - phi_q) * x[axis] * JxW;
+          sums[3] += (1. - phi_q) * JxW;
+        });
+      dealii::Utilities::MPI::sum(sums, communicator, sums);
       return {sums[0] / sums[1], sums[2] / sums[3]};
     }
 

@@ -12,31 +12,11 @@ namespace grainflow
 {
   namespace testing
   {
-    namespace
+    SegregationSetup::SegregationSetup(const std::string          &parameters,
+                                       const dealii::Tensor<1, 2> &gravity)
     {
-      dealii::ParameterHandler &
-      declared(dealii::ParameterHandler &prm, const std::string &text)
-      {
-        simulator::declare_parameters(prm);
-        prm.parse_input_from_string(text);
-        return prm;
-      }
-    } // namespace
-
-    TransportCase::TransportCase(
-      const std::string &parameters,
-      const std::function<
-        void(dealii::parallel::distributed::Triangulation<2> &)> &make_mesh,
-      const dealii::Tensor<1, 2>                                 &gravity,
-      MPI_Comm                                                    communicator)
-        : triangulation(communicator)
-        , mapping(1)
-        , timer(communicator,
-                std::cout,
-                dealii::TimerOutput::never,
-                dealii::TimerOutput::wall_times)
-    {
-      declared(prm, parameters);
+      simulator::declare_parameters(prm);
+      prm.parse_input_from_string(parameters);
       mixture = std::make_unique<rheology::Mixture>(
         rheology::Mixture::parse_parameters(prm));
       prm.enter_subsection("Rheology");
@@ -50,13 +30,31 @@ namespace grainflow
       model = transport::SegregationModel<2>::parse_parameters(
         prm,
         transport::SegregationContext<2>{*mixture, *viscosity, gravity});
+    }
+
+
+
+    TransportCase::TransportCase(
+      const std::string &parameters,
+      const std::function<
+        void(dealii::parallel::distributed::Triangulation<2> &)> &make_mesh,
+      const dealii::Tensor<1, 2>                                 &gravity,
+      MPI_Comm                                                    communicator)
+        : setup(parameters, gravity)
+        , triangulation(communicator)
+        , mapping(1)
+        , timer(communicator,
+                std::cout,
+                dealii::TimerOutput::never,
+                dealii::TimerOutput::wall_times)
+    {
       make_mesh(triangulation);
       solver = std::make_unique<transport::TransportSolver<2>>(
-        transport::TransportParameters::parse_parameters(prm),
+        transport::TransportParameters::parse_parameters(setup.prm),
         triangulation,
         mapping,
-        *mixture,
-        model,
+        *setup.mixture,
+        setup.model,
         timer);
       solver->setup();
     }

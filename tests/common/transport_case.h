@@ -20,6 +20,21 @@ namespace grainflow
   namespace testing
   {
     /**
+     * The Mixture, Rheology and Segregation sections of parameter-file text,
+     * parsed the way the Simulator parses them.
+     */
+    struct SegregationSetup
+    {
+      SegregationSetup(const std::string          &parameters,
+                       const dealii::Tensor<1, 2> &gravity);
+
+      dealii::ParameterHandler                    prm;
+      std::unique_ptr<rheology::Mixture>          mixture;
+      std::unique_ptr<rheology::MixtureViscosity> viscosity;
+      transport::SegregationModel<2>              model;
+    };
+
+    /**
      * A transport problem on a given mesh with a prescribed flow, built from
      * parameter-file text (the Mixture, Rheology, Transport and Segregation
      * sections of a grainflow .prm), for the T-cases of VALIDATION.md.
@@ -44,12 +59,9 @@ namespace grainflow
       unsigned int
       run_to_steady(const double tolerance, const double max_time);
 
-      dealii::ParameterHandler                        prm;
+      SegregationSetup                                setup;
       dealii::parallel::distributed::Triangulation<2> triangulation;
       dealii::MappingQ<2>                             mapping;
-      std::unique_ptr<rheology::Mixture>              mixture;
-      std::unique_ptr<rheology::MixtureViscosity>     viscosity;
-      transport::SegregationModel<2>                  model;
       dealii::TimerOutput                             timer;
       std::unique_ptr<transport::TransportSolver<2>>  solver;
       double                                          time = 0.;

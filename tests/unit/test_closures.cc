@@ -2,9 +2,9 @@
 // section 2) at one point, against the formulas evaluated by hand.
 #include <deal.II/base/parameter_handler.h>
 
-#include <grainflow/rheology/friction_law.h>
-#include <grainflow/simulator/simulator.h>
 #include <grainflow/transport/segregation_closure.h>
+
+#include "common/transport_case.h"
 
 #include <gtest/gtest.h>
 
@@ -14,25 +14,15 @@ using namespace grainflow;
 
 namespace
 {
-  struct ClosureCase
+  const dealii::Tensor<1, 2> chute_gravity({9.81 * std::sin(0.4),
+                                            -9.81 * std::cos(0.4)});
+
+  /// the closures of a parameter text, and a point in a chute
+  struct ClosureCase : grainflow::testing::SegregationSetup
   {
     ClosureCase(const std::string &text)
+        : SegregationSetup(text, chute_gravity)
     {
-      simulator::declare_parameters(prm);
-      prm.parse_input_from_string(text);
-      mixture = std::make_unique<rheology::Mixture>(
-        rheology::Mixture::parse_parameters(prm));
-      prm.enter_subsection("Rheology");
-      std::shared_ptr<const rheology::FrictionLaw> law
-        = rheology::create_friction_law(prm);
-      const auto regularisation
-        = rheology::Regularisation::parse_parameters(prm);
-      prm.leave_subsection();
-      viscosity
-        = std::make_unique<rheology::MixtureViscosity>(law, regularisation);
-      model = transport::SegregationModel<2>::parse_parameters(
-        prm,
-        transport::SegregationContext<2>{*mixture, *viscosity, gravity});
     }
 
     /// a point in a chute: p = 500 Pa, grad p = -rho_b g_n (y up), gdot = 10
@@ -52,13 +42,6 @@ namespace
       p.kinetic_stress_gradient = dealii::Tensor<1, 2>({0., 30.});
       return p;
     }
-
-    dealii::ParameterHandler   prm;
-    const dealii::Tensor<1, 2> gravity{
-      {9.81 * std::sin(0.4), -9.81 * std::cos(0.4)}};
-    std::unique_ptr<rheology::Mixture>          mixture;
-    std::unique_ptr<rheology::MixtureViscosity> viscosity;
-    transport::SegregationModel<2>              model;
   };
 
   const std::string size_mixture = "subsection Mixture\n"

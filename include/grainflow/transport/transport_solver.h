@@ -202,10 +202,16 @@ namespace grainflow
       void
       update_ghosts();
 
-      using CellValue = std::function<double(
+      using CellValue    = std::function<double(
         const typename dealii::DoFHandler<dim>::active_cell_iterator &cell,
         const unsigned int                                            q,
         const dealii::FEValues<dim> &fe_values)>;
+      using PointVisitor = std::function<
+        void(const dealii::Point<dim> &x, const double phi, const double JxW)>;
+      /// call `visit` at every volume quadrature point of the owned cells
+      void
+      for_each_point(const PointVisitor &visit) const;
+
       /// cellwise L2 projection of a function of the volume quadrature points
       void
       project_cellwise(const CellValue &value, LA::MPI::Vector &result) const;
