@@ -89,10 +89,19 @@ set_tests_properties(output_files PROPERTIES LABELS regression)
 # Transport T1-T6 (VALIDATION.md).
 grainflow_gtest(transport_tests transport/test_transport.cc
   transport/test_density_segregation.cc transport/test_coupled_chute.cc
-  common/transport_case.cc common/run_case.cc)
+  common/transport_case.cc common/prescribed_flow_cases.cc
+  common/run_case.cc)
 foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute)
   add_test(NAME transport_${_case}
     COMMAND transport_tests --gtest_filter=${_case}*)
   set_tests_properties(transport_${_case} PROPERTIES
     LABELS "regression;convergence")
 endforeach()
+
+# Benchmark drivers (not tests): run by scripts/benchmark_*.py.
+add_executable(transport_work_precision
+  benchmarks/transport_work_precision.cc common/prescribed_flow_cases.cc
+  common/transport_case.cc)
+target_include_directories(transport_work_precision PRIVATE ${CMAKE_SOURCE_DIR}/tests)
+target_link_libraries(transport_work_precision grainflow)
+deal_ii_setup_target(transport_work_precision)

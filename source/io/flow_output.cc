@@ -158,8 +158,18 @@ namespace grainflow
                                DataOut<dim>::type_dof_data,
                                interpretation);
       data_out.add_data_vector(solver.solution(), rheology);
+      // kept alive until the patches are built
+      LA::MPI::Vector segregation_flux;
       if (transport != nullptr)
       {
+        segregation_flux = transport->segregation_flux();
+        data_out.add_data_vector(
+          transport->flux_dof_handler(),
+          segregation_flux,
+          std::vector<std::string>(dim, "segregation_flux"),
+          std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+            dim,
+            DataComponentInterpretation::component_is_part_of_vector));
         data_out.add_data_vector(transport->dof_handler(),
                                  transport->solution(),
                                  "phi");

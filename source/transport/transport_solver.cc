@@ -92,6 +92,8 @@ namespace grainflow
         , communicator(tria.get_communicator())
         , fe(parameters.degree)
         , dofs(tria)
+        , vector_fe(fe, dim)
+        , vector_dofs(tria)
         , cell_quadrature(dealii::QGauss<dim>(parameters.degree + 2))
         , face_quadrature(dealii::QGauss<dim - 1>(parameters.degree + 1))
         , limiter_points(make_limiter_points<dim>(parameters.degree))
@@ -138,6 +140,7 @@ namespace grainflow
     {
       using namespace dealii;
       dofs.distribute_dofs(fe);
+      vector_dofs.distribute_dofs(vector_fe);
       owned_dofs = dofs.locally_owned_dofs();
       DoFTools::extract_locally_relevant_dofs(dofs, relevant_dofs);
       phi.reinit(owned_dofs, communicator);

@@ -4,7 +4,9 @@
 #include <deal.II/base/function.h>
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/numerics/vector_tools.h>
 
+#include "common/prescribed_flow_cases.h"
 #include "common/run_case.h"
 #include "common/transport_case.h"
 
@@ -14,67 +16,15 @@
 #include <iomanip>
 #include <iostream>
 
-using grainflow::testing::make_periodic_strip;
+using grainflow::testing::gravity_partition_parameters;
 using grainflow::testing::observed_order;
+using grainflow::testing::run_t1;
+using grainflow::testing::run_t2;
 using grainflow::testing::TransportCase;
 
 namespace
 {
   const dealii::Tensor<1, 2> down({0., -1.});
-
-  /// Binary mixture of identical grains: d_mix and rho_mix do not change.
-  std::string
-  s1_parameters(const double q, const double D, const unsigned int degree)
-  {
-    std::ostringstream s;
-    s << std::setprecision(17) << "subsection Mixture\n"
-      << " set Particle diameters = 2e-3, 2e-3\n"
-      << " set Particle densities = 2500, 2500\n"
-      << " set Initial concentrations = 0.5, 0.5\n"
-      << "end\n"
-      << "subsection Transport\n set Degree = " << degree << "\nend\n"
-      << "subsection Segregation\n"
-      << " set Closure = gravity partition\n"
-      << " subsection Gravity partition\n"
-      << "  set Segregation velocity = " << q << "\n end\n"
-      << " subsection Diffusion\n  set Model = constant\n"
-      << "  subsection Constant\n   set Diffusivity = " << D << "\n  end\n"
-      << " end\n"
-      << "end\n";
-    return s.str();
-  }
-
-  struct T1Result
-  {
-    double       error;
-    double       mass_drift;
-    unsigned int steps;
-  };
-
-  T1Result
-  run_t1(const double       Pe,
-         const double       phi_0,
-         const unsigned int n_cells,
-         const unsigned int degree)
-  {
-    const double  h = 1., q = 1.;
-    TransportCase c(
-      s1_parameters(q, q * h / Pe, degree),
-      [&](auto &tria)
-      {
-        make_periodic_strip(tria, h, n_cells);
-      },
-      down);
-    c.solver->set_flow(
-      grainflow::transport::PrescribedFlowField<2>(nullptr, nullptr, nullptr));
-    c.solver->set_concentration(dealii::Functions::ConstantFunction<2>(phi_0));
-    const double       mass_0 = c.solver->total_mass();
-    const unsigned int steps  = c.run_to_steady(1e-7 * q / h, 50. * h / q);
-    return {c.solver->l2_error(
-              grainflow::testing::LogisticProfile(Pe, phi_0, h)),
-            std::abs(c.solver->total_mass() - mass_0) / mass_0,
-            steps};
-  }
 } // namespace
 
 
@@ -90,9 +40,9 @@ TEST(T1, GrayChugunovSteadyProfile)
       {
         const auto r = run_t1(Pe, phi_0, n, 1);
         std::cout << "T1 Pe " << Pe << " phi_0 " << phi_0 << " cells " << n
-                  << " L2 error " << r.error << " mass drift " << r.mass_drift
-                  << " steps " << r.steps << std::endl;
-        errors.push_back(r.error);
+                  << " L2 error " << r.l2_error << " mass drift "
+                  << r.mass_drift << " steps " << r.steps << std::endl;
+        errors.push_back(r.l2_error);
         // round-off: some ulp per step
         EXPECT_LT(r.mass_drift, 5e-15 * r.steps);
       }
@@ -108,69 +58,71 @@ TEST(T1, GrayChugunovSteadyProfile)
 
 
 
-TEST(T2, InviscidShocks)
+TEST(T1, FluxOutputVanishesAtEquilibrium)
 {
-  // D = 0, uniform phi_0, a uniform flow along the periodic x: a pure-large
-  // layer grows from the top at q phi_0, a pure-small one from the base at
-  // q (1 - phi_0); at t = h/q one shock at z = h (1 - phi_0).
-  const double       h = 1., q = 1.;
-  const unsigned int n = 100;
-  for (const double phi_0 : {0.5, 0.3})
+  // The flux field: F = q phi_0 (1 - phi_0) e_y exactly in the uniform
+  // start; at the steady Gray-Chugunov profile the segregation and diffusive
+  // fluxes cancel up to the error of grad phi, first order for Q1.
+  const double        Pe = 20., phi_0 = 0.5, q = 1., h = 1.;
+  const double        F_0 = q * phi_0 * (1. - phi_0);
+  std::vector<double> residual_flux;
+  for (const unsigned int n : {32u, 64u, 128u})
   {
     TransportCase c(
-      s1_parameters(q, 0., 1),
+      gravity_partition_parameters(q, q * h / Pe, 1),
       [&](auto &tria)
       {
-        make_periodic_strip(tria, h, n);
+        grainflow::testing::make_periodic_strip(tria, h, n);
       },
       down);
-    c.solver->set_flow(grainflow::transport::PrescribedFlowField<2>(
-      std::make_shared<dealii::Functions::ConstantFunction<2>>(
-        std::vector<double>{1., 0.}),
-      nullptr,
-      nullptr));
+    c.solver->set_flow(
+      grainflow::transport::PrescribedFlowField<2>(nullptr, nullptr, nullptr));
     c.solver->set_concentration(dealii::Functions::ConstantFunction<2>(phi_0));
-    const double mass_0 = c.solver->total_mass();
+    const auto             initial = c.solver->segregation_flux();
+    dealii::Vector<double> at_point(2);
+    dealii::VectorTools::point_value(c.mapping,
+                                     c.solver->flux_dof_handler(),
+                                     initial,
+                                     dealii::Point<2>(0.5 * h / n, 0.3 * h),
+                                     at_point);
+    EXPECT_NEAR(at_point[0], 0., 1e-12);
+    EXPECT_NEAR(at_point[1], F_0, 1e-12);
+    EXPECT_NEAR(initial.linfty_norm(), F_0, 1e-12);
 
-    std::vector<dealii::Point<2>> line;
-    for (unsigned int k = 0; k <= 4000; ++k)
-      line.emplace_back(0.5 * h / n, h * k / 4000.);
-    for (const double t : {0.4, 1.2})
-    {
-      c.run_to(t);
-      const auto values = c.solver->point_values(line);
-      // top front: the highest point below (1 + phi_0)/2, scanning down;
-      // bottom front: the lowest point above phi_0/2, scanning up
-      double top = 0., bottom = h;
-      for (int k = values.size() - 1; k >= 0; --k)
-        if (values[k] < 0.5 * (1. + phi_0))
-        {
-          top = line[k][1];
-          break;
-        }
-      for (unsigned int k = 0; k < values.size(); ++k)
-        if (values[k] > 0.5 * phi_0)
-        {
-          bottom = line[k][1];
-          break;
-        }
-      const double exact_top = t < h / q ? h - q * phi_0 * t : h * (1. - phi_0);
-      const double exact_bottom
-        = t < h / q ? q * (1. - phi_0) * t : h * (1. - phi_0);
-      const auto   bounds = c.solver->bounds();
-      const double drift  = std::abs(c.solver->total_mass() - mass_0) / mass_0;
-      std::cout << "T2 phi_0 " << phi_0 << " t " << t << " top front " << top
-                << " (exact " << exact_top << ") bottom front " << bottom
-                << " (exact " << exact_bottom << ") min " << bounds.first
-                << " max " << bounds.second << " mass drift " << drift
-                << std::endl;
-      EXPECT_LT(std::abs(top - exact_top), 2. * h / n);
-      EXPECT_LT(std::abs(bottom - exact_bottom), 2. * h / n);
-      EXPECT_GT(bounds.first, -1e-12);
-      EXPECT_LT(bounds.second, 1. + 1e-12);
-      EXPECT_LT(drift, 1e-12);
-    }
+    c.run_to_steady(1e-7 * q / h, 50. * h / q);
+    residual_flux.push_back(c.solver->segregation_flux().linfty_norm());
+    std::cout << "T1 flux, " << n << " cells: at t = 0 (" << at_point[0] << ", "
+              << at_point[1] << "), max at steady state "
+              << residual_flux.back() << std::endl;
   }
+  const double order = observed_order(residual_flux[1], residual_flux[2]);
+  std::cout << "T1 flux at steady state: order " << order << std::endl;
+  EXPECT_GT(order, 0.9);
+  EXPECT_LT(residual_flux.back(), 0.05 * F_0);
+}
+
+
+
+TEST(T2, InviscidShocks)
+{
+  // D = 0, uniform phi_0: the fronts within two cells, bounds and mass to
+  // round-off, before (t = 0.4) and after (t = 1.2) the fronts meet
+  const unsigned int n = 100;
+  for (const double phi_0 : {0.5, 0.3})
+    for (const auto &s : run_t2(phi_0, n, 1, {0.4, 1.2}))
+    {
+      std::cout << "T2 phi_0 " << phi_0 << " t " << s.time << " top front "
+                << s.top_front << " (exact " << s.exact_top_front
+                << ") bottom front " << s.bottom_front << " (exact "
+                << s.exact_bottom_front << ") L1 error " << s.l1_error
+                << " min " << s.min << " max " << s.max << " mass drift "
+                << s.mass_drift << std::endl;
+      EXPECT_LT(std::abs(s.top_front - s.exact_top_front), 2. / n);
+      EXPECT_LT(std::abs(s.bottom_front - s.exact_bottom_front), 2. / n);
+      EXPECT_GT(s.min, -1e-12);
+      EXPECT_LT(s.max, 1. + 1e-12);
+      EXPECT_LT(s.mass_drift, 1e-12);
+    }
 }
 
 
@@ -238,7 +190,7 @@ namespace
          grainflow::LA::MPI::Vector *phi = nullptr)
   {
     TransportCase c(
-      s1_parameters(m.q, m.D, degree),
+      gravity_partition_parameters(m.q, m.D, degree),
       [&](auto &tria)
       {
         dealii::GridGenerator::hyper_cube(tria, 0., 1., true);

@@ -8,6 +8,7 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_dgq.h>
+#include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping.h>
 #include <deal.II/lac/full_matrix.h>
@@ -127,6 +128,13 @@ namespace grainflow
       /// the kinetic stress field (K1, K2; zero otherwise), ghosted
       const LA::MPI::Vector &
       kinetic_stress() const;
+      /// the segregation flux F = phi (1 - phi) V - D grad phi of species 0
+      /// relative to the mixture velocity (T1), projected cellwise on
+      /// (Q_p)^dim over flux_dof_handler(); ghosted. Needs set_flow().
+      LA::MPI::Vector
+      segregation_flux() const;
+      const dealii::DoFHandler<dim> &
+      flux_dof_handler() const;
 
       /// phi at points (each owned by some rank; result on every rank)
       std::vector<double>
@@ -229,8 +237,11 @@ namespace grainflow
       dealii::TimerOutput                                     &timer;
       MPI_Comm                                                 communicator;
 
-      const dealii::FE_DGQ<dim>         fe;
-      dealii::DoFHandler<dim>           dofs;
+      const dealii::FE_DGQ<dim> fe;
+      dealii::DoFHandler<dim>   dofs;
+      /// fe^dim and its dofs, for vector fields (the segregation flux)
+      const dealii::FESystem<dim>       vector_fe;
+      dealii::DoFHandler<dim>           vector_dofs;
       const dealii::Quadrature<dim>     cell_quadrature;
       const dealii::Quadrature<dim - 1> face_quadrature;
       /// where the limiter enforces the bounds: Gauss x Gauss-Lobatto in
