@@ -8,9 +8,13 @@ segregation.csv:
      tolerances 0.1, 0.02 (default) and 0 (every step): flow solves, wall
      time, and max |S(t) - S_ref(t)| against the every-step run;
   2. transport cost per step per DoF at three resolutions (one-way, so that
-     the flow solves do not enter), from the TimerOutput sections.
+     the flow solves do not enter), from the TimerOutput sections;
+  3. work-precision of the prescribed-flow cases T1 (Pe 20, 100; L2 error at
+     steady state) and T2 (L1 error at t = 0.4 and 1.2), Q1 and Q2, from
+     build/tests/transport_work_precision.
 Usage: scripts/benchmark_transport.py [END_TIME]   (default 2 s)
 """
+import math
 import os
 import re
 import subprocess
@@ -19,6 +23,9 @@ import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CASE = os.path.join(ROOT, "prm", "size_segregation_chute.prm")
+
+
+READING = "## Reading the tables"
 
 
 def run(changes, end_time):
@@ -63,6 +70,33 @@ def interpolate(series, t):
     return series[-1][1]
 
 
+def work_precision():
+    """Rows of build/tests/transport_work_precision as one table per case,
+    with the observed order log2(e_coarse/e_fine) between resolutions."""
+    output = subprocess.run([os.path.join(ROOT, "build", "tests", "transport_work_precision")],
+                            capture_output=True, text=True, check=True).stdout
+    rows = [line.split(",") for line in output.strip().splitlines()[1:]]
+    lines = ["", "## Work–precision on prescribed flows (T1, T2 of VALIDATION.md)", "",
+             "T1: F = q phi(1 - phi) up, D = q h/Pe, phi_0 = 0.5, h = q = 1, stepped from the uniform "
+             "start until max|dphi/dt| < 1e-7 (the steps and wall time are those of the whole run); "
+             "L2 error against the Gray–Chugunov profile. T2: D = 0, phi_0 = 0.5, a uniform flow "
+             "along the strip; L1 error of phi(z) against the exact piecewise-constant solution "
+             "(wall time and steps to t = 1.2). Periodic strip of n cells across the depth, one rank.", ""]
+    for case in dict.fromkeys(r[0] for r in rows):
+        lines += ["### %s" % case, "",
+                  "| degree | cells | DoFs | steps | wall [s] | error | order |",
+                  "|---|---|---|---|---|---|---|"]
+        previous = {}
+        for r in (r for r in rows if r[0] == case):
+            degree, error = r[1], float(r[6])
+            order = "" if degree not in previous else "%.2f" % math.log2(previous[degree] / error)
+            previous[degree] = error
+            lines.append("| Q%s | %s | %s | %s | %s | %.2e (%s) | %s |" % (degree, r[2], r[3], r[4], r[5],
+                                                                          error, r[7], order))
+        lines.append("")
+    return lines
+
+
 def main():
     end_time = float(sys.argv[1]) if len(sys.argv) > 1 else 2.
     variants = [("one-way (flow solved once)", {"Two-way coupling": "false"}),
@@ -89,7 +123,13 @@ def main():
         r = run({"Two-way coupling": "false", "Refinement level": str(level)}, end_time)
         lines.append("| %d | %d | %d | %.2f | %.2f |" % (level, r["dofs"], r["steps"], r["transport_time"],
                                                         1e6 * r["transport_time"] / (r["steps"] * r["dofs"])))
+    lines += work_precision()
     out = os.path.join(ROOT, "doc", "benchmarks", "transport.md")
+    # the hand-written reading of the tables survives a re-run; check it
+    # against the new numbers
+    previous = open(out).read() if os.path.exists(out) else ""
+    if READING in previous:
+        lines += ["", previous[previous.index(READING):].rstrip("\n")]
     open(out, "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))
 
