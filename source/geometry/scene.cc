@@ -27,6 +27,33 @@ namespace grainflow
 
 
     template <int dim>
+    std::optional<PrescribedFlow<dim>>
+    Scene<dim>::prescribed_flow() const
+    {
+      return std::nullopt;
+    }
+
+
+
+    template <int dim>
+    std::optional<SlabWindow<dim>>
+    Scene<dim>::segregation_window() const
+    {
+      return std::nullopt;
+    }
+
+
+
+    template <int dim>
+    std::optional<dealii::Point<dim>>
+    Scene<dim>::rotation_centre() const
+    {
+      return std::nullopt;
+    }
+
+
+
+    template <int dim>
     std::vector<LineProfile<dim>>
     Scene<dim>::profiles() const
     {

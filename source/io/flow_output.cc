@@ -115,6 +115,79 @@ namespace grainflow
       private:
         const flow::FlowSolver<dim> &solver;
       };
+
+
+
+      /// Velocity, shear rate and pressure of a prescribed flow, evaluated
+      /// at the output points of each cell.
+      template <int dim>
+      class PrescribedFlowPostprocessor : public dealii::DataPostprocessor<dim>
+      {
+      public:
+        PrescribedFlowPostprocessor(const transport::FlowField<dim> &flow,
+                                    const dealii::Mapping<dim>      &mapping)
+            : flow(flow)
+            , mapping(mapping)
+        {
+        }
+
+        void
+        evaluate_scalar_field(
+          const dealii::DataPostprocessorInputs::Scalar<dim> &inputs,
+          std::vector<dealii::Vector<double>> &computed) const override
+        {
+          const auto cell = inputs.template get_cell<dim>();
+          std::vector<dealii::Point<dim>> unit_points;
+          for (const auto &x : inputs.evaluation_points)
+            unit_points.push_back(
+              dealii::GeometryInfo<dim>::project_to_unit_cell(
+                mapping.transform_real_to_unit_cell(cell, x)));
+          std::vector<transport::FlowPointState<dim>> states;
+          flow.evaluate(cell,
+                        dealii::Quadrature<dim>(unit_points),
+                        inputs.evaluation_points,
+                        states);
+          for (unsigned int q = 0; q < states.size(); ++q)
+          {
+            for (unsigned int d = 0; d < dim; ++d)
+              computed[q](d) = states[q].velocity[d];
+            computed[q](dim)     = states[q].pressure;
+            computed[q](dim + 1) = states[q].shear_rate;
+          }
+        }
+
+        std::vector<std::string>
+        get_names() const override
+        {
+          std::vector<std::string> names(dim, "velocity");
+          names.emplace_back("pressure");
+          names.emplace_back("shear_rate");
+          return names;
+        }
+
+        std::vector<
+          dealii::DataComponentInterpretation::DataComponentInterpretation>
+        get_data_component_interpretation() const override
+        {
+          using namespace dealii::DataComponentInterpretation;
+          std::vector<DataComponentInterpretation> kinds(
+            dim,
+            component_is_part_of_vector);
+          kinds.push_back(component_is_scalar);
+          kinds.push_back(component_is_scalar);
+          return kinds;
+        }
+
+        dealii::UpdateFlags
+        get_needed_update_flags() const override
+        {
+          return dealii::update_quadrature_points;
+        }
+
+      private:
+        const transport::FlowField<dim> &flow;
+        const dealii::Mapping<dim>      &mapping;
+      };
     } // namespace
 
 
@@ -125,6 +198,32 @@ namespace grainflow
         : parameters(parameters)
         , communicator(communicator)
     {
+    }
+
+
+
+    template <int dim>
+    void
+    FlowOutput<dim>::add_transport_fields(
+      dealii::DataOut<dim>                  &data_out,
+      const transport::TransportSolver<dim> &transport,
+      LA::MPI::Vector                       &flux) const
+    {
+      using namespace dealii;
+      flux = transport.segregation_flux();
+      data_out.add_data_vector(
+        transport.flux_dof_handler(),
+        flux,
+        std::vector<std::string>(dim, "segregation_flux"),
+        std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+          dim,
+          DataComponentInterpretation::component_is_part_of_vector));
+      data_out.add_data_vector(transport.dof_handler(),
+                               transport.solution(),
+                               "phi");
+      data_out.add_data_vector(transport.dof_handler(),
+                               transport.kinetic_stress(),
+                               "kinetic_stress");
     }
 
 
@@ -159,34 +258,63 @@ namespace grainflow
                                interpretation);
       data_out.add_data_vector(solver.solution(), rheology);
       // kept alive until the patches are built
-      LA::MPI::Vector segregation_flux;
+      LA::MPI::Vector flux;
       if (transport != nullptr)
-      {
-        segregation_flux = transport->segregation_flux();
-        data_out.add_data_vector(
-          transport->flux_dof_handler(),
-          segregation_flux,
-          std::vector<std::string>(dim, "segregation_flux"),
-          std::vector<DataComponentInterpretation::DataComponentInterpretation>(
-            dim,
-            DataComponentInterpretation::component_is_part_of_vector));
-        data_out.add_data_vector(transport->dof_handler(),
-                                 transport->solution(),
-                                 "phi");
-        data_out.add_data_vector(transport->dof_handler(),
-                                 transport->kinetic_stress(),
-                                 "kinetic_stress");
-      }
-      Vector<float> subdomain(
-        solver.dof_handler().get_triangulation().n_active_cells());
-      const auto &tria = solver.dof_handler().get_triangulation();
+        add_transport_fields(data_out, *transport, flux);
+      write(data_out,
+            solver.dof_handler().get_triangulation(),
+            solver.mapping(),
+            solver.finite_element().degree,
+            time,
+            index);
+    }
+
+
+
+    template <int dim>
+    void
+    FlowOutput<dim>::write_fields(
+      const transport::FlowField<dim>       &flow,
+      const transport::TransportSolver<dim> &transport,
+      const double                           time,
+      const unsigned int                     index)
+    {
+      using namespace dealii;
+      if (!parameters.write_vtu && !parameters.write_hdf5)
+        return;
+      const PrescribedFlowPostprocessor<dim> flow_fields(
+        flow,
+        transport.get_mapping());
+      DataOut<dim> data_out;
+      data_out.attach_dof_handler(transport.dof_handler());
+      LA::MPI::Vector flux;
+      add_transport_fields(data_out, transport, flux);
+      data_out.add_data_vector(transport.solution(), flow_fields);
+      write(data_out,
+            transport.dof_handler().get_triangulation(),
+            transport.get_mapping(),
+            std::max(2u, transport.dof_handler().get_fe().degree),
+            time,
+            index);
+    }
+
+
+
+    template <int dim>
+    void
+    FlowOutput<dim>::write(dealii::DataOut<dim>             &data_out,
+                           const dealii::Triangulation<dim> &tria,
+                           const dealii::Mapping<dim>       &mapping,
+                           const unsigned int                degree,
+                           const double                      time,
+                           const unsigned int                index)
+    {
+      using namespace dealii;
+      Vector<float> subdomain(tria.n_active_cells());
       for (unsigned int i = 0; i < subdomain.size(); ++i)
         subdomain(i) = tria.locally_owned_subdomain();
       data_out.add_data_vector(subdomain, "subdomain");
-      const unsigned int degree = solver.finite_element().degree;
-      data_out.build_patches(solver.mapping(),
-                             degree,
-                             DataOut<dim>::curved_inner_cells);
+      data_out.build_patches(mapping, degree, DataOut<dim>::curved_inner_cells);
 
       const unsigned int rank = Utilities::MPI::this_mpi_process(communicator);
       const unsigned int n_ranks

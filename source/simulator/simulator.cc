@@ -145,6 +145,11 @@ namespace grainflow
       prm.enter_subsection("Segregation");
       const bool transported = prm.get("Closure") != "none";
       prm.leave_subsection();
+      require_input(transported || !the_scene->prescribed_flow(),
+                    "Segregation/Closure",
+                    "the scene prescribes the flow (kinematic mode), so "
+                    "there is nothing to compute without segregation: "
+                    "choose a closure");
       if (transported)
       {
         require_input(mixture.species.size() == 2,
@@ -238,29 +243,36 @@ namespace grainflow
               *transport);
       }
 
-      const auto conditions
-        = the_scene->flow_boundary_conditions(boundary_names);
-      flow = std::make_unique<flow::FlowSolver<dim>>(flow_parameters,
-                                                     triangulation,
-                                                     *the_scene,
-                                                     conditions,
-                                                     *viscosity,
-                                                     mixture,
-                                                     *composition,
-                                                     pcout,
-                                                     *timer);
-      flow->setup();
-      summary.n_dofs  = flow->n_dofs();
+      // a kinematic scene prescribes the flow: no flow solver at all
       summary.n_cells = triangulation.n_global_active_cells();
-
-      pcout << "grainflow: " << the_scene->description() << '\n'
-            << "  rheology: " << viscosity->description() << '\n'
-            << "  flow: Taylor-Hood Q" << flow_parameters.pressure_degree + 1
-            << "-Q" << flow_parameters.pressure_degree << ", "
-            << summary.n_cells << " cells, " << summary.n_dofs << " DoFs on "
-            << Utilities::MPI::n_mpi_processes(communicator) << " rank(s), "
-            << (flow_parameters.inertia ? "with" : "without") << " inertia, "
-            << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n';
+      pcout << "grainflow: " << the_scene->description() << '\n';
+      if (the_scene->prescribed_flow())
+        pcout << "  flow: prescribed by the scene (kinematic), not solved; "
+              << summary.n_cells << " cells on "
+              << Utilities::MPI::n_mpi_processes(communicator) << " rank(s)\n";
+      else
+      {
+        const auto conditions
+          = the_scene->flow_boundary_conditions(boundary_names);
+        flow = std::make_unique<flow::FlowSolver<dim>>(flow_parameters,
+                                                       triangulation,
+                                                       *the_scene,
+                                                       conditions,
+                                                       *viscosity,
+                                                       mixture,
+                                                       *composition,
+                                                       pcout,
+                                                       *timer);
+        flow->setup();
+        summary.n_dofs = flow->n_dofs();
+        pcout << "  rheology: " << viscosity->description() << '\n'
+              << "  flow: Taylor-Hood Q" << flow_parameters.pressure_degree + 1
+              << "-Q" << flow_parameters.pressure_degree << ", "
+              << summary.n_cells << " cells, " << summary.n_dofs << " DoFs on "
+              << Utilities::MPI::n_mpi_processes(communicator) << " rank(s), "
+              << (flow_parameters.inertia ? "with" : "without") << " inertia, "
+              << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n';
+      }
       if (!segregation)
         pcout << "  segregation: off (uniform mixture: d_mix = "
               << mixture.initial_diameter()
@@ -321,7 +333,8 @@ namespace grainflow
         output.write_profiles(*flow, *the_scene, step);
       }
 
-      if (const auto exact = the_scene->exact_flow_solution())
+      const auto exact = the_scene->exact_flow_solution();
+      if (exact && flow)
       {
         summary.errors = flow->compute_errors(*exact);
         pcout << "  errors against the exact solution: ||u - u_h||_L2 = "
@@ -350,6 +363,9 @@ namespace grainflow
     const flow::FlowSolver<dim> &
     Simulator<dim>::flow_solver() const
     {
+      AssertThrow(flow != nullptr,
+                  dealii::ExcMessage(
+                    "no flow solver: the scene prescribes the flow"));
       return *flow;
     }
 

@@ -41,7 +41,10 @@ namespace grainflow
                                     io::FlowOutput<dim> &output)
     {
       using namespace dealii;
-      const bool  follows = rheology_follows_concentration();
+      const auto prescribed = the_scene->prescribed_flow();
+      // a prescribed flow is fixed: phi cannot change it
+      const bool  follows = rheology_follows_concentration() && !prescribed;
+      const bool  steady  = time_stepping.steady || prescribed.has_value();
       const auto &species = mixture.species;
 
       // What is active and why (DESIGN: the log says at start what runs).
@@ -66,6 +69,8 @@ namespace grainflow
         pcout << "two-way (d_mix, rho_mix follow phi); the flow is re-solved "
                  "when max|phi - phi at the last flow solve| > "
               << transport_parameters.reflow_tolerance << '\n';
+      else if (prescribed)
+        pcout << "none: the flow is prescribed\n";
       else
         pcout << (transport_parameters.two_way_coupling
                     ? "none needed: both species have the same d and rho_p"
@@ -76,15 +81,31 @@ namespace grainflow
         pcout << "  equal particle densities: rho_b does not follow phi\n";
       pcout << std::flush;
 
-      const transport::SolvedFlowField<dim> flow_field(*flow);
-      LA::MPI::Vector                       phi_at_flow_solve;
-      const auto solve_flow = [&](const double time_step)
+      std::unique_ptr<transport::FlowField<dim>> flow_field;
+      if (prescribed)
+        flow_field = std::make_unique<transport::StreamFunctionFlowField<dim>>(
+          triangulation,
+          transport_mapping,
+          *prescribed->stream_function,
+          prescribed->pressure);
+      else
+        flow_field = std::make_unique<transport::SolvedFlowField<dim>>(*flow);
+      const auto write_fields = [&](const double time, const unsigned int index)
+      {
+        if (flow)
+          output.write_fields(*flow, time, index, transport.get());
+        else
+          output.write_fields(*flow_field, *transport, time, index);
+      };
+
+      LA::MPI::Vector phi_at_flow_solve;
+      const auto      solve_flow = [&](const double time_step)
       {
         summary.solves.push_back(time_stepping.steady
                                    ? flow->solve_steady()
                                    : flow->solve_time_step(time_step));
         ++summary.n_flow_solves;
-        transport->set_flow(flow_field);
+        transport->set_flow(*flow_field);
         phi_at_flow_solve = transport->solution();
       };
 
@@ -97,19 +118,36 @@ namespace grainflow
       const auto velocity_profile = [&]()
       {
         std::vector<double> u;
-        for (const auto &v : flow->point_values(profile_points))
-          u.push_back(v.velocity[0]);
+        if (flow)
+          for (const auto &v : flow->point_values(profile_points))
+            u.push_back(v.velocity[0]);
         return u;
       };
 
+      // S(t) in the scene's window (seed 003 (4.1)), by default slabs
+      // across y over the whole mesh; the radial moments about the axis of
+      // a rotating scene
+      SlabWindow<dim> default_window;
+      default_window.across[1] = 1.;
+      default_window.lower     = y_min;
+      default_window.upper     = y_max;
+      const SlabWindow<dim> window
+        = the_scene->segregation_window().value_or(default_window);
+      const auto centre          = the_scene->rotation_centre();
       const auto initial_centres = transport->centres_of_mass(1);
       const auto sample          = [&](const double time)
       {
         const auto centres = transport->centres_of_mass(1);
-        const auto bins    = transport->bin_averages(1,
-                                                  y_min,
-                                                  y_max,
-                                                  transport_parameters.n_bins);
+        const auto bins
+          = transport->bin_averages(window, transport_parameters.n_bins);
+        const auto radial = centre ? transport->species_means(
+                              [&](const Point<dim> &x)
+                              {
+                                return x.distance_square(*centre);
+                              })
+                                   : std::pair<double, double>(
+                                     std::numeric_limits<double>::quiet_NaN(),
+                                     std::numeric_limits<double>::quiet_NaN());
         summary.segregation.push_back(
           {time,
            transport::segregation_index(bins),
@@ -119,15 +157,16 @@ namespace grainflow
                                             initial_centres.second,
                                             y_max - y_min),
            transport->total_mass(),
-           bins});
+           bins,
+           radial});
       };
 
-      if (time_stepping.steady)
+      if (steady && flow)
         solve_flow(0.);
       else
-        transport->set_flow(flow_field);
+        transport->set_flow(*flow_field);
       summary.initial_velocity_profile = velocity_profile();
-      output.write_fields(*flow, 0., 0, transport.get());
+      write_fields(0., 0);
       sample(0.);
 
       double       time = 0., flow_time = 0.;
@@ -138,7 +177,7 @@ namespace grainflow
         // the flow follows when phi has changed enough. Transient flow: one
         // BDF2 step, then transport sub-steps over it.
         double advance_to = time_stepping.end_time;
-        if (!time_stepping.steady)
+        if (!steady)
         {
           const double dt_flow
             = std::min(time_stepping.time_step, time_stepping.end_time - time);
@@ -156,12 +195,12 @@ namespace grainflow
           sample(time);
           if (step % output_parameters.interval == 0)
           {
-            output.write_fields(*flow, time, ++output_index, transport.get());
+            write_fields(time, ++output_index);
             pcout << "  step " << step << ", t = " << time << " s, dt = " << dt
                   << " s, S = " << summary.segregation.back().segregation_index
                   << ", flow solves " << summary.n_flow_solves << std::endl;
           }
-          if (time_stepping.steady && follows)
+          if (follows && steady)
           {
             LA::MPI::Vector change(transport->solution());
             change -= phi_at_flow_solve;
@@ -173,7 +212,7 @@ namespace grainflow
       summary.n_transport_steps      = step;
       summary.final_velocity_profile = velocity_profile();
       summary.final_centres          = transport->centres_of_mass(1);
-      output.write_fields(*flow, time, ++output_index, transport.get());
+      write_fields(time, ++output_index);
 
       // fits at the end: S* (seed 003 (4.2)) and alpha (seed 002 (12))
       std::vector<double> t, S, alpha;
@@ -204,11 +243,20 @@ namespace grainflow
           [&](std::ostream &out)
           {
             out << "# time [s], S (seed 003 (4.1)), alpha (seed 002 (11); nan "
-                   "for a uniform start), total mass of phi\n"
-                << std::setprecision(10);
+                   "for a uniform start), total mass of phi";
+            if (centre)
+              out << ", mean r^2 of species 0 [m^2], mean r^2 of species 1 "
+                     "[m^2] (r from the rotation axis)";
+            out << '\n' << std::setprecision(10);
             for (const auto &s : summary.segregation)
+            {
               out << s.time << ',' << s.segregation_index << ','
-                  << s.degree_of_segregation << ',' << s.mass << '\n';
+                  << s.degree_of_segregation << ',' << s.mass;
+              if (centre)
+                out << ',' << s.radial_moments.first << ','
+                    << s.radial_moments.second;
+              out << '\n';
+            }
           });
         // phi(y, t) in the slabs, at most about 200 times
         io::write_atomically(
@@ -216,9 +264,13 @@ namespace grainflow
           [&](std::ostream &out)
           {
             out << "# time [s], then mean phi of species 0 in "
-                << transport_parameters.n_bins << " slabs from y = " << y_min
-                << " to " << y_max << " m\n"
-                << std::setprecision(8);
+                << transport_parameters.n_bins << " slabs of s = (x - ("
+                << window.origin << ")) . (" << window.across << ") from "
+                << window.lower << " to " << window.upper << " m";
+            if (std::isfinite(window.half_width))
+              out << ", within " << window.half_width << " m along ("
+                  << window.along << ")";
+            out << "\n" << std::setprecision(8);
             const std::size_t n      = summary.segregation.size();
             const std::size_t stride = std::max<std::size_t>(1, n / 200);
             for (std::size_t k = 0; k < n; ++k)

@@ -1,4 +1,6 @@
+#include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/numerics/vector_tools.h>
 
 #include <grainflow/transport/flow_field.h>
 
@@ -41,6 +43,76 @@ namespace grainflow
         }
         if (shear_rate)
           s.shear_rate = shear_rate->value(points[q]);
+        if (pressure)
+        {
+          s.pressure          = pressure->value(points[q]);
+          s.pressure_gradient = pressure->gradient(points[q]);
+        }
+      }
+    }
+
+
+
+    template <int dim>
+    StreamFunctionFlowField<dim>::StreamFunctionFlowField(
+      const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+      const dealii::Mapping<dim>                              &mapping,
+      const dealii::Function<dim>                             &stream_function,
+      std::shared_ptr<const dealii::Function<dim>>             pressure,
+      const unsigned int                                       degree)
+        : mapping(mapping)
+        , fe(degree)
+        , dofs(triangulation)
+        , pressure(pressure)
+    {
+      using namespace dealii;
+      static_assert(dim == 2, "a stream function describes a 2D flow");
+      dofs.distribute_dofs(fe);
+      const IndexSet owned = dofs.locally_owned_dofs();
+      IndexSet       relevant;
+      DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      LA::MPI::Vector interpolated(owned, triangulation.get_communicator());
+      VectorTools::interpolate(mapping, dofs, stream_function, interpolated);
+      psi.reinit(owned, relevant, triangulation.get_communicator());
+      psi = interpolated;
+    }
+
+
+
+    template <int dim>
+    void
+    StreamFunctionFlowField<dim>::evaluate(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim>         &reference_points,
+      const std::vector<dealii::Point<dim>> &points,
+      std::vector<FlowPointState<dim>>      &states) const
+    {
+      using namespace dealii;
+      const typename DoFHandler<dim>::active_cell_iterator psi_cell(
+        &cell->get_triangulation(),
+        cell->level(),
+        cell->index(),
+        &dofs);
+      FEValues<dim> fe_values(mapping,
+                              fe,
+                              reference_points,
+                              update_gradients | update_hessians);
+      fe_values.reinit(psi_cell);
+      const unsigned int          n = reference_points.size();
+      std::vector<Tensor<1, dim>> gradients(n);
+      std::vector<Tensor<2, dim>> hessians(n);
+      fe_values.get_function_gradients(psi, gradients);
+      fe_values.get_function_hessians(psi, hessians);
+      states.resize(n);
+      for (unsigned int q = 0; q < n; ++q)
+      {
+        FlowPointState<dim> &s = states[q];
+        s                      = FlowPointState<dim>();
+        s.velocity[0]          = gradients[q][1];
+        s.velocity[1]          = -gradients[q][0];
+        const auto &H          = hessians[q];
+        s.shear_rate           = std::sqrt(4. * H[0][1] * H[0][1]
+                                 + (H[1][1] - H[0][0]) * (H[1][1] - H[0][0]));
         if (pressure)
         {
           s.pressure          = pressure->value(points[q]);
@@ -102,6 +174,7 @@ namespace grainflow
 
 
     template class PrescribedFlowField<2>;
+    template class StreamFunctionFlowField<2>;
     template class SolvedFlowField<2>;
   } // namespace transport
 } // namespace grainflow

@@ -457,25 +457,22 @@ namespace grainflow
 
     template <int dim>
     std::vector<double>
-    TransportSolver<dim>::bin_averages(const unsigned int axis,
-                                       const double       lower,
-                                       const double       upper,
-                                       const unsigned int n_bins) const
+    TransportSolver<dim>::bin_averages(const SlabWindow<dim> &window,
+                                       const unsigned int     n_slabs) const
     {
-      std::vector<double> mass(n_bins, 0.), volume(n_bins, 0.);
+      std::vector<double> mass(n_slabs, 0.), volume(n_slabs, 0.);
       for_each_point(
         [&](const dealii::Point<dim> &x, const double phi_q, const double JxW)
         {
-          const int bin
-            = std::floor((x[axis] - lower) / (upper - lower) * n_bins);
-          if (bin < 0 || bin >= static_cast<int>(n_bins))
+          const unsigned int slab = window.slab(x, n_slabs);
+          if (slab == n_slabs)
             return;
-          mass[bin] += phi_q * JxW;
-          volume[bin] += JxW;
+          mass[slab] += phi_q * JxW;
+          volume[slab] += JxW;
         });
       dealii::Utilities::MPI::sum(mass, communicator, mass);
       dealii::Utilities::MPI::sum(volume, communicator, volume);
-      for (unsigned int b = 0; b < n_bins; ++b)
+      for (unsigned int b = 0; b < n_slabs; ++b)
         mass[b] = volume[b] > 0. ? mass[b] / volume[b] : 0.;
       return mass;
     }
@@ -484,20 +481,44 @@ namespace grainflow
 
     template <int dim>
     std::pair<double, double>
-    TransportSolver<dim>::centres_of_mass(const unsigned int axis) const
+    TransportSolver<dim>::species_means(
+      const std::function<double(const dealii::Point<dim> &)> &f) const
     {
-      // sums of phi x, phi, (1 - phi) x, (1 - phi)
+      // sums of phi f, phi, (1 - phi) f, (1 - phi)
       std::vector<double> sums(4, 0.);
       for_each_point(
         [&](const dealii::Point<dim> &x, const double phi_q, const double JxW)
         {
-          sums[0] += phi_q * x[axis] * JxW;
+          const double value = f(x);
+          sums[0] += phi_q * value * JxW;
           sums[1] += phi_q * JxW;
-          sums[2] += (1. - phi_q) * x[axis] * JxW;
+          sums[2] += (1. - phi_q) * value * JxW;
           sums[3] += (1. - phi_q) * JxW;
         });
       dealii::Utilities::MPI::sum(sums, communicator, sums);
       return {sums[0] / sums[1], sums[2] / sums[3]};
+    }
+
+
+
+    template <int dim>
+    std::pair<double, double>
+    TransportSolver<dim>::centres_of_mass(const unsigned int axis) const
+    {
+      return species_means(
+        [axis](const dealii::Point<dim> &x)
+        {
+          return x[axis];
+        });
+    }
+
+
+
+    template <int dim>
+    const dealii::Mapping<dim> &
+    TransportSolver<dim>::get_mapping() const
+    {
+      return mapping;
     }
 
 

@@ -8,11 +8,13 @@
 #include <deal.II/distributed/tria.h>
 
 #include <grainflow/core/registry.h>
+#include <grainflow/core/slab_window.h>
 #include <grainflow/geometry/boundary_conditions.h>
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +30,19 @@ namespace grainflow
       dealii::Point<dim> start;
       dealii::Point<dim> end;
       unsigned int       n_points;
+    };
+
+    /**
+     * A flow that a scene prescribes instead of solving (kinematic models):
+     * the velocity u = (d psi/dy, -d psi/dx) of a stream function psi that is
+     * zero on every wall and free surface, and the pressure (with its
+     * gradient) that the closures read.
+     */
+    template <int dim>
+    struct PrescribedFlow
+    {
+      std::shared_ptr<const dealii::Function<dim>> stream_function;
+      std::shared_ptr<const dealii::Function<dim>> pressure;
     };
 
     /// What a scene may read when it is built.
@@ -73,6 +88,21 @@ namespace grainflow
       /// Exact (u, p) with dim + 1 components, or nullptr.
       virtual std::shared_ptr<const dealii::Function<dim>>
       exact_flow_solution() const;
+
+      /// The prescribed flow of a kinematic mode; none (the default): the
+      /// flow is solved.
+      virtual std::optional<PrescribedFlow<dim>>
+      prescribed_flow() const;
+
+      /// Where S(t) is sampled; none (the default): slabs across y over the
+      /// whole mesh.
+      virtual std::optional<SlabWindow<dim>>
+      segregation_window() const;
+
+      /// The axis of a rotating scene, about which the radial moments of the
+      /// species are reported; none by default.
+      virtual std::optional<dealii::Point<dim>>
+      rotation_centre() const;
 
       /// Lines along which profiles are written.
       virtual std::vector<LineProfile<dim>>

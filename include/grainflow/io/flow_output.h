@@ -3,9 +3,11 @@
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/numerics/data_out.h>
 
 #include <grainflow/flow/flow_solver.h>
 #include <grainflow/geometry/scene.h>
+#include <grainflow/transport/flow_field.h>
 #include <grainflow/transport/transport_solver.h>
 
 #include <string>
@@ -44,12 +46,22 @@ namespace grainflow
       FlowOutput(const OutputParameters &parameters, MPI_Comm communicator);
 
       /// Fields of the current flow solution at `time` (output number
-      /// `index`), and phi and sigma_k when `transport` is given.
+      /// `index`), and phi, sigma_k and the segregation flux when
+      /// `transport` is given.
       void
       write_fields(const flow::FlowSolver<dim>           &solver,
                    const double                           time,
                    const unsigned int                     index,
                    const transport::TransportSolver<dim> *transport = nullptr);
+
+      /// The transport fields with a prescribed flow (kinematic modes: no
+      /// flow solver): phi, sigma_k, the segregation flux, and the flow's
+      /// velocity, shear rate and pressure.
+      void
+      write_fields(const transport::FlowField<dim>       &flow,
+                   const transport::TransportSolver<dim> &transport,
+                   const double                           time,
+                   const unsigned int                     index);
 
       /// The scene's line profiles, with the exact solution where known.
       void
@@ -58,6 +70,22 @@ namespace grainflow
                      const unsigned int           index) const;
 
     private:
+      /// add the transport fields to `data_out`; `flux` holds the flux
+      /// vector until the patches are built
+      void
+      add_transport_fields(dealii::DataOut<dim>                  &data_out,
+                           const transport::TransportSolver<dim> &transport,
+                           LA::MPI::Vector                       &flux) const;
+      /// add the subdomain, build the patches and write them as output
+      /// number `index`
+      void
+      write(dealii::DataOut<dim>             &data_out,
+            const dealii::Triangulation<dim> &triangulation,
+            const dealii::Mapping<dim>       &mapping,
+            const unsigned int                degree,
+            const double                      time,
+            const unsigned int                index);
+
       const OutputParameters                      parameters;
       MPI_Comm                                    communicator;
       std::vector<std::pair<double, std::string>> pvd_records;

@@ -59,6 +59,9 @@ namespace grainflow
         double time, segregation_index, degree_of_segregation, mass;
         /// mean phi in the slabs across the layer (bottom to top)
         std::vector<double> bins;
+        /// mean squared distance from the rotation axis of species 0 and 1
+        /// (NaN without an axis)
+        std::pair<double, double> radial_moments;
       };
       std::vector<SegregationSample> segregation;
       transport::ExponentialFit      segregation_index_fit;

@@ -4,8 +4,13 @@
 #include <deal.II/base/function.h>
 #include <deal.II/base/quadrature.h>
 #include <deal.II/base/tensor.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/mapping.h>
 #include <deal.II/grid/tria.h>
 
+#include <grainflow/core/linear_algebra.h>
 #include <grainflow/flow/flow_solver.h>
 
 #include <memory>
@@ -69,6 +74,41 @@ namespace grainflow
     private:
       std::shared_ptr<const dealii::Function<dim>> velocity;
       std::shared_ptr<const dealii::Function<dim>> shear_rate;
+      std::shared_ptr<const dealii::Function<dim>> pressure;
+    };
+
+    /**
+     * A divergence-free flow from a stream function (2D): psi is
+     * interpolated on continuous Q_k over the mesh and u_h = (d psi_h/dy,
+     * -d psi_h/dx). Then div u_h = 0 in every cell, u_h . n is continuous
+     * across faces and zero on the boundaries where psi = 0, so a uniform
+     * phi stays uniform up to quadrature. The shear rate
+     * sqrt(2 D:D) = sqrt(4 psi_xy^2 + (psi_yy - psi_xx)^2) comes from the
+     * Hessian of psi_h; the pressure, if given, from its function.
+     */
+    template <int dim>
+    class StreamFunctionFlowField : public FlowField<dim>
+    {
+    public:
+      StreamFunctionFlowField(
+        const dealii::parallel::distributed::Triangulation<dim> &triangulation,
+        const dealii::Mapping<dim>                              &mapping,
+        const dealii::Function<dim>                 &stream_function,
+        std::shared_ptr<const dealii::Function<dim>> pressure,
+        const unsigned int                           degree = 2);
+
+      void
+      evaluate(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>         &reference_points,
+        const std::vector<dealii::Point<dim>> &points,
+        std::vector<FlowPointState<dim>>      &states) const override;
+
+    private:
+      const dealii::Mapping<dim>                  &mapping;
+      const dealii::FE_Q<dim>                      fe;
+      dealii::DoFHandler<dim>                      dofs;
+      LA::MPI::Vector                              psi;
       std::shared_ptr<const dealii::Function<dim>> pressure;
     };
 

@@ -15,6 +15,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <grainflow/core/linear_algebra.h>
+#include <grainflow/core/slab_window.h>
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/transport/flow_field.h>
 #include <grainflow/transport/segregation_closure.h>
@@ -115,14 +116,17 @@ namespace grainflow
       /// || phi - exact ||_L2
       double
       l2_error(const dealii::Function<dim> &exact) const;
-      /// mean phi in `n_bins` equal slabs of the coordinate `axis` over
-      /// [lower, upper] (for S(t), seed 003 (4.1))
+      /// mean phi in `n_slabs` equal slabs of `window` (for S(t), seed 003
+      /// (4.1)); 0 in a slab without quadrature points
       std::vector<double>
-      bin_averages(const unsigned int axis,
-                   const double       lower,
-                   const double       upper,
-                   const unsigned int n_bins) const;
-      /// centres of mass along `axis` of species 0 (phi) and 1 (1 - phi)
+      bin_averages(const SlabWindow<dim> &window,
+                   const unsigned int     n_slabs) const;
+      /// the means of f(x) over species 0 (weight phi) and species 1
+      /// (weight 1 - phi)
+      std::pair<double, double>
+      species_means(
+        const std::function<double(const dealii::Point<dim> &)> &f) const;
+      /// centres of mass along `axis` of species 0 and 1
       std::pair<double, double>
       centres_of_mass(const unsigned int axis) const;
       /// the kinetic stress field (K1, K2; zero otherwise), ghosted
@@ -144,6 +148,8 @@ namespace grainflow
       solution() const;
       const dealii::DoFHandler<dim> &
       dof_handler() const;
+      const dealii::Mapping<dim> &
+      get_mapping() const;
       dealii::types::global_dof_index
       n_dofs() const;
       const TransportStatistics &
