@@ -40,6 +40,8 @@ target_include_directories(grainflow PUBLIC
 if(GRAINFLOW_LINEAR_ALGEBRA STREQUAL "PETSc")
   target_compile_definitions(grainflow PUBLIC GRAINFLOW_USE_PETSC)
 endif()
+target_compile_definitions(grainflow PRIVATE
+  GRAINFLOW_DATA_DIR="${CMAKE_SOURCE_DIR}/meshes")
 deal_ii_setup_target(grainflow)
 
 add_executable(grainflow-app ${CMAKE_SOURCE_DIR}/source/apps/grainflow.cc)

@@ -18,6 +18,7 @@ endfunction()
 
 grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc
   unit/test_mesh.cc unit/test_segregation_measures.cc unit/test_closures.cc
+  unit/test_drum_kinematics.cc
   common/transport_case.cc)
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
@@ -96,6 +97,13 @@ foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute)
     COMMAND transport_tests --gtest_filter=${_case}*)
   set_tests_properties(transport_${_case} PROPERTIES
     LABELS "regression;convergence")
+endforeach()
+
+# Rotating drum D1-D3 (VALIDATION.md).
+grainflow_gtest(drum_tests drum/test_drum_kinematic.cc common/run_case.cc)
+foreach(_case D2 D3)
+  add_test(NAME drum_${_case} COMMAND drum_tests --gtest_filter=${_case}.*)
+  set_tests_properties(drum_${_case} PROPERTIES LABELS regression)
 endforeach()
 
 # Benchmark drivers (not tests): run by scripts/benchmark_*.py.

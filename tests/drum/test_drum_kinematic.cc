@@ -1,0 +1,82 @@
+// The rotating drum in the kinematic mode (VALIDATION.md D2, D3): the
+// pattern direction of size segregation and of its density reversal, mass
+// conservation, and a uniform mixture staying uniform in the
+// divergence-free prescribed flow.
+#include "common/run_case.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+using grainflow::testing::make_case;
+using grainflow::testing::set_entry;
+
+namespace
+{
+  void
+  report(const std::string &name, const grainflow::simulator::RunSummary &s)
+  {
+    const auto &first = s.segregation.front(), &last = s.segregation.back();
+    const auto &fit = s.segregation_index_fit;
+    std::cout << name << ": " << s.n_transport_steps
+              << " transport steps, S(end) = " << last.segregation_index
+              << ", fit S_f = " << fit.final_value
+              << ", tau_c = " << fit.time_scale
+              << " s; mean r^2 of species 0: " << first.radial_moments.first
+              << " -> " << last.radial_moments.first
+              << " m^2, of species 1: " << first.radial_moments.second << " -> "
+              << last.radial_moments.second << " m^2; mass drift "
+              << std::abs(last.mass - first.mass) / first.mass << std::endl;
+  }
+} // namespace
+
+
+
+TEST(D2, LargeGrainsGoToThePeriphery)
+{
+  const auto s = make_case("prm/drum_size_segregation.prm",
+                           set_entry("Time stepping/End time", "8"))
+                   ->run();
+  report("D2 kinematic", s);
+  const auto &first = s.segregation.front(), &last = s.segregation.back();
+  EXPECT_EQ(s.n_flow_solves, 0u);
+  // large (species 0) outwards, small inwards, by more than 5 % of the
+  // mean r^2 of the mixture (R^2/2 for a half-full drum)
+  const double r2 = 0.5 * 0.036 * 0.036;
+  EXPECT_GT(last.radial_moments.first - first.radial_moments.first, 0.05 * r2);
+  EXPECT_LT(last.radial_moments.second - first.radial_moments.second,
+            -0.05 * r2);
+  EXPECT_GT(last.segregation_index, 0.1);
+  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
+}
+
+
+
+TEST(D3, LargeDenserGrainsGoToTheCore)
+{
+  const auto s = make_case("prm/drum_density_reversal.prm",
+                           set_entry("Time stepping/End time", "8"))
+                   ->run();
+  report("D3 kinematic", s);
+  const auto  &first = s.segregation.front(), &last = s.segregation.back();
+  const double r2 = 0.5 * 0.036 * 0.036;
+  EXPECT_LT(last.radial_moments.first - first.radial_moments.first, -0.05 * r2);
+  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
+}
+
+
+
+TEST(D2, UniformMixtureStaysUniform)
+{
+  // no segregation (b_k = 0, b_c = 0) but diffusion: phi = 1/2 is a steady
+  // state, and the prescribed flow is divergence-free
+  const auto s
+    = make_case("prm/drum_size_segregation.prm",
+                set_entry("Time stepping/End time", "2")
+                  + set_entry("Segregation/Kinetic stress partition/b_k", "0"))
+        ->run();
+  report("D2 uniform", s);
+  for (const double b : s.segregation.back().bins)
+    EXPECT_NEAR(b, 0.5, 1e-6);
+}
