@@ -37,6 +37,15 @@ namespace grainflow
                         "1",
                         Patterns::Integer(1),
                         "Write fields every this many time steps.");
+      prm.declare_entry(
+        "Sampling interval",
+        "0",
+        Patterns::Double(0.),
+        "Time [s] between the samples of the segregation time series "
+        "(S(t), alpha(t), mass, bins): 0 samples after every transport "
+        "step. Each sample integrates over the mesh, which costs as much as "
+        "a transport step; a drum run of thousands of steps needs far "
+        "fewer samples.");
       prm.leave_subsection();
     }
 
@@ -47,11 +56,12 @@ namespace grainflow
     {
       prm.enter_subsection("Output");
       OutputParameters p;
-      p.directory      = prm.get("Directory");
-      p.write_vtu      = prm.get_bool("VTU");
-      p.write_hdf5     = prm.get_bool("HDF5");
-      p.write_profiles = prm.get_bool("Profiles");
-      p.interval       = prm.get_integer("Interval");
+      p.directory         = prm.get("Directory");
+      p.write_vtu         = prm.get_bool("VTU");
+      p.write_hdf5        = prm.get_bool("HDF5");
+      p.write_profiles    = prm.get_bool("Profiles");
+      p.interval          = prm.get_integer("Interval");
+      p.sampling_interval = prm.get_double("Sampling interval");
       prm.leave_subsection();
       return p;
     }

@@ -139,6 +139,7 @@ namespace grainflow
                                                                      *viscosity,
                                                                      gravity});
       boundary_names = the_scene->create_mesh(triangulation, refinement_level);
+      transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       composition
         = std::make_unique<rheology::UniformComposition<dim>>(mixture);
 

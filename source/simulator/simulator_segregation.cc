@@ -169,7 +169,8 @@ namespace grainflow
       write_fields(0., 0);
       sample(0.);
 
-      double       time = 0., flow_time = 0.;
+      double time = 0., flow_time = 0.,
+             next_sample = output_parameters.sampling_interval;
       unsigned int step = 0, output_index = 0;
       while (time < time_stepping.end_time * (1. - 1e-12))
       {
@@ -192,7 +193,12 @@ namespace grainflow
           transport->advance(time, dt);
           time += dt;
           ++step;
-          sample(time);
+          if (time >= next_sample * (1. - 1e-12)
+              || time >= time_stepping.end_time * (1. - 1e-12))
+          {
+            sample(time);
+            next_sample = time + output_parameters.sampling_interval;
+          }
           if (step % output_parameters.interval == 0)
           {
             write_fields(time, ++output_index);

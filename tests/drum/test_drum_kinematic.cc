@@ -14,6 +14,13 @@ using grainflow::testing::set_entry;
 
 namespace
 {
+  // the coarse mesh (424 cells): the tests check directions and
+  // conservation, which do not need the resolution of the prm cases
+  const std::string coarse = set_entry("Scene/Refinement level", "0");
+} // namespace
+
+namespace
+{
   void
   report(const std::string &name, const grainflow::simulator::RunSummary &s)
   {
@@ -36,7 +43,7 @@ namespace
 TEST(D2, LargeGrainsGoToThePeriphery)
 {
   const auto s = make_case("prm/drum_size_segregation.prm",
-                           set_entry("Time stepping/End time", "8"))
+                           set_entry("Time stepping/End time", "8") + coarse)
                    ->run();
   report("D2 kinematic", s);
   const auto &first = s.segregation.front(), &last = s.segregation.back();
@@ -56,7 +63,7 @@ TEST(D2, LargeGrainsGoToThePeriphery)
 TEST(D3, LargeDenserGrainsGoToTheCore)
 {
   const auto s = make_case("prm/drum_density_reversal.prm",
-                           set_entry("Time stepping/End time", "8"))
+                           set_entry("Time stepping/End time", "8") + coarse)
                    ->run();
   report("D3 kinematic", s);
   const auto  &first = s.segregation.front(), &last = s.segregation.back();
@@ -70,13 +77,15 @@ TEST(D3, LargeDenserGrainsGoToTheCore)
 TEST(D2, UniformMixtureStaysUniform)
 {
   // no segregation (b_k = 0, b_c = 0) but diffusion: phi = 1/2 is a steady
-  // state, and the prescribed flow is divergence-free
+  // state, and the prescribed flow u = curl psi_h (psi_h continuous) is
+  // divergence-free in every cell with u . n continuous across faces, so the
+  // DG scheme keeps phi = 1/2 to round-off (measured 1e-15)
   const auto s
     = make_case("prm/drum_size_segregation.prm",
-                set_entry("Time stepping/End time", "2")
+                set_entry("Time stepping/End time", "2") + coarse
                   + set_entry("Segregation/Kinetic stress partition/b_k", "0"))
         ->run();
   report("D2 uniform", s);
   for (const double b : s.segregation.back().bins)
-    EXPECT_NEAR(b, 0.5, 1e-6);
+    EXPECT_NEAR(b, 0.5, 1e-12);
 }

@@ -26,6 +26,8 @@ namespace grainflow
       bool         write_hdf5;
       bool         write_profiles;
       unsigned int interval;
+      /// time between segregation samples; 0: after every step
+      double sampling_interval;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -15,6 +15,7 @@
 #include <grainflow/transport/transport_solver.h>
 
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
 
 #include <memory>
 #include <optional>
@@ -125,8 +126,11 @@ namespace grainflow
       /// null when Segregation/Closure = none: no transport
       std::unique_ptr<transport::SegregationModel<dim>> segregation;
       std::unique_ptr<dealii::Function<dim>>            initial_concentration;
-      dealii::MappingQ<dim>                             transport_mapping;
-      std::unique_ptr<transport::TransportSolver<dim>>  transport;
+      /// the degree-2 mapping of the curved cells, its support points taken
+      /// from the manifolds once (a MappingQ asks the manifold on every
+      /// reinit, which dominated the transport step in the drum)
+      dealii::MappingQCache<dim>                       transport_mapping;
+      std::unique_ptr<transport::TransportSolver<dim>> transport;
       /// made once the input is known good: a timer destroyed while an
       /// InputError unwinds would print a warning over the message
       std::unique_ptr<dealii::TimerOutput> timer;
