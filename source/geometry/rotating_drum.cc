@@ -287,13 +287,15 @@ namespace grainflow
         std::optional<SlabWindow<2>>
         segregation_window() const override
         {
-          // seed 003 section 4: the central 1/7 of the surface, across the
-          // flowing layer
+          // seed 003 section 4, (4.1): the central 1/7 of the drum, binned
+          // normal to the surface from the top through the whole bed (their
+          // 185 bins of 0.2 mm span the 37 mm from the surface of the
+          // half-full drum to its wall)
           SlabWindow<2> window;
           window.origin
             = dealii::Point<2>(geometry.surface_offset * geometry.normal());
           window.across     = geometry.normal();
-          window.lower      = -layer_thickness;
+          window.lower      = -(geometry.radius + geometry.surface_offset);
           window.upper      = 0.;
           window.along      = geometry.tangent();
           window.half_width = geometry.half_length() / 7.;

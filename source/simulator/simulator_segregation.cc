@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <grainflow/io/atomic_file.h>
 #include <grainflow/simulator/simulator.h>
@@ -135,7 +136,12 @@ namespace grainflow
         = the_scene->segregation_window().value_or(default_window);
       const auto centre          = the_scene->rotation_centre();
       const auto initial_centres = transport->centres_of_mass(1);
-      const auto sample          = [&](const double time)
+      // <phi> of S (seed 003 (4.1)): the mass of phi over the volume, which
+      // the transport conserves
+      const double global_concentration
+        = transport->total_mass()
+          / GridTools::volume(triangulation, transport_mapping);
+      const auto sample = [&](const double time)
       {
         const auto centres = transport->centres_of_mass(1);
         const auto bins
@@ -150,7 +156,7 @@ namespace grainflow
                                      std::numeric_limits<double>::quiet_NaN());
         summary.segregation.push_back(
           {time,
-           transport::segregation_index(bins),
+           transport::segregation_index(bins, global_concentration),
            transport::degree_of_segregation(centres.first,
                                             centres.second,
                                             initial_centres.first,

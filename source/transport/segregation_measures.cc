@@ -9,12 +9,10 @@ namespace grainflow
   namespace transport
   {
     double
-    segregation_index(const std::vector<double> &phi)
+    segregation_index(const std::vector<double> &phi, const double mean)
     {
       if (phi.size() < 2)
         return 0.;
-      const double mean
-        = std::accumulate(phi.begin(), phi.end(), 0.) / phi.size();
       double sum = 0.;
       for (const double p : phi)
         sum += (p - mean) * (p - mean);

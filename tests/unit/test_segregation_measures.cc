@@ -11,9 +11,14 @@ using namespace grainflow::transport;
 
 TEST(SegregationMeasures, IndexOfKnownBins)
 {
-  EXPECT_DOUBLE_EQ(segregation_index({0.5, 0.5, 0.5, 0.5}), 0.);
+  EXPECT_DOUBLE_EQ(segregation_index({0.5, 0.5, 0.5, 0.5}, 0.5), 0.);
   // fully segregated 50/50 in 4 bins: deviations +-1/2, S = sqrt(1/3)
-  EXPECT_NEAR(segregation_index({0., 0., 1., 1.}), std::sqrt(1. / 3.), 1e-15);
+  EXPECT_NEAR(segregation_index({0., 0., 1., 1.}, 0.5),
+              std::sqrt(1. / 3.),
+              1e-15);
+  // a window that holds only large grains of a 50/50 mixture: the
+  // deviations are from the global 1/2, not from the window's mean 1
+  EXPECT_NEAR(segregation_index({1., 1., 1.}, 0.5), std::sqrt(3. / 8.), 1e-15);
 }
 
 TEST(SegregationMeasures, DegreeOfSegregation)

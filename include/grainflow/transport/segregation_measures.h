@@ -10,9 +10,13 @@ namespace grainflow
     /**
      * S = sqrt(sum_j (phi_j - <phi>)^2 / (N_bin - 1)) over bin averages
      * (PHYSICS.md "Segregation measures"; seed 003 (4.1), seed 001 (3)).
+     * <phi> is the global concentration of the species (seed 003 (4.1)),
+     * which is the mean of the bins only when they tile the whole domain in
+     * equal volumes (the chutes); the drum's window covers a part of it.
      */
     double
-    segregation_index(const std::vector<double> &bin_concentrations);
+    segregation_index(const std::vector<double> &bin_concentrations,
+                      const double               global_concentration);
 
     /**
      * alpha = (1 - (C_L - C_S)/(C_L,0 - C_S,0)) / 2 from the centres of mass
