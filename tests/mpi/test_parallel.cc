@@ -90,3 +90,30 @@ TEST(TransportParallel, SegregatingChuteOnTwoRanksEqualsOneRank)
   EXPECT_NEAR(a.mass, b.mass, 1e-12 * b.mass);
   EXPECT_NEAR(p.final_centres.first, s.final_centres.first, 1e-9);
 }
+
+
+
+TEST(TransportParallel, KinematicDrumOnTwoRanksEqualsOneRank)
+{
+  // D2 in the kinematic mode: the gmsh mesh made on rank 0 and read by all,
+  // the curved-wall mapping, the oblique window and the radial moments
+  ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
+    << "run this test with mpirun -np 2";
+  const std::string prm       = "prm/drum_size_segregation.prm";
+  const std::string overrides = set_entry("Time stepping/End time", "1")
+                                + set_entry("Scene/Refinement level", "0");
+  const auto  p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
+  const auto  s = make_case(prm, overrides, MPI_COMM_SELF)->run();
+  const auto &a = p.segregation.back(), &b = s.segregation.back();
+  std::cout << "drum on 2 ranks / 1 rank: steps " << p.n_transport_steps
+            << " / " << s.n_transport_steps << ", S " << a.segregation_index
+            << " / " << b.segregation_index << ", mean r^2 of species 0 "
+            << a.radial_moments.first << " / " << b.radial_moments.first
+            << std::endl;
+  EXPECT_EQ(p.n_transport_steps, s.n_transport_steps);
+  EXPECT_EQ(p.segregation.size(), s.segregation.size());
+  EXPECT_NEAR(a.segregation_index, b.segregation_index, 1e-8);
+  EXPECT_NEAR(a.mass, b.mass, 1e-12 * b.mass);
+  EXPECT_NEAR(a.radial_moments.first, b.radial_moments.first, 1e-12);
+  EXPECT_NEAR(a.radial_moments.second, b.radial_moments.second, 1e-12);
+}
