@@ -3,35 +3,14 @@
 and F3 cases and writes doc/benchmarks/flow.md: work-precision per level and
 element degree, Picard vs Newton, linear iterations per level, DoFs/s, and
 1 vs 2 MPI ranks. Not a test: numbers depend on the machine."""
-import os, re, subprocess, sys, tempfile, time
+import os, re, sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-EXE = os.path.join(ROOT, "build", "grainflow")
-MPI = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", "2"]
-
-
-def block(path, value):
-    parts = path.split("/")
-    text = "".join(f"subsection {p}\n" for p in parts[:-1])
-    text += f"set {parts[-1]} = {value}\n" + "end\n" * (len(parts) - 1)
-    return text
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from grainflow_bench import ROOT, run_case  # noqa: E402
 
 
 def run(prm, overrides, ranks=1):
-    with open(os.path.join(ROOT, prm)) as f:
-        text = f.read()
-    out = tempfile.mkdtemp(prefix="grainflow-bench-")
-    text += block("Output/Directory", out) + block("Output/VTU", "false")
-    text += block("Output/HDF5", "false") + block("Output/Profiles", "false")
-    for k, v in overrides.items():
-        text += block(k, v)
-    path = os.path.join(out, "case.prm")
-    with open(path, "w") as f:
-        f.write(text)
-    cmd = ([*MPI] if ranks == 2 else []) + [EXE, "run", path]
-    start = time.time()
-    log = subprocess.run(cmd, capture_output=True, text=True)
-    wall = time.time() - start
+    log, out, wall = run_case(prm, overrides, ranks)
     if log.returncode != 0:
         return None
     s = log.stdout

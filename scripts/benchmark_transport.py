@@ -21,11 +21,10 @@ import subprocess
 import sys
 import tempfile
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from grainflow_bench import ROOT, write_benchmark  # noqa: E402
+
 CASE = os.path.join(ROOT, "prm", "size_segregation_chute.prm")
-
-
-READING = "## Reading the tables"
 
 
 def run(changes, end_time):
@@ -124,14 +123,7 @@ def main():
         lines.append("| %d | %d | %d | %.2f | %.2f |" % (level, r["dofs"], r["steps"], r["transport_time"],
                                                         1e6 * r["transport_time"] / (r["steps"] * r["dofs"])))
     lines += work_precision()
-    out = os.path.join(ROOT, "doc", "benchmarks", "transport.md")
-    # the hand-written reading of the tables survives a re-run; check it
-    # against the new numbers
-    previous = open(out).read() if os.path.exists(out) else ""
-    if READING in previous:
-        lines += ["", previous[previous.index(READING):].rstrip("\n")]
-    open(out, "w").write("\n".join(lines) + "\n")
-    print("\n".join(lines))
+    write_benchmark("transport", lines)
 
 
 if __name__ == "__main__":
