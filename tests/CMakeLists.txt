@@ -99,6 +99,13 @@ foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute)
     LABELS "regression;convergence")
 endforeach()
 
+# DEM reference module (VALIDATION.md M1-M6).
+grainflow_gtest(dem_tests dem/test_dem_contact.cc)
+foreach(_case M1 M2 CellList)
+  add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
+  set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
+endforeach()
+
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc common/run_case.cc)
 foreach(_case D2 D3)

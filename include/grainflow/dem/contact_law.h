@@ -1,0 +1,104 @@
+#ifndef grainflow_dem_contact_law_h
+#define grainflow_dem_contact_law_h
+
+#include <grainflow/dem/vector3.h>
+
+#include <limits>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    /// Elastic and frictional properties of a grain or wall material
+    /// (PHYSICS.md section 4; seed 001 Tables I-II, seed 003 Tables 1-2).
+    struct Material
+    {
+      double youngs_modulus;
+      double poisson_ratio;
+      double density;
+    };
+
+    /**
+     * The damping coefficient alpha of the Tsuji law from the coefficient of
+     * restitution e: alpha = sqrt(5) |ln e| / sqrt(ln^2 e + pi^2), which
+     * gives e for any impact speed (PHYSICS.md section 4; 0.0750 for
+     * e = 0.9). e = 1: no damping.
+     */
+    double
+    damping_from_restitution(const double restitution);
+
+    /**
+     * The constants of one contact pair of the Hertz-Mindlin law with Tsuji
+     * damping and Coulomb sliding (PHYSICS.md section 4, seed 001 [2a, 2b]):
+     *   F_n = k_n d^{3/2} + eta_n d^{1/4} (-d_dot)   (repulsive along n)
+     *   F_t = -k_t d^{1/2} delta_t - eta_t d^{1/4} v_t, |F_t| <= mu F_n
+     * with k_n = (4/3) sqrt(R_eff) E_eff, k_t = 8 sqrt(R_eff) G_eff,
+     * eta = alpha sqrt(m_eff k). A wall has infinite radius and mass: pass
+     * the grain's alone (`wall_pair`).
+     */
+    struct PairConstants
+    {
+      double normal_stiffness;     ///< k_n [N/m^{3/2}]
+      double tangential_stiffness; ///< k_t [N/m^{3/2}]
+      double normal_damping;       ///< eta_n [kg^{1/2} N^{1/2} / m^{3/4}]
+      double tangential_damping;   ///< eta_t
+      double friction;             ///< Coulomb mu
+      double effective_radius;     ///< R_eff
+      double effective_mass;       ///< m_eff
+      double effective_modulus;    ///< E_eff
+
+      static PairConstants
+      particle_pair(const Material &a,
+                    const double    radius_a,
+                    const double    mass_a,
+                    const Material &b,
+                    const double    radius_b,
+                    const double    mass_b,
+                    const double    restitution,
+                    const double    friction);
+
+      static PairConstants
+      wall_pair(const Material &grain,
+                const double    radius,
+                const double    mass,
+                const Material &wall,
+                const double    restitution,
+                const double    friction);
+
+      /// Hertz contact time 2.87 (m_eff^2 / (R_eff E_eff^2 v))^{1/5} of an
+      /// undamped impact at normal speed v (PHYSICS.md section 4)
+      double
+      hertz_contact_time(const double impact_speed) const;
+    };
+
+    /**
+     * One evaluation of the contact force on grain i from its partner j.
+     * `normal` is the unit vector from j to i at the current (full-step)
+     * positions, `overlap` > 0, `relative_velocity` v_i - v_j at the contact
+     * point (with the rotation terms). `tangential_spring` is the history
+     * delta_t: on entry the value of the last step, on exit the new one —
+     * projected onto the current contact plane with its length kept
+     * (objective, Vyas et al. CPC 2025), incremented by v_t dt, and cut back
+     * to the Coulomb limit when the contact slides.
+     */
+    Vector3
+    contact_force(const PairConstants &pair,
+                  const Vector3       &normal,
+                  const double         overlap,
+                  const Vector3       &relative_velocity,
+                  const double         time_step,
+                  Vector3             &tangential_spring);
+
+    /// The elastic energy (2/5) k_n d^{5/2} of the normal spring (the
+    /// tangential one is not counted: energy tests run frictionless)
+    double
+    normal_elastic_energy(const PairConstants &pair, const double overlap);
+
+    /// Rayleigh time pi r sqrt(rho / G) / (0.1631 nu + 0.8766) of a grain
+    /// (PHYSICS.md section 4): the time step must be 0.1-0.2 of it
+    double
+    rayleigh_time(const Material &material, const double radius);
+  } // namespace dem
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,109 @@
+#ifndef grainflow_dem_dem_system_h
+#define grainflow_dem_dem_system_h
+
+#include <grainflow/dem/contact_law.h>
+#include <grainflow/dem/neighbour_search.h>
+#include <grainflow/dem/particles.h>
+
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    /// A species of grain: its material and its contact coefficients with
+    /// every other species and with the walls (PHYSICS.md section 4)
+    struct Species
+    {
+      Material material;
+      double   radius;
+    };
+
+    /// The contact coefficients of the system: restitution and friction,
+    /// grain-grain and grain-wall
+    struct ContactCoefficients
+    {
+      double restitution;
+      double friction;
+      double wall_restitution;
+      double wall_friction;
+    };
+
+    /// An infinite plane through `point`, `normal` its unit normal into
+    /// the granular side
+    struct PlanarWall
+    {
+      Vector3 point;
+      Vector3 normal;
+    };
+
+    /**
+     * Soft-sphere DEM: Hertz-Mindlin contacts with Tsuji damping and
+     * Coulomb sliding between grains and with planar walls, velocity Verlet
+     * with rotation (half kick, drift, forces at the full-step positions,
+     * half kick), cell-list contact search, tangential histories kept per
+     * contact and dropped when it opens.
+     */
+    class DemSystem
+    {
+    public:
+      DemSystem(const std::vector<Species>    &species,
+                const Material                &wall_material,
+                const ContactCoefficients     &coefficients,
+                const std::vector<PlanarWall> &walls,
+                const Vector3                 &gravity);
+
+      Particles &
+      particles();
+      const Particles &
+      particles() const;
+
+      /// one velocity-Verlet step
+      void
+      step(const double time_step);
+
+      /// translational and rotational kinetic energy
+      double
+      kinetic_energy() const;
+      /// Hertz normal-spring energy of the contacts at the last force
+      /// evaluation
+      double
+      elastic_energy() const;
+      /// -sum m g . x
+      double
+      gravitational_energy() const;
+
+      /// the largest stable step: the smallest Rayleigh time of the species
+      /// (the step should be 0.1-0.2 of it, PHYSICS.md section 4)
+      double
+      rayleigh_time() const;
+
+      /// the contact constants of two species, or of a species and the wall
+      /// (which take the grain's own radius and mass)
+      PairConstants
+      pair_constants(const unsigned int i, const unsigned int j) const;
+      PairConstants
+      wall_constants(const unsigned int i) const;
+
+    private:
+      void
+      compute_forces(const double time_step);
+
+      std::vector<Species>    species;
+      Material                wall_material;
+      ContactCoefficients     coefficients;
+      std::vector<PlanarWall> walls;
+      Vector3                 gravity;
+      Particles               grains;
+      CellList                search;
+      /// delta_t per open contact, keyed by (i, j) or (i, wall)
+      std::unordered_map<std::uint64_t, Vector3> springs, new_springs;
+      double                                     elastic        = 0.;
+      bool                                       forces_current = false;
+    };
+  } // namespace dem
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,41 @@
+#ifndef grainflow_dem_particles_h
+#define grainflow_dem_particles_h
+
+#include <grainflow/dem/vector3.h>
+
+#include <vector>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    /**
+     * The grains, stored as arrays (structure of arrays): the force loop
+     * walks positions and velocities contiguously.
+     */
+    struct Particles
+    {
+      std::vector<Vector3>      position, velocity, angular_velocity;
+      std::vector<Vector3>      force, torque;
+      std::vector<double>       radius, mass, moment_of_inertia;
+      std::vector<unsigned int> species;
+
+      /// a solid sphere of the given density: m = 4/3 pi r^3 rho,
+      /// I = 2/5 m r^2
+      void
+      add(const unsigned int species_index,
+          const double       radius,
+          const double       density,
+          const Vector3     &position,
+          const Vector3     &velocity = Vector3());
+
+      std::size_t
+      size() const
+      {
+        return position.size();
+      }
+    };
+  } // namespace dem
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,181 @@
+#include <grainflow/dem/contact_law.h>
+
+#include <cmath>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    namespace
+    {
+      constexpr double pi = 3.14159265358979323846;
+
+      /// 1/E_eff term of one material, (1 - nu^2)/E
+      double
+      normal_compliance(const Material &m)
+      {
+        return (1. - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus;
+      }
+
+      /// 1/G_eff term of one material, 2 (1 + nu)(2 - nu)/E
+      double
+      shear_compliance(const Material &m)
+      {
+        return 2. * (1. + m.poisson_ratio) * (2. - m.poisson_ratio)
+               / m.youngs_modulus;
+      }
+
+      PairConstants
+      make_pair(const Material &a,
+                const Material &b,
+                const double    effective_radius,
+                const double    effective_mass,
+                const double    restitution,
+                const double    friction)
+      {
+        // PHYSICS.md section 4
+        PairConstants p;
+        p.effective_radius = effective_radius;
+        p.effective_mass   = effective_mass;
+        p.effective_modulus
+          = 1. / (normal_compliance(a) + normal_compliance(b));
+        const double shear_modulus
+          = 1. / (shear_compliance(a) + shear_compliance(b));
+        p.normal_stiffness
+          = 4. / 3. * std::sqrt(effective_radius) * p.effective_modulus;
+        p.tangential_stiffness
+          = 8. * std::sqrt(effective_radius) * shear_modulus;
+        const double alpha = damping_from_restitution(restitution);
+        p.normal_damping
+          = alpha * std::sqrt(effective_mass * p.normal_stiffness);
+        p.tangential_damping
+          = alpha * std::sqrt(effective_mass * p.tangential_stiffness);
+        p.friction = friction;
+        return p;
+      }
+    } // namespace
+
+
+
+    double
+    damping_from_restitution(const double restitution)
+    {
+      if (restitution >= 1.)
+        return 0.;
+      const double log_e = std::log(restitution);
+      return std::sqrt(5.) * std::abs(log_e)
+             / std::sqrt(log_e * log_e + pi * pi);
+    }
+
+
+
+    PairConstants
+    PairConstants::particle_pair(const Material &a,
+                                 const double    radius_a,
+                                 const double    mass_a,
+                                 const Material &b,
+                                 const double    radius_b,
+                                 const double    mass_b,
+                                 const double    restitution,
+                                 const double    friction)
+    {
+      return make_pair(a,
+                       b,
+                       1. / (1. / radius_a + 1. / radius_b),
+                       1. / (1. / mass_a + 1. / mass_b),
+                       restitution,
+                       friction);
+    }
+
+
+
+    PairConstants
+    PairConstants::wall_pair(const Material &grain,
+                             const double    radius,
+                             const double    mass,
+                             const Material &wall,
+                             const double    restitution,
+                             const double    friction)
+    {
+      return make_pair(grain, wall, radius, mass, restitution, friction);
+    }
+
+
+
+    double
+    PairConstants::hertz_contact_time(const double impact_speed) const
+    {
+      return 2.87
+             * std::pow(effective_mass * effective_mass
+                          / (effective_radius * effective_modulus
+                             * effective_modulus * impact_speed),
+                        0.2);
+    }
+
+
+
+    Vector3
+    contact_force(const PairConstants &pair,
+                  const Vector3       &normal,
+                  const double         overlap,
+                  const Vector3       &relative_velocity,
+                  const double         time_step,
+                  Vector3             &tangential_spring)
+    {
+      const double  root      = std::sqrt(overlap);
+      const double  quarter   = std::sqrt(root);
+      const double  v_normal  = dot(relative_velocity, normal);
+      const Vector3 v_tangent = relative_velocity - v_normal * normal;
+
+      // normal: Hertz spring and Tsuji dashpot; the overlap grows at
+      // -v_normal (normal points from the partner to this grain)
+      const double normal_force = pair.normal_stiffness * overlap * root
+                                  - pair.normal_damping * quarter * v_normal;
+
+      // tangential history: rotate onto the current contact plane keeping
+      // its length, then add this step's tangential displacement
+      const double spring_length = norm(tangential_spring);
+      tangential_spring -= dot(tangential_spring, normal) * normal;
+      const double projected_length = norm(tangential_spring);
+      if (projected_length > 0.)
+        tangential_spring *= spring_length / projected_length;
+      tangential_spring += time_step * v_tangent;
+
+      const double stiffness = pair.tangential_stiffness * root;
+      const double damping   = pair.tangential_damping * quarter;
+      Vector3      tangential_force
+        = -stiffness * tangential_spring - damping * v_tangent;
+      const double limit     = pair.friction * std::abs(normal_force);
+      const double magnitude = norm(tangential_force);
+      if (magnitude > limit)
+      {
+        // sliding: the force at the Coulomb limit, the spring cut back to
+        // what gives it (so that a stick resumes from the limit)
+        tangential_force *= magnitude > 0. ? limit / magnitude : 0.;
+        tangential_spring
+          = (-1. / stiffness) * (tangential_force + damping * v_tangent);
+      }
+      return normal_force * normal + tangential_force;
+    }
+
+
+
+    double
+    normal_elastic_energy(const PairConstants &pair, const double overlap)
+    {
+      return 0.4 * pair.normal_stiffness * overlap * overlap
+             * std::sqrt(overlap);
+    }
+
+
+
+    double
+    rayleigh_time(const Material &material, const double radius)
+    {
+      const double shear_modulus
+        = material.youngs_modulus / (2. * (1. + material.poisson_ratio));
+      return pi * radius * std::sqrt(material.density / shear_modulus)
+             / (0.1631 * material.poisson_ratio + 0.8766);
+    }
+  } // namespace dem
+} // namespace grainflow

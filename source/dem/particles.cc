@@ -1,0 +1,27 @@
+#include <grainflow/dem/particles.h>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    void
+    Particles::add(const unsigned int species_index,
+                   const double       r,
+                   const double       density,
+                   const Vector3     &x,
+                   const Vector3     &v)
+    {
+      constexpr double pi = 3.14159265358979323846;
+      const double     m  = 4. / 3. * pi * r * r * r * density;
+      position.push_back(x);
+      velocity.push_back(v);
+      angular_velocity.push_back(Vector3());
+      force.push_back(Vector3());
+      torque.push_back(Vector3());
+      radius.push_back(r);
+      mass.push_back(m);
+      moment_of_inertia.push_back(0.4 * m * r * r);
+      species.push_back(species_index);
+    }
+  } // namespace dem
+} // namespace grainflow

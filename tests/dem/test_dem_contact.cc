@@ -1,0 +1,216 @@
+// DEM contact law and integrator (VALIDATION.md M1, M2) and the cell-list
+// search against all pairs.
+#include <grainflow/dem/dem_system.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+#include <set>
+
+using namespace grainflow::dem;
+
+namespace
+{
+  // glass-like grains of seed 001 Tables I-II
+  const Material glass{1e8, 0.22, 2520.};
+
+  struct Collision
+  {
+    double restitution;
+    double contact_time;
+  };
+
+  // two equal grains head-on at relative speed v; integrate until they
+  // separate
+  Collision
+  head_on(const double restitution, const double v)
+  {
+    const double radius = 1e-3;
+    DemSystem    system({{glass, radius}},
+                     glass,
+                     {restitution, 0.4, restitution, 0.4},
+                     {},
+                     Vector3());
+    system.particles().add(0,
+                           radius,
+                           glass.density,
+                           {-radius, 0., 0.},
+                           {0.5 * v, 0., 0.});
+    system.particles().add(0,
+                           radius,
+                           glass.density,
+                           {radius, 0., 0.},
+                           {-0.5 * v, 0., 0.});
+    const double t_c  = system.pair_constants(0, 1).hertz_contact_time(v);
+    const double dt   = t_c / 400.;
+    double       time = 0., touched = -1.;
+    for (unsigned int k = 0; k < 4000; ++k)
+    {
+      system.step(dt);
+      time += dt;
+      const auto  &p       = system.particles();
+      const double overlap = 2. * radius - (p.position[1].x - p.position[0].x);
+      if (overlap > 0. && touched < 0.)
+        touched = time - dt; // they met within the last step
+      if (overlap <= 0. && touched >= 0.)
+        return {(p.velocity[1].x - p.velocity[0].x) / v, time - touched};
+    }
+    ADD_FAILURE() << "the grains did not separate";
+    return {0., 0.};
+  }
+} // namespace
+
+
+
+TEST(M1, DampingFromRestitution)
+{
+  // PHYSICS.md section 4: alpha = 0.0750 for e = 0.9 (to three figures;
+  // evaluated independently in Python: 0.07494953)
+  EXPECT_NEAR(damping_from_restitution(0.9), 0.0749495, 1e-7);
+  EXPECT_EQ(damping_from_restitution(1.), 0.);
+}
+
+
+
+TEST(M1, RestitutionIndependentOfImpactSpeed)
+{
+  for (const double e : {0.9, 0.5})
+    for (const double v : {0.01, 0.03, 0.1, 0.3, 1.})
+    {
+      const Collision c = head_on(e, v);
+      std::cout << "M1: e = " << e << ", v = " << v
+                << " m/s: measured e = " << c.restitution << std::endl;
+      EXPECT_NEAR(c.restitution, e, 0.005 * e) << "v = " << v;
+    }
+}
+
+
+
+TEST(M1, ContactTimeIsHertz)
+{
+  // e -> 1: no damping; t_c = 2.87 (m_eff^2 / (R_eff E_eff^2 v))^{1/5}
+  for (const double v : {0.01, 0.1, 1.})
+  {
+    const Collision c = head_on(1., v);
+    DemSystem       reference({{glass, 1e-3}},
+                        glass,
+                        {1., 0.4, 1., 0.4},
+                        {},
+                        Vector3());
+    reference.particles().add(0, 1e-3, glass.density, Vector3());
+    reference.particles().add(0, 1e-3, glass.density, {1., 0., 0.});
+    const double t_c = reference.pair_constants(0, 1).hertz_contact_time(v);
+    std::cout << "M1: v = " << v << " m/s: contact time " << c.contact_time
+              << " s, Hertz " << t_c << " s, e = " << c.restitution
+              << std::endl;
+    EXPECT_NEAR(c.contact_time, t_c, 0.02 * t_c);
+    EXPECT_NEAR(c.restitution, 1., 1e-4);
+  }
+}
+
+
+
+namespace
+{
+  // 27 grains in a closed box under gravity, e = 1, mu = 0, 1e5 steps of
+  // t_Rayleigh / steps_per_rayleigh_time: the relative drift of kinetic +
+  // elastic + gravitational energy (scaled by the kinetic energy)
+  double
+  energy_drift(const double steps_per_rayleigh_time)
+  {
+    const double            radius = 1e-3, L = 8e-3;
+    std::vector<PlanarWall> box;
+    for (unsigned int d = 0; d < 3; ++d)
+    {
+      Vector3 n;
+      n[d] = 1.;
+      box.push_back({Vector3(), n});
+      Vector3 far;
+      far[d] = L;
+      box.push_back({far, -n});
+    }
+    DemSystem                              system({{glass, radius}},
+                     glass,
+                     {1., 0., 1., 0.},
+                     box,
+                     {0., 0., -9.81});
+    std::mt19937                           random(7);
+    std::uniform_real_distribution<double> speed(-0.2, 0.2);
+    for (unsigned int i = 0; i < 3; ++i)
+      for (unsigned int j = 0; j < 3; ++j)
+        for (unsigned int k = 0; k < 3; ++k)
+          system.particles().add(0,
+                                 radius,
+                                 glass.density,
+                                 {(1.5 + 2.5 * i) * radius,
+                                  (1.5 + 2.5 * j) * radius,
+                                  (1.5 + 2.5 * k) * radius},
+                                 {speed(random), speed(random), speed(random)});
+    const double dt     = system.rayleigh_time() / steps_per_rayleigh_time;
+    const auto   energy = [&]()
+    {
+      return system.kinetic_energy() + system.elastic_energy()
+             + system.gravitational_energy();
+    };
+    system.step(dt);
+    const double initial = energy(), scale = system.kinetic_energy();
+    unsigned int contacts_seen = 0;
+    for (unsigned int step = 1; step < 100000; ++step)
+    {
+      system.step(dt);
+      contacts_seen += system.elastic_energy() > 0.;
+    }
+    const double drift = std::abs(energy() - initial) / scale;
+    std::cout << "M2: 1e5 steps of t_R/" << steps_per_rayleigh_time << " = "
+              << dt << " s, steps with contacts " << contacts_seen
+              << ", energy drift " << drift << " of the kinetic energy"
+              << std::endl;
+    EXPECT_GT(contacts_seen, 10000u); // the grains did collide
+    return drift;
+  }
+} // namespace
+
+
+
+TEST(M2, EnergyConservedWithoutDampingOrFriction)
+{
+  // Velocity Verlet has no secular drift for a smooth force; the Hertz
+  // force is only C^1 where a contact opens or closes, and the error made
+  // there shrinks faster than dt^2 (the drift itself is chaotic: a change
+  // in the last bit of dt changes it by 2x). At t_R/80 the drift is below
+  // 1e-6 (M2); from t_R/20 it falls by more than 16.
+  const double coarse = energy_drift(20.), fine = energy_drift(80.);
+  EXPECT_LT(fine, coarse / 16.);
+  EXPECT_LT(fine, 1e-6);
+}
+
+
+
+TEST(CellList, FindsTheSamePairsAsAllPairs)
+{
+  std::mt19937                           random(3);
+  std::uniform_real_distribution<double> coordinate(0., 0.02),
+    size(0.4e-3, 0.6e-3);
+  std::vector<Vector3> x;
+  std::vector<double>  r;
+  for (unsigned int i = 0; i < 2000; ++i)
+  {
+    x.push_back(
+      {coordinate(random), coordinate(random), 0.3 * coordinate(random)});
+    r.push_back(size(random));
+  }
+  CellList    search;
+  const auto &found = search.find_pairs(x, r, 1e-4);
+  const std::set<std::pair<unsigned int, unsigned int>> cells(found.begin(),
+                                                              found.end());
+  std::set<std::pair<unsigned int, unsigned int>>       all;
+  for (unsigned int i = 0; i < x.size(); ++i)
+    for (unsigned int j = i + 1; j < x.size(); ++j)
+      if (norm(x[i] - x[j]) < r[i] + r[j] + 1e-4)
+        all.emplace(i, j);
+  EXPECT_EQ(cells.size(), found.size()); // no pair twice
+  EXPECT_EQ(cells, all);
+  EXPECT_GT(all.size(), 100u);
+}
