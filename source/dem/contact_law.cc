@@ -1,5 +1,6 @@
 #include <grainflow/dem/contact_law.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace grainflow
@@ -145,7 +146,9 @@ namespace grainflow
       const double damping   = pair.tangential_damping * quarter;
       Vector3      tangential_force
         = -stiffness * tangential_spring - damping * v_tangent;
-      const double limit     = pair.friction * std::abs(normal_force);
+      // Coulomb: no friction while the dashpot pulls (the end of a damped
+      // contact, where the normal force is tensile)
+      const double limit     = pair.friction * std::max(normal_force, 0.);
       const double magnitude = norm(tangential_force);
       if (magnitude > limit)
       {

@@ -114,6 +114,82 @@ TEST(M1, ContactTimeIsHertz)
 
 namespace
 {
+  struct Rebound
+  {
+    double tangential_velocity; ///< v_x after
+    double spin;                ///< R omega_y after
+  };
+
+  // a grain hits the wall z = 0 at normal speed v_n and tangential v_t (along
+  // x), not spinning, no gravity
+  Rebound
+  oblique_impact(const double v_n, const double v_t, const double friction)
+  {
+    const double radius = 1e-3;
+    DemSystem    system({{glass, radius}},
+                     glass,
+                     {0.9, friction, 0.9, friction},
+                     {{Vector3(), {0., 0., 1.}}},
+                     Vector3());
+    system.particles().add(0,
+                           radius,
+                           glass.density,
+                           {0., 0., 1.0001 * radius},
+                           {v_t, 0., -v_n});
+    const double dt = system.wall_constants(0).hertz_contact_time(v_n) / 400.;
+    bool         touched = false;
+    for (unsigned int k = 0; k < 4000; ++k)
+    {
+      system.step(dt);
+      const auto &p = system.particles();
+      if (p.position[0].z < radius)
+        touched = true;
+      else if (touched)
+        return {p.velocity[0].x, radius * p.angular_velocity[0].y};
+    }
+    ADD_FAILURE() << "the grain did not rebound";
+    return {0., 0.};
+  }
+} // namespace
+
+
+
+TEST(M3, ObliqueImpactSlidesAboveTheRollingLimit)
+{
+  // rigid-body impact theory: a grain slides through the whole contact when
+  // v_t / v_n > (7/2) mu (1 + e); then the friction impulse is mu (1 + e) m
+  // v_n, so v_t drops by mu (1 + e) v_n and R omega grows by 5/2 of that.
+  // Below the limit the contact sticks before the end and the impulse stays
+  // under Coulomb's.
+  const double e = 0.9, mu = 0.3, v_n = 0.1;
+  const double limit = 3.5 * mu * (1. + e);
+  for (const double ratio : {2., 4.})
+  {
+    const double  v_t = ratio * limit * v_n;
+    const Rebound r   = oblique_impact(v_n, v_t, mu);
+    std::cout << "M3: v_t/v_n = " << ratio << " x limit: v_t " << v_t << " -> "
+              << r.tangential_velocity << " m/s (rigid theory "
+              << v_t - mu * (1. + e) * v_n << "), R omega " << r.spin
+              << " (theory " << 2.5 * mu * (1. + e) * v_n << ")" << std::endl;
+    EXPECT_NEAR(r.tangential_velocity,
+                v_t - mu * (1. + e) * v_n,
+                0.01 * mu * (1. + e) * v_n);
+    EXPECT_NEAR(r.spin,
+                2.5 * mu * (1. + e) * v_n,
+                0.01 * 2.5 * mu * (1. + e) * v_n);
+  }
+  const double  v_t = 0.25 * limit * v_n;
+  const Rebound r   = oblique_impact(v_n, v_t, mu);
+  std::cout << "M3: v_t/v_n = 0.25 x limit: v_t " << v_t << " -> "
+            << r.tangential_velocity << " m/s, R omega " << r.spin << std::endl;
+  EXPECT_LT(v_t - r.tangential_velocity, 0.9 * mu * (1. + e) * v_n);
+  EXPECT_GT(v_t - r.tangential_velocity, 0.);
+}
+
+
+
+namespace
+{
   // 27 grains in a closed box under gravity, e = 1, mu = 0, 1e5 steps of
   // t_Rayleigh / steps_per_rayleigh_time: the relative drift of kinetic +
   // elastic + gravitational energy (scaled by the kinetic energy)
