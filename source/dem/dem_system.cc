@@ -11,12 +11,14 @@ namespace grainflow
                          const Material                &wall_material,
                          const ContactCoefficients     &coefficients,
                          const std::vector<PlanarWall> &walls,
-                         const Vector3                 &gravity)
+                         const Vector3                 &gravity,
+                         const PeriodicBox             &box)
         : species(species)
         , wall_material(wall_material)
         , coefficients(coefficients)
         , walls(walls)
         , gravity(gravity)
+        , box(box)
     {
     }
 
@@ -76,6 +78,7 @@ namespace grainflow
       }
       elastic = 0.;
       new_springs.clear();
+      open_contacts.clear();
       const auto key = [n](const std::uint64_t i, const std::uint64_t j)
       {
         return i * (n + 64) + j;
@@ -87,11 +90,12 @@ namespace grainflow
       };
 
       for (const auto &[i, j] :
-           search.find_pairs(grains.position, grains.radius))
+           search.find_pairs(grains.position, grains.radius, 0., box))
       {
-        const Vector3 gap      = grains.position[i] - grains.position[j];
-        const double  distance = norm(gap);
-        const double  overlap  = grains.radius[i] + grains.radius[j] - distance;
+        const Vector3 gap
+          = box.nearest_image(grains.position[i] - grains.position[j]);
+        const double distance = norm(gap);
+        const double overlap  = grains.radius[i] + grains.radius[j] - distance;
         if (overlap <= 0.)
           continue;
         const Vector3 normal = (1. / distance) * gap; // from j to i
@@ -112,6 +116,7 @@ namespace grainflow
         grains.torque[i] += cross(arm_i, force);
         grains.torque[j] -= cross(arm_j, force);
         elastic += normal_elastic_energy(pair, overlap);
+        open_contacts.push_back({i, static_cast<int>(j), force, gap});
       }
 
       for (unsigned int w = 0; w < walls.size(); ++w)
@@ -135,6 +140,7 @@ namespace grainflow
           grains.force[i] += force;
           grains.torque[i] += cross(arm, force);
           elastic += normal_elastic_energy(pair, overlap);
+          open_contacts.push_back({i, -1 - static_cast<int>(w), force, -arm});
         }
       std::swap(springs, new_springs);
     }
@@ -161,7 +167,8 @@ namespace grainflow
         compute_forces(0.);
       kick();
       for (unsigned int i = 0; i < n; ++i)
-        grains.position[i] += dt * grains.velocity[i];
+        grains.position[i]
+          = box.wrap(grains.position[i] + dt * grains.velocity[i]);
       compute_forces(dt);
       kick();
       forces_current = true;
@@ -179,6 +186,18 @@ namespace grainflow
              + 0.5 * grains.moment_of_inertia[i]
                  * dot(grains.angular_velocity[i], grains.angular_velocity[i]);
       return energy;
+    }
+
+    const std::vector<Contact> &
+    DemSystem::contacts() const
+    {
+      return open_contacts;
+    }
+
+    const PeriodicBox &
+    DemSystem::periodic_box() const
+    {
+      return box;
     }
 
     double

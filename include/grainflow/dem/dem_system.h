@@ -39,6 +39,18 @@ namespace grainflow
       Vector3 normal;
     };
 
+    /// A contact of the last force evaluation: the force on grain i and the
+    /// branch vector from its partner's centre (or, for a wall, from the
+    /// contact point) to i's centre, nearest image taken
+    struct Contact
+    {
+      unsigned int i;
+      /// the partner grain, or -1 - (wall index)
+      int     j;
+      Vector3 force;
+      Vector3 branch;
+    };
+
     /**
      * Soft-sphere DEM: Hertz-Mindlin contacts with Tsuji damping and
      * Coulomb sliding between grains and with planar walls, velocity Verlet
@@ -53,7 +65,8 @@ namespace grainflow
                 const Material                &wall_material,
                 const ContactCoefficients     &coefficients,
                 const std::vector<PlanarWall> &walls,
-                const Vector3                 &gravity);
+                const Vector3                 &gravity,
+                const PeriodicBox             &box = PeriodicBox());
 
       Particles &
       particles();
@@ -67,6 +80,12 @@ namespace grainflow
       /// translational and rotational kinetic energy
       double
       kinetic_energy() const;
+      /// the contacts of the last force evaluation
+      const std::vector<Contact> &
+      contacts() const;
+      const PeriodicBox &
+      periodic_box() const;
+
       /// Hertz normal-spring energy of the contacts at the last force
       /// evaluation
       double
@@ -96,6 +115,8 @@ namespace grainflow
       ContactCoefficients     coefficients;
       std::vector<PlanarWall> walls;
       Vector3                 gravity;
+      PeriodicBox             box;
+      std::vector<Contact>    open_contacts;
       Particles               grains;
       CellList                search;
       /// delta_t per open contact, keyed by (i, j) or (i, wall)

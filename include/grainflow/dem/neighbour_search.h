@@ -11,6 +11,24 @@ namespace grainflow
   namespace dem
   {
     /**
+     * The box of the periodic axes: a grain leaving through upper[d] comes
+     * back at lower[d] along every periodic axis d; gaps between grains are
+     * taken to the nearest image.
+     */
+    struct PeriodicBox
+    {
+      Vector3 lower, upper;
+      bool    periodic[3] = {false, false, false};
+
+      /// the shortest of the images of the gap x_i - x_j
+      Vector3
+      nearest_image(Vector3 gap) const;
+      /// x moved into the box along the periodic axes
+      Vector3
+      wrap(Vector3 x) const;
+    };
+
+    /**
      * Cell-list neighbour search: the grains are sorted into cubic cells
      * no smaller than the largest contact distance, and only the 27 cells
      * around each one are searched, so a search costs O(N) (issue 5).
@@ -22,7 +40,8 @@ namespace grainflow
       const std::vector<std::pair<unsigned int, unsigned int>> &
       find_pairs(const std::vector<Vector3> &positions,
                  const std::vector<double>  &radii,
-                 const double                skin = 0.);
+                 const double                skin = 0.,
+                 const PeriodicBox          &box  = PeriodicBox());
 
     private:
       std::vector<unsigned int>                          cell_start;

@@ -1,0 +1,92 @@
+// DEM coarse graining (VALIDATION.md M4): in a static periodic column the
+// coarse-grained contact stress sigma_zz equals the overburden weight.
+#include <grainflow/dem/coarse_graining.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <random>
+
+using namespace grainflow::dem;
+
+TEST(M4, StaticColumnCarriesItsOverburden)
+{
+  // 2 mm grains (10 % polydisperse) of a softened glass (E = 1e7 Pa, seed
+  // 002 section 3.1), settled under gravity on a flat floor in a box
+  // periodic along x and y
+  const Material glass{1e7, 0.22, 2520.};
+  const double   d = 2e-3, side = 5 * d, g = 9.81;
+  PeriodicBox    box;
+  box.upper       = {side, side, 0.};
+  box.periodic[0] = true;
+  box.periodic[1] = true;
+  DemSystem                              system({{glass, 0.5 * d}},
+                   glass,
+                   {0.5, 0.4, 0.5, 0.4},
+                   {{Vector3(), {0., 0., 1.}}},
+                   {0., 0., -g},
+                   box);
+  std::mt19937                           random(11);
+  std::uniform_real_distribution<double> jitter(-0.05 * d, 0.05 * d),
+    size(0.45 * d, 0.55 * d);
+  for (unsigned int k = 0; k < 10; ++k)
+    for (unsigned int j = 0; j < 5; ++j)
+      for (unsigned int i = 0; i < 5; ++i)
+        system.particles().add(0,
+                               size(random),
+                               glass.density,
+                               {(i + 0.5) * d + jitter(random),
+                                (j + 0.5) * d + jitter(random),
+                                (k + 0.6) * 1.1 * d});
+  const double dt      = 0.1 * system.rayleigh_time();
+  unsigned int steps   = 0;
+  double       kinetic = 0., potential_drop = 0.;
+  const double start = system.gravitational_energy();
+  do
+  {
+    for (unsigned int k = 0; k < 1000; ++k)
+      system.step(dt);
+    steps += 1000;
+    kinetic        = system.kinetic_energy();
+    potential_drop = start - system.gravitational_energy();
+  } while (kinetic > 1e-8 * potential_drop && steps < 400000);
+  const auto &p = system.particles();
+  std::cout << "M4: settled in " << steps << " steps of " << dt
+            << " s, kinetic energy " << kinetic / potential_drop
+            << " of the potential energy released" << std::endl;
+  ASSERT_LT(kinetic, 1e-8 * potential_drop) << "the column did not settle";
+
+  double top = 0.;
+  for (unsigned int i = 0; i < p.size(); ++i)
+    top = std::max(top, p.position[i].z);
+  const Slabs  slabs{2, 0., top, 8, side * side};
+  const auto   stress = slab_contact_stress(system, slabs);
+  const double h      = slabs.width();
+  // the weight above, by grain centres, averaged over each slab
+  for (unsigned int k = 0; k + 1 < slabs.n; ++k)
+  {
+    const double a          = k * h;
+    double       overburden = 0.;
+    for (unsigned int i = 0; i < p.size(); ++i)
+      overburden += p.mass[i] * g
+                    * std::min(std::max(p.position[i].z - a, 0.), h) / h
+                    / slabs.area;
+    std::cout << "M4: slab " << k << ": sigma_zz " << stress[k][8]
+              << " Pa, overburden " << overburden << " Pa" << std::endl;
+    EXPECT_NEAR(stress[k][8], overburden, 0.01 * overburden);
+  }
+  // over the whole column the contact stress is symmetric, because every
+  // grain's torques balance (a slab alone is not a closed system, and
+  // carries a couple at its faces)
+  std::array<double, 9> total{};
+  for (const auto &slab : stress)
+    for (unsigned int c = 0; c < 9; ++c)
+      total[c] += slab[c];
+  std::cout << "M4: whole column: sigma_xz " << total[2] << ", sigma_zx "
+            << total[6] << ", sigma_yz " << total[5] << ", sigma_zy "
+            << total[7] << ", sigma_zz " << total[8] << " (sums over slabs, Pa)"
+            << std::endl;
+  EXPECT_NEAR(total[2], total[6], 1e-3 * total[8]);
+  EXPECT_NEAR(total[5], total[7], 1e-3 * total[8]);
+}
