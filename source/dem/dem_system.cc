@@ -44,12 +44,18 @@ namespace grainflow
     DemSystem::pair_constants(const unsigned int i, const unsigned int j) const
     {
       const unsigned int a = grains.species[i], b = grains.species[j];
+      // a frozen grain has infinite mass: m_eff is the mobile one's
+      const auto mass = [this](const unsigned int k)
+      {
+        return grains.frozen[k] ? std::numeric_limits<double>::infinity()
+                                : grains.mass[k];
+      };
       return PairConstants::particle_pair(species[a].material,
                                           grains.radius[i],
-                                          grains.mass[i],
+                                          mass(i),
                                           species[b].material,
                                           grains.radius[j],
-                                          grains.mass[j],
+                                          mass(j),
                                           coefficients.restitution,
                                           coefficients.friction);
     }
@@ -92,6 +98,8 @@ namespace grainflow
       for (const auto &[i, j] :
            search.find_pairs(grains.position, grains.radius, 0., box))
       {
+        if (grains.frozen[i] && grains.frozen[j])
+          continue;
         const Vector3 gap
           = box.nearest_image(grains.position[i] - grains.position[j]);
         const double distance = norm(gap);
@@ -122,6 +130,8 @@ namespace grainflow
       for (unsigned int w = 0; w < walls.size(); ++w)
         for (unsigned int i = 0; i < n; ++i)
         {
+          if (grains.frozen[i])
+            continue;
           const double distance
             = dot(grains.position[i] - walls[w].point, walls[w].normal);
           const double overlap = grains.radius[i] - distance;
@@ -154,11 +164,12 @@ namespace grainflow
       const auto         kick = [&]()
       {
         for (unsigned int i = 0; i < n; ++i)
-        {
-          grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
-          grains.angular_velocity[i]
-            += (0.5 * dt / grains.moment_of_inertia[i]) * grains.torque[i];
-        }
+          if (!grains.frozen[i])
+          {
+            grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
+            grains.angular_velocity[i]
+              += (0.5 * dt / grains.moment_of_inertia[i]) * grains.torque[i];
+          }
       };
       // the forces of the previous step are those at the current positions,
       // unless the grains were changed since: then evaluate them there, with
@@ -181,10 +192,12 @@ namespace grainflow
     {
       double energy = 0.;
       for (unsigned int i = 0; i < grains.size(); ++i)
-        energy
-          += 0.5 * grains.mass[i] * dot(grains.velocity[i], grains.velocity[i])
-             + 0.5 * grains.moment_of_inertia[i]
-                 * dot(grains.angular_velocity[i], grains.angular_velocity[i]);
+        if (!grains.frozen[i])
+          energy += 0.5 * grains.mass[i]
+                      * dot(grains.velocity[i], grains.velocity[i])
+                    + 0.5 * grains.moment_of_inertia[i]
+                        * dot(grains.angular_velocity[i],
+                              grains.angular_velocity[i]);
       return energy;
     }
 
@@ -211,7 +224,8 @@ namespace grainflow
     {
       double energy = 0.;
       for (unsigned int i = 0; i < grains.size(); ++i)
-        energy -= grains.mass[i] * dot(gravity, grains.position[i]);
+        if (!grains.frozen[i])
+          energy -= grains.mass[i] * dot(gravity, grains.position[i]);
       return energy;
     }
 

@@ -9,7 +9,8 @@ namespace grainflow
                    const double       r,
                    const double       density,
                    const Vector3     &x,
-                   const Vector3     &v)
+                   const Vector3     &v,
+                   const bool         is_frozen)
     {
       constexpr double pi = 3.14159265358979323846;
       const double     m  = 4. / 3. * pi * r * r * r * density;
@@ -22,6 +23,7 @@ namespace grainflow
       mass.push_back(m);
       moment_of_inertia.push_back(0.4 * m * r * r);
       species.push_back(species_index);
+      frozen.push_back(is_frozen);
     }
   } // namespace dem
 } // namespace grainflow

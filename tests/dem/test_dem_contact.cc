@@ -88,6 +88,33 @@ TEST(M1, RestitutionIndependentOfImpactSpeed)
 
 
 
+TEST(M1, FrozenGrainActsAsInfiniteMass)
+{
+  // a grain onto a frozen one (a rough base): e as on a wall, the frozen
+  // grain stays put
+  const double radius = 1e-3, v = 0.1;
+  DemSystem    system({{glass, radius}},
+                   glass,
+                   {0.9, 0.4, 0.9, 0.4},
+                   {},
+                   Vector3());
+  system.particles().add(0, radius, glass.density, Vector3(), Vector3(), true);
+  system.particles().add(0,
+                         radius,
+                         glass.density,
+                         {2.0001 * radius, 0., 0.},
+                         {-v, 0., 0.});
+  const double dt = system.pair_constants(0, 1).hertz_contact_time(v) / 400.;
+  for (unsigned int k = 0; k < 1200; ++k)
+    system.step(dt);
+  const auto &p = system.particles();
+  EXPECT_NEAR(p.velocity[1].x, 0.9 * v, 0.005 * 0.9 * v);
+  EXPECT_EQ(p.position[0].x, 0.);
+  EXPECT_EQ(p.velocity[0].x, 0.);
+}
+
+
+
 TEST(M1, ContactTimeIsHertz)
 {
   // e -> 1: no damping; t_c = 2.87 (m_eff^2 / (R_eff E_eff^2 v))^{1/5}

@@ -19,6 +19,9 @@ namespace grainflow
       std::vector<Vector3>      force, torque;
       std::vector<double>       radius, mass, moment_of_inertia;
       std::vector<unsigned int> species;
+      /// a frozen grain (rough walls, seed 001/003 bases) moves only with
+      /// the velocity it was given, and has infinite mass in its contacts
+      std::vector<char> frozen;
 
       /// a solid sphere of the given density: m = 4/3 pi r^3 rho,
       /// I = 2/5 m r^2
@@ -27,7 +30,8 @@ namespace grainflow
           const double       radius,
           const double       density,
           const Vector3     &position,
-          const Vector3     &velocity = Vector3());
+          const Vector3     &velocity  = Vector3(),
+          const bool         is_frozen = false);
 
       std::size_t
       size() const
