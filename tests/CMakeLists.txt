@@ -100,8 +100,9 @@ foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute)
 endforeach()
 
 # DEM reference module (VALIDATION.md M1-M6).
-grainflow_gtest(dem_tests dem/test_dem_contact.cc dem/test_dem_coarse_graining.cc)
-foreach(_case M1 M2 M3 M4 CellList)
+grainflow_gtest(dem_tests dem/test_dem_contact.cc dem/test_dem_coarse_graining.cc
+  dem/test_dem_chute.cc)
+foreach(_case M1 M2 M3 M4 M6 CellList)
   add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
   set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
 endforeach()

@@ -5,9 +5,11 @@
 
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/version.h>
+#include <grainflow/dem/dem_run.h>
 #include <grainflow/simulator/simulator.h>
 
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -24,6 +26,8 @@ namespace
         << ": dense granular mixtures, mu(I) flow and segregation\n\n"
            "Usage:\n"
            "  grainflow run FILE.prm        run the scene FILE.prm describes\n"
+           "  grainflow dem FILE.prm        run the DEM periodic chute of\n"
+           "                                FILE.prm's DEM section\n"
            "  grainflow print-parameters    every entry with its default,\n"
            "                                range and documentation\n"
            "  grainflow print-parameters --prm   the same as a parameter file\n"
@@ -38,8 +42,18 @@ namespace
     return dealii::Utilities::MPI::this_mpi_process(comm) == 0;
   }
 
+  /**
+   * Read FILE.prm with the entries `declare` declares, then call `body`:
+   * every bad input (unreadable file, unknown entry, value out of range,
+   * InputError) gives file:line: entry and exit status 2 before anything
+   * is written; a NumericalFailure exit status 1.
+   */
   int
-  run(const std::string &file, MPI_Comm comm)
+  run_parameter_file(
+    const std::string                                     &file,
+    MPI_Comm                                               comm,
+    const std::function<void(dealii::ParameterHandler &)> &declare,
+    const std::function<void(dealii::ParameterHandler &)> &body)
   {
     auto error = [&](const std::string &message)
     {
@@ -54,7 +68,7 @@ namespace
     }
 
     dealii::ParameterHandler prm;
-    grainflow::simulator::declare_parameters(prm);
+    declare(prm);
     try
     {
       prm.parse_input(file);
@@ -70,8 +84,7 @@ namespace
 
     try
     {
-      grainflow::simulator::Simulator<2> simulator(prm, comm);
-      simulator.run();
+      body(prm);
     }
     catch (const grainflow::InputError &e)
     {
@@ -125,16 +138,37 @@ main(int argc, char **argv)
                    | dealii::ParameterHandler::KeepDeclarationOrder));
       return 0;
     }
-    if (command == "run")
+    if (command == "run" || command == "dem")
     {
       if (argc != 3)
       {
         if (is_root(comm))
-          std::cerr << "grainflow: error: usage: grainflow run FILE.prm"
-                    << std::endl;
+          std::cerr << "grainflow: error: usage: grainflow " << command
+                    << " FILE.prm" << std::endl;
         return exit_bad_input;
       }
-      return run(argv[2], comm);
+      if (command == "run")
+        return run_parameter_file(
+          argv[2],
+          comm,
+          grainflow::simulator::declare_parameters,
+          [&](dealii::ParameterHandler &prm)
+          {
+            grainflow::simulator::Simulator<2> simulator(prm, comm);
+            simulator.run();
+          });
+      // the DEM module runs on one process (threads later)
+      return run_parameter_file(
+        argv[2],
+        comm,
+        grainflow::dem::DemParameters::declare_parameters,
+        [&](dealii::ParameterHandler &prm)
+        {
+          const auto parameters
+            = grainflow::dem::DemParameters::parse_parameters(prm);
+          if (is_root(comm))
+            grainflow::dem::run_periodic_chute(parameters, true);
+        });
     }
     if (is_root(comm))
     {

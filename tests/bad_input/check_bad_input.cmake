@@ -1,4 +1,4 @@
-# Run `grainflow run PRM` in WORKDIR and check the bad-input contract:
+# Run `grainflow run PRM` (or the prm's "# command:") in WORKDIR and check the bad-input contract:
 # exit status 2, a message naming the file (and line and entry where the
 # prm's "# expect:" line says so), and no output directory created.
 # Variables: GRAINFLOW, PRM, WORKDIR, optionally EXPECT (a regex).
@@ -17,7 +17,16 @@ if(EXISTS ${PRM})
   configure_file(${PRM} ${_parent}/${_name} @ONLY)
   set(PRM ${_parent}/${_name})
 endif()
-execute_process(COMMAND ${GRAINFLOW} run ${PRM}
+# the grainflow command: `run`, or what the prm's "# command:" line says
+set(_command run)
+if(EXISTS ${PRM})
+  file(STRINGS ${PRM} _command_lines REGEX "^# command: ")
+  if(_command_lines)
+    list(GET _command_lines 0 _command)
+    string(REGEX REPLACE "^# command: " "" _command "${_command}")
+  endif()
+endif()
+execute_process(COMMAND ${GRAINFLOW} ${_command} ${PRM}
   WORKING_DIRECTORY ${WORKDIR}
   RESULT_VARIABLE _status
   OUTPUT_VARIABLE _out

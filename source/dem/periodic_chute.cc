@@ -1,0 +1,317 @@
+#include <grainflow/core/input_error.h>
+#include <grainflow/dem/periodic_chute.h>
+
+#include <deal.II/base/patterns.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    namespace
+    {
+      constexpr double pi = 3.14159265358979323846;
+
+      std::vector<double>
+      parse_list(dealii::ParameterHandler &prm, const std::string &name)
+      {
+        std::vector<double> values;
+        std::istringstream  in(prm.get(name));
+        std::string         item;
+        while (std::getline(in, item, ','))
+          values.push_back(std::stod(item));
+        return values;
+      }
+    } // namespace
+
+
+
+    void
+    DemParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using dealii::Patterns::Double;
+      using dealii::Patterns::Integer;
+      using dealii::Patterns::List;
+      prm.enter_subsection("DEM");
+      prm.enter_subsection("Mixture");
+      prm.declare_entry("Diameters",
+                        "3e-3, 2e-3",
+                        List(Double(0.)),
+                        "Mean grain diameter of each species [m] (seed 003: "
+                        "3 and 2 mm).");
+      prm.declare_entry("Volume fractions",
+                        "0.5, 0.5",
+                        List(Double(0., 1.)),
+                        "Share of the grain volume of each species; they "
+                        "must add up to 1.");
+      prm.declare_entry("Densities",
+                        "2500, 2500",
+                        List(Double(0.)),
+                        "Grain density of each species [kg/m^3].");
+      prm.declare_entry("Young's modulus",
+                        "1e7",
+                        Double(0.),
+                        "E of the grains [Pa]; softened values 1e7-1e9 do "
+                        "not change steady flow or segregation (seed 002 "
+                        "section 3.1).");
+      prm.declare_entry("Poisson ratio", "0.22", Double(0., 0.5), "nu.");
+      prm.declare_entry("Polydispersity",
+                        "0.1",
+                        Double(0., 0.5),
+                        "Half-width of the uniform spread of each "
+                        "species' diameters, as a fraction of the mean "
+                        "(issue 5: 10 %).");
+      prm.leave_subsection();
+      prm.enter_subsection("Contact");
+      prm.declare_entry("Restitution",
+                        "0.9",
+                        Double(0., 1.),
+                        "Normal coefficient of restitution e; the Tsuji "
+                        "damping follows from it (PHYSICS.md section 4).");
+      prm.declare_entry("Friction", "0.4", Double(0.), "Grain-grain mu.");
+      prm.leave_subsection();
+      prm.enter_subsection("Chute");
+      prm.declare_entry("Inclination angle",
+                        "24",
+                        Double(0., 60.),
+                        "theta [deg].");
+      prm.declare_entry("Length",
+                        "0.03",
+                        Double(0.),
+                        "Periodic length along x [m].");
+      prm.declare_entry("Width",
+                        "0.015",
+                        Double(0.),
+                        "Periodic width along y [m].");
+      prm.declare_entry("Depth",
+                        "0.03",
+                        Double(0.),
+                        "Depth of the bed at a solids fraction of 0.6 [m]; "
+                        "sets the number of grains.");
+      prm.declare_entry("Gravity", "9.81", Double(0.), "g [m/s^2].");
+      prm.leave_subsection();
+      prm.enter_subsection("Time stepping");
+      prm.declare_entry("Time step",
+                        "0.1",
+                        Double(0.),
+                        "As a fraction of the Rayleigh time of the smallest "
+                        "grains; at most 0.2 (PHYSICS.md section 4).");
+      prm.declare_entry("End time", "1", Double(0.), "[s].");
+      prm.declare_entry("Averaging start",
+                        "0.5",
+                        Double(0.),
+                        "Profiles are averaged from this time to the end [s].");
+      prm.declare_entry("Random seed", "1", Integer(0), "Of the insertion.");
+      prm.leave_subsection();
+      prm.enter_subsection("Output");
+      prm.declare_entry("Directory",
+                        "output/dem",
+                        dealii::Patterns::DirectoryName(),
+                        "Where the run writes.");
+      prm.declare_entry("Slabs",
+                        "20",
+                        Integer(1),
+                        "Slabs across the depth for the profiles.");
+      prm.leave_subsection();
+      prm.leave_subsection();
+    }
+
+
+
+    DemParameters
+    DemParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      DemParameters p;
+      prm.enter_subsection("DEM");
+      prm.enter_subsection("Mixture");
+      const auto   diameters = parse_list(prm, "Diameters");
+      const auto   fractions = parse_list(prm, "Volume fractions");
+      const auto   densities = parse_list(prm, "Densities");
+      const double E         = prm.get_double("Young's modulus"),
+                   nu        = prm.get_double("Poisson ratio");
+      p.polydispersity       = prm.get_double("Polydispersity");
+      prm.leave_subsection();
+      const std::string mixture = "DEM/Mixture/";
+      require_input(fractions.size() == diameters.size(),
+                    mixture + "Volume fractions",
+                    "give one fraction per diameter");
+      require_input(densities.size() == diameters.size(),
+                    mixture + "Densities",
+                    "give one density per diameter");
+      double sum = 0.;
+      for (const double f : fractions)
+        sum += f;
+      require_input(std::abs(sum - 1.) < 1e-9,
+                    mixture + "Volume fractions",
+                    "the fractions add up to " + std::to_string(sum)
+                      + ", not 1");
+      for (unsigned int s = 0; s < diameters.size(); ++s)
+      {
+        require_input(diameters[s] > 0.,
+                      mixture + "Diameters",
+                      "diameters must be positive");
+        require_input(densities[s] > 0.,
+                      mixture + "Densities",
+                      "densities must be positive");
+        p.species.push_back(
+          {diameters[s], fractions[s], {E, nu, densities[s]}});
+      }
+      prm.enter_subsection("Contact");
+      p.contact.restitution      = prm.get_double("Restitution");
+      p.contact.friction         = prm.get_double("Friction");
+      p.contact.wall_restitution = p.contact.restitution;
+      p.contact.wall_friction    = p.contact.friction;
+      require_input(p.contact.restitution > 0.,
+                    "DEM/Contact/Restitution",
+                    "e must be positive (e = 0 needs infinite damping)");
+      prm.leave_subsection();
+      p.base_material = p.species.back().material;
+      prm.enter_subsection("Chute");
+      p.angle   = prm.get_double("Inclination angle") * pi / 180.;
+      p.length  = prm.get_double("Length");
+      p.width   = prm.get_double("Width");
+      p.depth   = prm.get_double("Depth");
+      p.gravity = prm.get_double("Gravity");
+      prm.leave_subsection();
+      double largest = 0.;
+      for (const auto &s : p.species)
+        largest = std::max(largest, s.diameter * (1. + p.polydispersity));
+      // the periodic search meets a pair through one image only
+      require_input(p.length > 3. * largest,
+                    "DEM/Chute/Length",
+                    "the periodic length must exceed 3 grain diameters");
+      require_input(p.width > 3. * largest,
+                    "DEM/Chute/Width",
+                    "the periodic width must exceed 3 grain diameters");
+      prm.enter_subsection("Time stepping");
+      p.time_step_fraction = prm.get_double("Time step");
+      p.end_time           = prm.get_double("End time");
+      p.averaging_start    = prm.get_double("Averaging start");
+      p.seed               = prm.get_integer("Random seed");
+      prm.leave_subsection();
+      require_input(p.time_step_fraction > 0. && p.time_step_fraction <= 0.2,
+                    "DEM/Time stepping/Time step",
+                    "the step must be a fraction in (0, 0.2] of the Rayleigh "
+                    "time (PHYSICS.md section 4); got "
+                      + std::to_string(p.time_step_fraction));
+      require_input(p.averaging_start < p.end_time,
+                    "DEM/Time stepping/Averaging start",
+                    "the averaging must start before the end time");
+      prm.enter_subsection("Output");
+      p.directory = prm.get("Directory");
+      p.slabs     = prm.get_integer("Slabs");
+      prm.leave_subsection();
+      prm.leave_subsection();
+      return p;
+    }
+
+
+
+    DemSystem
+    build_periodic_chute(const DemParameters &p)
+    {
+      std::vector<Species> species;
+      double               smallest = p.species[0].diameter;
+      for (const auto &s : p.species)
+      {
+        species.push_back(
+          {s.material, 0.5 * s.diameter * (1. - p.polydispersity)});
+        smallest = std::min(smallest, s.diameter);
+      }
+      // the frozen base grains are a species of their own
+      species.push_back({p.base_material, 0.5 * smallest});
+      PeriodicBox box;
+      box.upper       = {p.length, p.width, 0.};
+      box.periodic[0] = true;
+      box.periodic[1] = true;
+      DemSystem                              system(species,
+                       p.base_material,
+                       p.contact,
+                       {},
+                       {p.gravity * std::sin(p.angle),
+                                                     0.,
+                                                     -p.gravity * std::cos(p.angle)},
+                       box);
+      Particles                             &grains = system.particles();
+      std::mt19937                           random(p.seed);
+      std::uniform_real_distribution<double> unit(0., 1.);
+
+      // base: one layer of frozen grains of the smallest diameter, jittered
+      // vertically by a quarter diameter (rough, seed 003)
+      const unsigned int nx
+        = std::max(1, static_cast<int>(p.length / smallest)),
+        ny = std::max(1, static_cast<int>(p.width / smallest));
+      for (unsigned int i = 0; i < nx; ++i)
+        for (unsigned int j = 0; j < ny; ++j)
+          grains.add(species.size() - 1,
+                     0.5 * smallest,
+                     p.base_material.density,
+                     {(i + 0.5) * p.length / nx,
+                      (j + 0.5) * p.width / ny,
+                      0.25 * smallest * unit(random)},
+                     Vector3(),
+                     true);
+
+      // mobile grains: the volume 0.6 depth L W shared by fraction, placed
+      // at random in a column of twice the depth, rejecting overlaps
+      const double              column = 2.5 * p.depth;
+      const double              floor  = smallest;
+      std::vector<double>       radii;
+      std::vector<unsigned int> kinds;
+      for (unsigned int s = 0; s < p.species.size(); ++s)
+      {
+        const double target
+          = 0.6 * p.depth * p.length * p.width * p.species[s].volume_fraction;
+        double volume = 0.;
+        while (volume < target)
+        {
+          const double r = 0.5 * p.species[s].diameter
+                           * (1. + p.polydispersity * (2. * unit(random) - 1.));
+          radii.push_back(r);
+          kinds.push_back(s);
+          volume += 4. / 3. * pi * r * r * r;
+        }
+      }
+      // largest first: they are the hardest to place
+      std::vector<unsigned int> order(radii.size());
+      for (unsigned int k = 0; k < order.size(); ++k)
+        order[k] = k;
+      std::sort(order.begin(),
+                order.end(),
+                [&](unsigned int a, unsigned int b)
+                {
+                  return radii[a] > radii[b];
+                });
+      const unsigned int n_base = grains.size();
+      for (const unsigned int k : order)
+      {
+        const double r      = radii[k];
+        bool         placed = false;
+        for (unsigned int attempt = 0; attempt < 100000 && !placed; ++attempt)
+        {
+          const Vector3 x{unit(random) * p.length,
+                          unit(random) * p.width,
+                          floor + r + unit(random) * (column - 2. * r)};
+          placed = true;
+          for (unsigned int m = n_base; m < grains.size() && placed; ++m)
+          {
+            const double  reach = r + grains.radius[m];
+            const Vector3 gap   = box.nearest_image(x - grains.position[m]);
+            placed              = dot(gap, gap) >= reach * reach;
+          }
+          if (placed)
+            grains.add(kinds[k], r, p.species[kinds[k]].material.density, x);
+        }
+        if (!placed)
+          throw InputError("DEM/Chute/Depth",
+                           "cannot place the grains without overlap in the "
+                           "insertion column: make the chute longer or wider");
+      }
+      return system;
+    }
+  } // namespace dem
+} // namespace grainflow
