@@ -31,6 +31,7 @@ namespace
            "  grainflow print-parameters    every entry with its default,\n"
            "                                range and documentation\n"
            "  grainflow print-parameters --prm   the same as a parameter file\n"
+           "  grainflow print-parameters dem [--prm]   the same for `dem`\n"
            "  grainflow --help | --version\n\n"
            "Exit status: 0 success, 2 bad input (the message names file, line\n"
            "and entry; nothing is written), 1 numerical failure.\n";
@@ -126,9 +127,26 @@ main(int argc, char **argv)
     }
     if (command == "print-parameters")
     {
+      // `print-parameters [dem] [--prm]`: the entries of `run`, or of `dem`
+      bool dem = false, as_prm = false;
+      for (int a = 2; a < argc; ++a)
+      {
+        const std::string option = argv[a];
+        dem |= option == "dem";
+        as_prm |= option == "--prm";
+        if (option != "dem" && option != "--prm")
+        {
+          if (is_root(comm))
+            std::cerr << "grainflow: error: unknown option '" << option
+                      << "' of print-parameters" << std::endl;
+          return exit_bad_input;
+        }
+      }
       dealii::ParameterHandler prm;
-      grainflow::simulator::declare_parameters(prm);
-      const bool as_prm = argc > 2 && std::string(argv[2]) == "--prm";
+      if (dem)
+        grainflow::dem::DemParameters::declare_parameters(prm);
+      else
+        grainflow::simulator::declare_parameters(prm);
       if (is_root(comm))
         prm.print_parameters(
           std::cout,

@@ -1,11 +1,14 @@
 # --version, --help and print-parameters exit 0 and say what they should.
-foreach(_args "--version" "--help" "print-parameters" "print-parameters;--prm")
+foreach(_args "--version" "--help" "print-parameters" "print-parameters;--prm"
+              "print-parameters;dem")
   execute_process(COMMAND ${GRAINFLOW} ${_args}
     RESULT_VARIABLE _status OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
   if(NOT _status EQUAL 0)
     message(FATAL_ERROR "grainflow ${_args}: exit status ${_status}: ${_err}")
   endif()
-  set(_ok_${_args} "${_out}")
+  # one variable per command line: "print-parameters;dem" -> ..._dem
+  string(REPLACE ";" "_" _key "${_args}")
+  set(_ok_${_key} "${_out}")
 endforeach()
 if(NOT _ok_--version MATCHES "grainflow [0-9]+\\.[0-9]+\\.[0-9]+")
   message(FATAL_ERROR "--version: ${_ok_--version}")
@@ -20,6 +23,12 @@ endforeach()
 if(NOT _ok_print-parameters MATCHES "Bercovier")
   message(FATAL_ERROR "print-parameters lacks the documentation strings")
 endif()
+# the DEM entries, with their documentation
+foreach(_entry "Volume fractions" "Restitution" "Rayleigh")
+  if(NOT _ok_print-parameters_dem MATCHES "${_entry}")
+    message(FATAL_ERROR "print-parameters dem lacks '${_entry}'")
+  endif()
+endforeach()
 execute_process(COMMAND ${GRAINFLOW} frobnicate RESULT_VARIABLE _status
   OUTPUT_QUIET ERROR_QUIET)
 if(NOT _status EQUAL 2)
