@@ -286,7 +286,46 @@ namespace grainflow
                 {
                   return radii[a] > radii[b];
                 });
-      const unsigned int n_base = grains.size();
+      // rejection sampling against the grains already placed, found through
+      // a grid of buckets one largest diameter wide (periodic in x and y),
+      // so that the insertion costs O(N)
+      const double bucket = 2. * radii[order.front()];
+      const int    bx     = std::max(1, static_cast<int>(p.length / bucket)),
+                by        = std::max(1, static_cast<int>(p.width / bucket)),
+                bz        = static_cast<int>(column / bucket) + 2;
+      std::vector<std::vector<unsigned int>> buckets(
+        static_cast<std::size_t>(bx) * by * bz);
+      const auto bucket_of = [&](const Vector3 &x, int &i, int &j, int &k)
+      {
+        i = std::min(bx - 1, static_cast<int>(x.x / p.length * bx));
+        j = std::min(by - 1, static_cast<int>(x.y / p.width * by));
+        k = std::min(bz - 1, static_cast<int>(x.z / bucket));
+      };
+      const auto flat = [&](const int i, const int j, const int k)
+      {
+        return (static_cast<std::size_t>(k) * by + ((j + by) % by)) * bx
+               + ((i + bx) % bx);
+      };
+      const auto overlaps = [&](const Vector3 &x, const double r)
+      {
+        int i, j, k;
+        bucket_of(x, i, j, k);
+        for (int dk = -1; dk <= 1; ++dk)
+        {
+          if (k + dk < 0 || k + dk >= bz)
+            continue;
+          for (int dj = -1; dj <= 1; ++dj)
+            for (int di = -1; di <= 1; ++di)
+              for (const unsigned int m : buckets[flat(i + di, j + dj, k + dk)])
+              {
+                const double  reach = r + grains.radius[m];
+                const Vector3 gap   = box.nearest_image(x - grains.position[m]);
+                if (dot(gap, gap) < reach * reach)
+                  return true;
+              }
+        }
+        return false;
+      };
       for (const unsigned int k : order)
       {
         const double r      = radii[k];
@@ -296,15 +335,13 @@ namespace grainflow
           const Vector3 x{unit(random) * p.length,
                           unit(random) * p.width,
                           floor + r + unit(random) * (column - 2. * r)};
+          if (overlaps(x, r))
+            continue;
+          int i, j, l;
+          bucket_of(x, i, j, l);
+          buckets[flat(i, j, l)].push_back(grains.size());
+          grains.add(kinds[k], r, p.species[kinds[k]].material.density, x);
           placed = true;
-          for (unsigned int m = n_base; m < grains.size() && placed; ++m)
-          {
-            const double  reach = r + grains.radius[m];
-            const Vector3 gap   = box.nearest_image(x - grains.position[m]);
-            placed              = dot(gap, gap) >= reach * reach;
-          }
-          if (placed)
-            grains.add(kinds[k], r, p.species[kinds[k]].material.density, x);
         }
         if (!placed)
           throw InputError("DEM/Chute/Depth",
