@@ -3,6 +3,7 @@
 #include <grainflow/io/atomic_file.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -84,6 +85,27 @@ namespace grainflow
         profiles.height.push_back((k + 0.5) * h);
       std::vector<double> momentum(slabs.n), mass(slabs.n);
 
+      // the initial configuration, for restarts and for other codes
+      io::create_directories(p.directory);
+      io::write_atomically(
+        p.directory + "/dem_initial.csv",
+        [&](std::ostream &out)
+        {
+          out << "# x [m], y [m], z [m], radius [m], density [kg/m^3], "
+                 "species, frozen; periodic box "
+              << p.length << " x " << p.width << " m\n"
+              << std::setprecision(12);
+          for (unsigned int i = 0; i < grains.size(); ++i)
+            out << grains.position[i].x << ',' << grains.position[i].y << ','
+                << grains.position[i].z << ',' << grains.radius[i] << ','
+                << grains.mass[i]
+                     / (4. / 3. * pi * grains.radius[i] * grains.radius[i]
+                        * grains.radius[i])
+                << ',' << grains.species[i] << ','
+                << static_cast<int>(grains.frozen[i]) << '\n';
+        });
+
+      const auto         loop_start = std::chrono::steady_clock::now();
       const unsigned int sample_every
         = std::max(1u, static_cast<unsigned int>(1e-3 / summary.time_step));
       unsigned int samples = 0;
@@ -163,6 +185,9 @@ namespace grainflow
             += grains.mass[i] * v.z * v.z / (h * slabs.area);
         }
       }
+      summary.loop_seconds = std::chrono::duration<double>(
+                               std::chrono::steady_clock::now() - loop_start)
+                               .count();
       for (unsigned int k = 0; k < slabs.n; ++k)
       {
         for (auto &f : profiles.solids_fraction)
@@ -172,7 +197,6 @@ namespace grainflow
         profiles.normal_stress[k] /= samples;
       }
 
-      io::create_directories(p.directory);
       io::write_atomically(
         p.directory + "/dem_profiles.csv",
         [&](std::ostream &out)
@@ -206,8 +230,11 @@ namespace grainflow
           }
         });
       if (verbose)
-        std::cout << "  " << summary.n_steps
-                  << " steps; profiles and series in " << p.directory
+        std::cout << "  " << summary.n_steps << " steps in "
+                  << summary.loop_seconds << " s ("
+                  << summary.n_grains * double(summary.n_steps)
+                       / summary.loop_seconds
+                  << " grain-steps/s); profiles and series in " << p.directory
                   << std::endl;
       return summary;
     }

@@ -27,8 +27,10 @@ namespace grainflow
     Particles &
     DemSystem::particles()
     {
-      // the caller may move or add grains: the forces must be re-evaluated
+      // the caller may move or add grains: the forces and the neighbour
+      // list must be re-evaluated
       forces_current = false;
+      list_current   = false;
       return grains;
     }
 
@@ -74,51 +76,108 @@ namespace grainflow
 
 
     void
+    DemSystem::rebuild_neighbour_list()
+    {
+      const unsigned int n = grains.size();
+      // carry the springs of the open contacts over to the new list
+      std::unordered_map<std::uint64_t, Vector3> open_springs;
+      for (unsigned int k = 0; k < neighbour_pairs.size(); ++k)
+        if (dot(neighbour_springs[k], neighbour_springs[k]) > 0.)
+          open_springs[std::uint64_t(neighbour_pairs[k].first) * n
+                       + neighbour_pairs[k].second]
+            = neighbour_springs[k];
+
+      double smallest = std::numeric_limits<double>::max();
+      for (const double r : grains.radius)
+        smallest = std::min(smallest, r);
+      skin = 0.2 * smallest; // a tenth of the smallest diameter
+
+      neighbour_pairs.clear();
+      neighbour_constants.clear();
+      neighbour_springs.clear();
+      for (const auto &[i, j] :
+           search.find_pairs(grains.position, grains.radius, skin, box))
+      {
+        if (grains.frozen[i] && grains.frozen[j])
+          continue;
+        neighbour_pairs.emplace_back(i, j);
+        neighbour_constants.push_back(pair_constants(i, j));
+        const auto found = open_springs.find(std::uint64_t(i) * n + j);
+        neighbour_springs.push_back(
+          found == open_springs.end() ? Vector3() : found->second);
+      }
+      if (wall_springs.size() != n * walls.size())
+        wall_springs.assign(n * walls.size(), Vector3());
+      wall_pair_constants.clear();
+      for (unsigned int i = 0; i < n; ++i)
+        wall_pair_constants.push_back(wall_constants(i));
+      reference_positions = grains.position;
+      list_current        = true;
+    }
+
+
+
+    bool
+    DemSystem::neighbour_list_outdated() const
+    {
+      // no pair can have closed by more than the skin while no grain has
+      // moved by more than half of it
+      if (!list_current || reference_positions.size() != grains.size())
+        return true;
+      const double limit = 0.25 * skin * skin;
+      for (unsigned int i = 0; i < grains.size(); ++i)
+      {
+        const Vector3 moved
+          = box.nearest_image(grains.position[i] - reference_positions[i]);
+        if (dot(moved, moved) > limit)
+          return true;
+      }
+      return false;
+    }
+
+
+
+    void
     DemSystem::compute_forces(const double time_step)
     {
       const unsigned int n = grains.size();
+      if (neighbour_list_outdated())
+        rebuild_neighbour_list();
       for (unsigned int i = 0; i < n; ++i)
       {
         grains.force[i]  = grains.mass[i] * gravity;
         grains.torque[i] = Vector3();
       }
       elastic = 0.;
-      new_springs.clear();
       open_contacts.clear();
-      const auto key = [n](const std::uint64_t i, const std::uint64_t j)
-      {
-        return i * (n + 64) + j;
-      };
-      const auto spring_of = [&](const std::uint64_t k)
-      {
-        const auto found = springs.find(k);
-        return found == springs.end() ? Vector3() : found->second;
-      };
 
-      for (const auto &[i, j] :
-           search.find_pairs(grains.position, grains.radius, 0., box))
+      for (unsigned int k = 0; k < neighbour_pairs.size(); ++k)
       {
-        if (grains.frozen[i] && grains.frozen[j])
-          continue;
+        const auto [i, j] = neighbour_pairs[k];
         const Vector3 gap
           = box.nearest_image(grains.position[i] - grains.position[j]);
-        const double distance = norm(gap);
-        const double overlap  = grains.radius[i] + grains.radius[j] - distance;
-        if (overlap <= 0.)
+        const double reach = grains.radius[i] + grains.radius[j];
+        if (dot(gap, gap) >= reach * reach)
+        {
+          neighbour_springs[k] = Vector3(); // open: the history is gone
           continue;
-        const Vector3 normal = (1. / distance) * gap; // from j to i
+        }
+        const double  distance = norm(gap);
+        const double  overlap  = reach - distance;
+        const Vector3 normal   = (1. / distance) * gap; // from j to i
         // contact point: the middle of the overlap
         const Vector3 arm_i = -(grains.radius[i] - 0.5 * overlap) * normal;
         const Vector3 arm_j = (grains.radius[j] - 0.5 * overlap) * normal;
         const Vector3 relative
           = (grains.velocity[i] + cross(grains.angular_velocity[i], arm_i))
             - (grains.velocity[j] + cross(grains.angular_velocity[j], arm_j));
-        const PairConstants pair   = pair_constants(i, j);
-        const std::uint64_t k      = key(i, j);
-        Vector3             spring = spring_of(k);
-        const Vector3       force
-          = contact_force(pair, normal, overlap, relative, time_step, spring);
-        new_springs[k] = spring;
+        const PairConstants &pair  = neighbour_constants[k];
+        const Vector3        force = contact_force(pair,
+                                            normal,
+                                            overlap,
+                                            relative,
+                                            time_step,
+                                            neighbour_springs[k]);
         grains.force[i] += force;
         grains.force[j] -= force;
         grains.torque[i] += cross(arm_i, force);
@@ -132,27 +191,27 @@ namespace grainflow
         {
           if (grains.frozen[i])
             continue;
+          Vector3     &spring = wall_springs[i * walls.size() + w];
           const double distance
             = dot(grains.position[i] - walls[w].point, walls[w].normal);
           const double overlap = grains.radius[i] - distance;
           if (overlap <= 0.)
+          {
+            spring = Vector3();
             continue;
+          }
           const Vector3 &normal = walls[w].normal;
           const Vector3  arm    = -distance * normal;
           const Vector3  relative
             = grains.velocity[i] + cross(grains.angular_velocity[i], arm);
-          const PairConstants pair   = wall_constants(i);
-          const std::uint64_t k      = key(i, n + w);
-          Vector3             spring = spring_of(k);
-          const Vector3       force
+          const PairConstants &pair = wall_pair_constants[i];
+          const Vector3        force
             = contact_force(pair, normal, overlap, relative, time_step, spring);
-          new_springs[k] = spring;
           grains.force[i] += force;
           grains.torque[i] += cross(arm, force);
           elastic += normal_elastic_energy(pair, overlap);
           open_contacts.push_back({i, -1 - static_cast<int>(w), force, -arm});
         }
-      std::swap(springs, new_springs);
     }
 
 

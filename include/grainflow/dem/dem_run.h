@@ -29,6 +29,7 @@ namespace grainflow
       double        time_step;
       double        rayleigh_time;
       double        hertz_time;
+      double        loop_seconds; ///< wall time of the time loop
       ChuteProfiles profiles;
       /// t, then the mean height of each species' grains
       std::vector<std::vector<double>> series;

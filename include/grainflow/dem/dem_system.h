@@ -119,10 +119,25 @@ namespace grainflow
       std::vector<Contact>    open_contacts;
       Particles               grains;
       CellList                search;
-      /// delta_t per open contact, keyed by (i, j) or (i, wall)
-      std::unordered_map<std::uint64_t, Vector3> springs, new_springs;
-      double                                     elastic        = 0.;
-      bool                                       forces_current = false;
+      /// Verlet list: the pairs within the contact distance plus a skin at
+      /// the last build, their constants and their tangential springs
+      /// delta_t (zero while open); rebuilt once a grain has moved by half
+      /// the skin
+      void
+      rebuild_neighbour_list();
+      bool
+      neighbour_list_outdated() const;
+      std::vector<std::pair<unsigned int, unsigned int>> neighbour_pairs;
+      std::vector<PairConstants>                         neighbour_constants;
+      std::vector<Vector3>                               neighbour_springs;
+      std::vector<Vector3>                               reference_positions;
+      double                                             skin         = 0.;
+      bool                                               list_current = false;
+      /// per grain and wall
+      std::vector<Vector3>       wall_springs;
+      std::vector<PairConstants> wall_pair_constants;
+      double                     elastic        = 0.;
+      bool                       forces_current = false;
     };
   } // namespace dem
 } // namespace grainflow
