@@ -9,7 +9,7 @@ grain-steps per second of the time loop (the run's own timing). The same
 initial grains, contact law, step and number of steps then run in LIGGGHTS
 (Debian package liggghts), from the loop time it prints. One thread each:
 grainflow's DEM has no threads yet.
-Usage: scripts/benchmark_dem.py [END_TIME]   (default 0.02 s)
+Usage: scripts/benchmark_dem.py [END_TIME]   (default 0.05 s)
 """
 import math
 import os
@@ -95,22 +95,24 @@ def liggghts(out, steps, dt, angle, length, width):
 
 
 def main():
-    end_time = float(sys.argv[1]) if len(sys.argv) > 1 else 0.02
+    end_time = float(sys.argv[1]) if len(sys.argv) > 1 else 0.05
     lines = ["# DEM benchmarks", "",
              "Written by `scripts/benchmark_dem.py`: `prm/dem_periodic_chute.prm` (3/2 mm, "
              "E = 1e7 Pa, e = 0.9, mu = 0.4, 24 deg, 30 mm deep) with the periodic length and "
-             "width scaled, %g s from the insertion, one thread on this 2-core machine, "
-             "Release. Grains include the frozen base." % end_time, "",
+             "width scaled, from the insertion, one thread on this 2-core machine, "
+             "Release. Grains include the frozen base.", "",
              "## Throughput", "",
-             "| grains | steps | grainflow loop [s] | grainflow grain-steps/s | LIGGGHTS loop [s] "
-             "| LIGGGHTS grain-steps/s | LIGGGHTS / grainflow time |", "|---|---|---|---|---|---|---|"]
+             "| grains | simulated [s] | steps | grainflow loop [s] | grainflow grain-steps/s | LIGGGHTS loop [s] "
+             "| LIGGGHTS grain-steps/s | LIGGGHTS / grainflow time |", "|---|---|---|---|---|---|---|---|"]
     angle = math.radians(float(re.search(r"set Inclination angle\s*=\s*([0-9.e+-]+)", open(CASE).read()).group(1)))
-    for scale in (0.87, 2.74, 8.66):
-        r = run(scale, end_time)
+    # the first end_time seconds at three sizes (the O(N) check: falling,
+    # landing, starting to flow), then the small chute on into dense flow
+    for scale, duration in ((0.87, end_time), (2.74, end_time), (8.66, end_time), (0.87, 10 * end_time)):
+        r = run(scale, duration)
         other = liggghts(r["out"], r["steps"], r["dt"], angle, r["length"], r["width"])
         n = r["grains"] * r["steps"]
-        lines.append("| %d | %d | %.1f | %.3g | %.1f | %.3g | %.2f |" % (
-            r["grains"], r["steps"], r["loop"], n / r["loop"], other, n / other, other / r["loop"]))
+        lines.append("| %d | %g | %d | %.1f | %.3g | %.1f | %.3g | %.2f |" % (
+            r["grains"], duration, r["steps"], r["loop"], n / r["loop"], other, n / other, other / r["loop"]))
         print(lines[-1], flush=True)
     write_benchmark("dem", lines)
 

@@ -92,15 +92,22 @@ namespace grainflow
         smallest = std::min(smallest, r);
       skin = 0.2 * smallest; // a tenth of the smallest diameter
 
+      // grains come back into the periodic box only here, so that between
+      // two builds every pair keeps the image it was found with
+      for (Vector3 &x : grains.position)
+        x = box.wrap(x);
       neighbour_pairs.clear();
       neighbour_constants.clear();
       neighbour_springs.clear();
+      neighbour_shifts.clear();
       for (const auto &[i, j] :
            search.find_pairs(grains.position, grains.radius, skin, box))
       {
         if (grains.frozen[i] && grains.frozen[j])
           continue;
         neighbour_pairs.emplace_back(i, j);
+        const Vector3 gap = grains.position[i] - grains.position[j];
+        neighbour_shifts.push_back(box.nearest_image(gap) - gap);
         neighbour_constants.push_back(pair_constants(i, j));
         const auto found = open_springs.find(std::uint64_t(i) * n + j);
         neighbour_springs.push_back(
@@ -127,8 +134,7 @@ namespace grainflow
       const double limit = 0.25 * skin * skin;
       for (unsigned int i = 0; i < grains.size(); ++i)
       {
-        const Vector3 moved
-          = box.nearest_image(grains.position[i] - reference_positions[i]);
+        const Vector3 moved = grains.position[i] - reference_positions[i];
         if (dot(moved, moved) > limit)
           return true;
       }
@@ -155,7 +161,7 @@ namespace grainflow
       {
         const auto [i, j] = neighbour_pairs[k];
         const Vector3 gap
-          = box.nearest_image(grains.position[i] - grains.position[j]);
+          = grains.position[i] - grains.position[j] + neighbour_shifts[k];
         const double reach = grains.radius[i] + grains.radius[j];
         if (dot(gap, gap) >= reach * reach)
         {
@@ -237,8 +243,7 @@ namespace grainflow
         compute_forces(0.);
       kick();
       for (unsigned int i = 0; i < n; ++i)
-        grains.position[i]
-          = box.wrap(grains.position[i] + dt * grains.velocity[i]);
+        grains.position[i] += dt * grains.velocity[i];
       compute_forces(dt);
       kick();
       forces_current = true;

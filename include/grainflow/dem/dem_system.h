@@ -56,7 +56,9 @@ namespace grainflow
      * Coulomb sliding between grains and with planar walls, velocity Verlet
      * with rotation (half kick, drift, forces at the full-step positions,
      * half kick), cell-list contact search, tangential histories kept per
-     * contact and dropped when it opens.
+     * contact and dropped when it opens. Grains that leave a periodic box
+     * are put back into it when the neighbour list is rebuilt, so between
+     * builds a position may lie outside by less than half the skin.
      */
     class DemSystem
     {
@@ -130,9 +132,11 @@ namespace grainflow
       std::vector<std::pair<unsigned int, unsigned int>> neighbour_pairs;
       std::vector<PairConstants>                         neighbour_constants;
       std::vector<Vector3>                               neighbour_springs;
-      std::vector<Vector3>                               reference_positions;
-      double                                             skin         = 0.;
-      bool                                               list_current = false;
+      /// the periodic image shift of each pair: gap = x_i - x_j + shift
+      std::vector<Vector3> neighbour_shifts;
+      std::vector<Vector3> reference_positions;
+      double               skin         = 0.;
+      bool                 list_current = false;
       /// per grain and wall
       std::vector<Vector3>       wall_springs;
       std::vector<PairConstants> wall_pair_constants;
