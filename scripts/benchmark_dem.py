@@ -111,7 +111,7 @@ def main():
         r = run(scale, duration)
         other = liggghts(r["out"], r["steps"], r["dt"], angle, r["length"], r["width"])
         n = r["grains"] * r["steps"]
-        lines.append("| %d | %g | %d | %.1f | %.3g | %.1f | %.3g | %.2f |" % (
+        lines.append("| %d | %g | %d | %.3g | %.3g | %.3g | %.3g | %.2f |" % (
             r["grains"], duration, r["steps"], r["loop"], n / r["loop"], other, n / other, other / r["loop"]))
         print(lines[-1], flush=True)
     write_benchmark("dem", lines)
