@@ -1,7 +1,9 @@
 #include <grainflow/dem/dem_system.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
+#include <unordered_map>
 
 namespace grainflow
 {

@@ -5,8 +5,6 @@
 #include <grainflow/dem/neighbour_search.h>
 #include <grainflow/dem/particles.h>
 
-#include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 namespace grainflow
