@@ -106,6 +106,8 @@ foreach(_case M1 M2 M3 M4 M6 CellList)
   add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
   set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
 endforeach()
+add_test(NAME dem_M5 COMMAND dem_tests --gtest_filter=M5.*)
+set_tests_properties(dem_M5 PROPERTIES LABELS slow)
 
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc common/run_case.cc)

@@ -1,39 +1,55 @@
-// The DEM periodic chute end to end (VALIDATION.md M6, issue 5): the grains
-// are all there, the bed has a dense solids fraction, it flows downslope
-// faster at the top, and the large grains rise.
+// The DEM periodic chute end to end (VALIDATION.md M5, M6, issue 5): the
+// bed has a dense solids fraction, it flows downslope faster at the top, the
+// large grains rise, and the steady flow carries tan theta at every depth.
 #include <grainflow/dem/dem_run.h>
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 using namespace grainflow::dem;
 
+namespace
+{
+  // prm/dem_periodic_chute.prm on a smaller chute (20 x 12 mm, 20 mm
+  // deep: about 500 grains)
+  DemParameters
+  small_chute(const std::string &end_time,
+              const std::string &averaging_start,
+              const std::string &directory)
+  {
+    dealii::ParameterHandler prm;
+    DemParameters::declare_parameters(prm);
+    prm.parse_input(std::string(GRAINFLOW_SOURCE_DIR)
+                    + "/prm/dem_periodic_chute.prm");
+    prm.enter_subsection("DEM");
+    prm.enter_subsection("Chute");
+    prm.set("Length", "0.02");
+    prm.set("Width", "0.012");
+    prm.set("Depth", "0.02");
+    prm.leave_subsection();
+    prm.enter_subsection("Time stepping");
+    prm.set("End time", end_time);
+    prm.set("Averaging start", averaging_start);
+    prm.leave_subsection();
+    prm.enter_subsection("Output");
+    prm.set("Directory", std::string(GRAINFLOW_TEST_OUTPUT) + "/" + directory);
+    prm.leave_subsection();
+    prm.leave_subsection();
+    return DemParameters::parse_parameters(prm);
+  }
+} // namespace
+
+
+
 TEST(M6, LargeGrainsRiseInAPeriodicChute)
 {
-  dealii::ParameterHandler prm;
-  DemParameters::declare_parameters(prm);
-  prm.parse_input(std::string(GRAINFLOW_SOURCE_DIR)
-                  + "/prm/dem_periodic_chute.prm");
-  // a smaller chute and 1 s: about a minute
-  prm.enter_subsection("DEM");
-  prm.enter_subsection("Chute");
-  prm.set("Length", "0.02");
-  prm.set("Width", "0.012");
-  prm.set("Depth", "0.02");
-  prm.leave_subsection();
-  prm.enter_subsection("Time stepping");
-  prm.set("End time", "1");
-  prm.set("Averaging start", "0.5");
-  prm.leave_subsection();
-  prm.enter_subsection("Output");
-  prm.set("Directory", std::string(GRAINFLOW_TEST_OUTPUT) + "/dem_chute");
-  prm.leave_subsection();
-  prm.leave_subsection();
+  // 1 s: about ten seconds
   const DemRunSummary s
-    = run_periodic_chute(DemParameters::parse_parameters(prm), false);
+    = run_periodic_chute(small_chute("1", "0.5", "dem_chute"), false);
 
   const auto  &first = s.series.front(), &last = s.series.back();
   const double rise_first = first[1] - first[2], rise_last = last[1] - last[2];
@@ -67,4 +83,33 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
   EXPECT_LT(bulk_fraction / n_bulk, 0.66);
   // sheared: faster at the top of the bulk than at its base
   EXPECT_GT(p.velocity[7], p.velocity[2]);
+}
+
+
+
+TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
+{
+  // steady uniform chute flow: the momentum balance along the slope gives
+  // -sigma_xz / sigma_zz = tan theta at every depth, for the stress of
+  // contacts plus fluctuations (VALIDATION.md M5, 2 %); averaged over
+  // 7-10 s, when the flow has settled (two minutes: label slow)
+  const DemParameters p        = small_chute("10", "7", "dem_chute_steady");
+  const DemRunSummary s        = run_periodic_chute(p, false);
+  const auto         &profiles = s.profiles;
+  unsigned int        checked  = 0;
+  for (unsigned int k = 0; k < profiles.height.size(); ++k)
+  {
+    const double f
+      = profiles.solids_fraction[0][k] + profiles.solids_fraction[1][k];
+    // the bulk: dense, above the first layer on the base
+    if (f < 0.4 || profiles.height[k] < 0.0015)
+      continue;
+    const double ratio = -profiles.shear_stress[k] / profiles.normal_stress[k];
+    std::cout << "M5: z = " << profiles.height[k] << " m, f = " << f
+              << ", -sigma_xz/sigma_zz = " << ratio << " (tan theta "
+              << std::tan(p.angle) << ")" << std::endl;
+    EXPECT_NEAR(ratio, std::tan(p.angle), 0.02 * std::tan(p.angle));
+    ++checked;
+  }
+  EXPECT_GE(checked, 10u);
 }
