@@ -177,6 +177,9 @@ namespace grainflow
       p.depth   = prm.get_double("Depth");
       p.gravity = prm.get_double("Gravity");
       prm.leave_subsection();
+      require_input(p.depth > 0.,
+                    "DEM/Chute/Depth",
+                    "the bed must have a positive depth");
       double largest = 0.;
       for (const auto &s : p.species)
         largest = std::max(largest, s.diameter * (1. + p.polydispersity));
@@ -198,9 +201,11 @@ namespace grainflow
                     "the step must be a fraction in (0, 0.2] of the Rayleigh "
                     "time (PHYSICS.md section 4); got "
                       + std::to_string(p.time_step_fraction));
-      require_input(p.averaging_start < p.end_time,
+      // profiles are sampled every millisecond
+      require_input(p.averaging_start + 1e-3 <= p.end_time,
                     "DEM/Time stepping/Averaging start",
-                    "the averaging must start before the end time");
+                    "the averaging must start at least 1 ms (one sample) "
+                    "before the end time");
       prm.enter_subsection("Output");
       p.directory = prm.get("Directory");
       p.slabs     = prm.get_integer("Slabs");
