@@ -9,7 +9,6 @@ namespace grainflow
   {
     namespace
     {
-      constexpr double pi = 3.14159265358979323846;
 
       /// 1/E_eff term of one material, (1 - nu^2)/E
       double

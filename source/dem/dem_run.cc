@@ -14,7 +14,6 @@ namespace grainflow
   {
     namespace
     {
-      constexpr double pi = 3.14159265358979323846;
 
       /// the volume of a sphere (centre height c, radius r) between the
       /// planes z = a and z = b

@@ -12,8 +12,7 @@ namespace grainflow
                    const Vector3     &v,
                    const bool         is_frozen)
     {
-      constexpr double pi = 3.14159265358979323846;
-      const double     m  = 4. / 3. * pi * r * r * r * density;
+      const double m = 4. / 3. * pi * r * r * r * density;
       position.push_back(x);
       velocity.push_back(v);
       angular_velocity.push_back(Vector3());

@@ -2,34 +2,16 @@
 #include <grainflow/dem/periodic_chute.h>
 
 #include <deal.II/base/patterns.h>
+#include <deal.II/base/utilities.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
-#include <sstream>
 
 namespace grainflow
 {
   namespace dem
   {
-    namespace
-    {
-      constexpr double pi = 3.14159265358979323846;
-
-      std::vector<double>
-      parse_list(dealii::ParameterHandler &prm, const std::string &name)
-      {
-        std::vector<double> values;
-        std::istringstream  in(prm.get(name));
-        std::string         item;
-        while (std::getline(in, item, ','))
-          values.push_back(std::stod(item));
-        return values;
-      }
-    } // namespace
-
-
-
     void
     DemParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -128,12 +110,15 @@ namespace grainflow
       DemParameters p;
       prm.enter_subsection("DEM");
       prm.enter_subsection("Mixture");
-      const auto   diameters = parse_list(prm, "Diameters");
-      const auto   fractions = parse_list(prm, "Volume fractions");
-      const auto   densities = parse_list(prm, "Densities");
-      const double E         = prm.get_double("Young's modulus"),
-                   nu        = prm.get_double("Poisson ratio");
-      p.polydispersity       = prm.get_double("Polydispersity");
+      const auto diameters = dealii::Utilities::string_to_double(
+        dealii::Utilities::split_string_list(prm.get("Diameters")));
+      const auto fractions = dealii::Utilities::string_to_double(
+        dealii::Utilities::split_string_list(prm.get("Volume fractions")));
+      const auto densities = dealii::Utilities::string_to_double(
+        dealii::Utilities::split_string_list(prm.get("Densities")));
+      const double E   = prm.get_double("Young's modulus"),
+                   nu  = prm.get_double("Poisson ratio");
+      p.polydispersity = prm.get_double("Polydispersity");
       prm.leave_subsection();
       const std::string mixture = "DEM/Mixture/";
       require_input(fractions.size() == diameters.size(),

@@ -7,6 +7,8 @@ namespace grainflow
 {
   namespace dem
   {
+    constexpr double pi = 3.14159265358979323846;
+
     /**
      * A 3-vector of doubles for the DEM module, which has no deal.II
      * dependency (DESIGN.md): plain data, so that arrays of it are
