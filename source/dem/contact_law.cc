@@ -9,7 +9,6 @@ namespace grainflow
   {
     namespace
     {
-
       /// 1/E_eff term of one material, (1 - nu^2)/E
       double
       normal_compliance(const Material &m)

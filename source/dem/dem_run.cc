@@ -152,7 +152,16 @@ namespace grainflow
             continue;
           mean[k] += grains.mass[i] * grains.velocity[i];
           mass[k] += grains.mass[i];
-          for (unsigned int a = 0; a < slabs.n; ++a)
+          // only the slabs the sphere reaches
+          const int lowest
+            = std::max(0,
+                       static_cast<int>(std::floor(
+                         (grains.position[i].z - grains.radius[i]) / h)));
+          const int highest
+            = std::min(static_cast<int>(slabs.n) - 1,
+                       static_cast<int>(std::floor(
+                         (grains.position[i].z + grains.radius[i]) / h)));
+          for (int a = lowest; a <= highest; ++a)
             profiles.solids_fraction[grains.species[i]][a]
               += sphere_volume_between(grains.position[i].z,
                                        grains.radius[i],

@@ -14,16 +14,23 @@ using grainflow::testing::set_entry;
 
 namespace
 {
-  // the coarse mesh (424 cells): the tests check directions and
-  // conservation, which do not need the resolution of the prm cases
-  const std::string coarse = set_entry("Scene/Refinement level", "0");
-} // namespace
+  /// the mean r^2 of the mixture in the half-full 36 mm drum: R^2/2
+  constexpr double mean_r2 = 0.5 * 0.036 * 0.036;
 
-namespace
-{
-  void
-  report(const std::string &name, const grainflow::simulator::RunSummary &s)
+  /// a drum case for `end_time` seconds on the coarse mesh (424 cells: the
+  /// tests check directions and conservation, which do not need the
+  /// resolution of the prm cases), with its key numbers printed
+  grainflow::simulator::RunSummary
+  run_drum(const std::string &name,
+           const std::string &prm,
+           const std::string &end_time,
+           const std::string &overrides = "")
   {
+    const auto s
+      = make_case(prm,
+                  set_entry("Time stepping/End time", end_time)
+                    + set_entry("Scene/Refinement level", "0") + overrides)
+          ->run();
     const auto &first = s.segregation.front(), &last = s.segregation.back();
     const auto &fit = s.segregation_index_fit;
     std::cout << name << ": " << s.n_transport_steps
@@ -35,6 +42,7 @@ namespace
               << " m^2, of species 1: " << first.radial_moments.second << " -> "
               << last.radial_moments.second << " m^2; mass drift "
               << std::abs(last.mass - first.mass) / first.mass << std::endl;
+    return s;
   }
 } // namespace
 
@@ -42,18 +50,15 @@ namespace
 
 TEST(D2, LargeGrainsGoToThePeriphery)
 {
-  const auto s = make_case("prm/drum_size_segregation.prm",
-                           set_entry("Time stepping/End time", "8") + coarse)
-                   ->run();
-  report("D2 kinematic", s);
+  const auto s = run_drum("D2 kinematic", "prm/drum_size_segregation.prm", "8");
   const auto &first = s.segregation.front(), &last = s.segregation.back();
   EXPECT_EQ(s.n_flow_solves, 0u);
   // large (species 0) outwards, small inwards, by more than 5 % of the
-  // mean r^2 of the mixture (R^2/2 for a half-full drum)
-  const double r2 = 0.5 * 0.036 * 0.036;
-  EXPECT_GT(last.radial_moments.first - first.radial_moments.first, 0.05 * r2);
+  // mean r^2 of the mixture
+  EXPECT_GT(last.radial_moments.first - first.radial_moments.first,
+            0.05 * mean_r2);
   EXPECT_LT(last.radial_moments.second - first.radial_moments.second,
-            -0.05 * r2);
+            -0.05 * mean_r2);
   EXPECT_GT(last.segregation_index, 0.1);
   EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
 }
@@ -62,13 +67,10 @@ TEST(D2, LargeGrainsGoToThePeriphery)
 
 TEST(D3, LargeDenserGrainsGoToTheCore)
 {
-  const auto s = make_case("prm/drum_density_reversal.prm",
-                           set_entry("Time stepping/End time", "8") + coarse)
-                   ->run();
-  report("D3 kinematic", s);
-  const auto  &first = s.segregation.front(), &last = s.segregation.back();
-  const double r2 = 0.5 * 0.036 * 0.036;
-  EXPECT_LT(last.radial_moments.first - first.radial_moments.first, -0.05 * r2);
+  const auto s = run_drum("D3 kinematic", "prm/drum_density_reversal.prm", "8");
+  const auto &first = s.segregation.front(), &last = s.segregation.back();
+  EXPECT_LT(last.radial_moments.first - first.radial_moments.first,
+            -0.05 * mean_r2);
   EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
 }
 
@@ -81,11 +83,10 @@ TEST(D2, UniformMixtureStaysUniform)
   // divergence-free in every cell with u . n continuous across faces, so the
   // DG scheme keeps phi = 1/2 to round-off (measured 1e-15)
   const auto s
-    = make_case("prm/drum_size_segregation.prm",
-                set_entry("Time stepping/End time", "2") + coarse
-                  + set_entry("Segregation/Kinetic stress partition/b_k", "0"))
-        ->run();
-  report("D2 uniform", s);
+    = run_drum("D2 uniform",
+               "prm/drum_size_segregation.prm",
+               "2",
+               set_entry("Segregation/Kinetic stress partition/b_k", "0"));
   for (const double b : s.segregation.back().bins)
     EXPECT_NEAR(b, 0.5, 1e-12);
 }
