@@ -1,23 +1,93 @@
+#include <grainflow/core/input_error.h>
 #include <grainflow/dem/coarse_graining.h>
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 
 namespace grainflow
 {
   namespace dem
   {
-    std::vector<std::array<double, 9>>
-    slab_contact_stress(const DemSystem &system, const Slabs &slabs)
+    int
+    Slabs::index(const double x) const
     {
-      std::vector<std::array<double, 9>> stress(slabs.n);
-      for (auto &s : stress)
-        s.fill(0.);
-      const double h = slabs.width();
+      const int k = static_cast<int>(std::floor((x - lower) / width()));
+      return k < 0 || k >= static_cast<int>(n) ? -1 : k;
+    }
+
+
+
+    ContactSplit
+    contact_split_from_name(const std::string &name)
+    {
+      if (name == "radius ratio")
+        return ContactSplit::radius_ratio;
+      if (name == "volume ratio")
+        return ContactSplit::volume_ratio;
+      if (name == "equally")
+        return ContactSplit::equal;
+      throw InputError("", "unknown contact split '" + name + "'");
+    }
+
+
+
+    std::string
+    contact_split_names()
+    {
+      return "radius ratio|volume ratio|equally";
+    }
+
+
+
+    double
+    sphere_volume_between(const double c,
+                          const double r,
+                          const double a,
+                          const double b)
+    {
+      const double lo = std::max(a, c - r) - c, hi = std::min(b, c + r) - c;
+      if (hi <= lo)
+        return 0.;
+      return pi * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.);
+    }
+
+
+
+    std::vector<std::vector<Stress>>
+    partial_contact_stress(const DemSystem   &system,
+                           const Slabs       &slabs,
+                           const unsigned int n_species,
+                           const ContactSplit split)
+    {
+      std::vector<std::vector<Stress>> stress(n_species,
+                                              std::vector<Stress>(slabs.n));
+      for (auto &species : stress)
+        for (auto &s : species)
+          s.fill(0.);
+      const Particles &grains = system.particles();
+      const double     h      = slabs.width();
       for (const Contact &c : system.contacts())
       {
+        // the share of grain i's species; its partner's takes the rest.
+        // F (x) l is the same seen from either grain (both change sign),
+        // so a frozen i hands it all to its mobile partner.
+        const bool i_mobile = !grains.frozen[c.i];
+        const bool j_mobile = c.j >= 0 && !grains.frozen[c.j];
+        if (!i_mobile && !j_mobile)
+          continue;
+        const bool with_grain = i_mobile && j_mobile;
+        double     share_i    = i_mobile ? 1. : 0.;
+        if (with_grain)
+        {
+          const double ri = grains.radius[c.i], rj = grains.radius[c.j];
+          share_i = split == ContactSplit::radius_ratio ? ri / (ri + rj)
+                    : split == ContactSplit::volume_ratio
+                      ? ri * ri * ri / (ri * ri * ri + rj * rj * rj)
+                      : 0.5;
+        }
         // the branch runs from `start` to `end` along the slab axis
-        const double end   = system.particles().position[c.i][slabs.axis];
+        const double end   = grains.position[c.i][slabs.axis];
         const double start = end - c.branch[slabs.axis];
         const double low = std::min(start, end), high = std::max(start, end);
         const double length = high - low;
@@ -31,19 +101,341 @@ namespace grainflow
           const double a = slabs.lower + k * h, b = a + h;
           // a branch lying in the slab plane belongs to the slab that holds
           // it
-          const double share
+          const double in_slab
             = length > 0.
                 ? std::max(0., std::min(high, b) - std::max(low, a)) / length
                 : 1.;
-          if (share == 0.)
+          if (in_slab == 0.)
             continue;
           for (unsigned int p = 0; p < 3; ++p)
             for (unsigned int q = 0; q < 3; ++q)
-              stress[k][3 * p + q]
-                += share * c.force[p] * c.branch[q] / (h * slabs.area);
+            {
+              const double term
+                = in_slab * c.force[p] * c.branch[q] / slabs.volume();
+              if (i_mobile)
+                stress[grains.species[c.i]][k][3 * p + q] += share_i * term;
+              if (j_mobile)
+                stress[grains.species[c.j]][k][3 * p + q]
+                  += (1. - share_i) * term;
+            }
         }
       }
       return stress;
+    }
+
+
+
+    std::string
+    SlabProfiles::csv_header() const
+    {
+      const std::string axes = "xyz", n(1, axes[axis]);
+      // the flow is along x, the slabs across `axis`
+      std::string header = n + ",f,u_x,u_y,u_z,sigma_x" + n + ",sigma_" + n + n
+                           + ",sigma_k_" + n + n + ",sigma_c_" + n + n;
+      for (unsigned int s = 0; s < species.size(); ++s)
+      {
+        const std::string i = "_" + std::to_string(s);
+        for (const std::string &name : {std::string("f"),
+                                        std::string("phi"),
+                                        std::string("u_x"),
+                                        "u_" + n,
+                                        std::string("var_x"),
+                                        std::string("var_y"),
+                                        std::string("var_z"),
+                                        "flux_" + n,
+                                        "sigma_k_" + n + n,
+                                        "sigma_c_" + n + n,
+                                        std::string("psi_k"),
+                                        std::string("psi_c")})
+          header += "," + name + i;
+      }
+      return header;
+    }
+
+
+
+    void
+    SlabProfiles::write_csv_rows(std::ostream      &out,
+                                 const std::string &prefix) const
+    {
+      const unsigned int nn = 4 * axis;
+      out << std::setprecision(8);
+      for (unsigned int k = 0; k < height.size(); ++k)
+      {
+        out << prefix << height[k] << ',' << solids_fraction[k] << ','
+            << velocity[k].x << ',' << velocity[k].y << ',' << velocity[k].z
+            << ',' << stress(k, 0, axis) << ',' << stress(k, axis, axis) << ','
+            << kinetic_stress[k][nn] << ',' << contact_stress[k][nn];
+        for (const SpeciesProfiles &s : species)
+          out << ',' << s.solids_fraction[k] << ',' << s.concentration[k] << ','
+              << s.velocity[k].x << ',' << s.velocity[k][axis] << ','
+              << s.variance[k].x << ',' << s.variance[k].y << ','
+              << s.variance[k].z << ',' << s.flux[k][axis] << ','
+              << s.kinetic_stress[k][nn] << ',' << s.contact_stress[k][nn]
+              << ',' << s.kinetic_partition[k] << ',' << s.contact_partition[k];
+        out << '\n';
+      }
+    }
+
+
+
+    SlabAverage::SlabAverage(const Slabs       &slabs,
+                             const unsigned int n_species,
+                             const ContactSplit split)
+        : slabs(slabs)
+        , n_species(n_species)
+        , split(split)
+    {
+      clear();
+    }
+
+
+
+    void
+    SlabAverage::clear()
+    {
+      samples = 0;
+      volume.assign(n_species, std::vector<double>(slabs.n, 0.));
+      mass = volume;
+      volume_velocity
+        = std::vector<std::vector<Vector3>>(n_species,
+                                            std::vector<Vector3>(slabs.n));
+      Stress zero;
+      zero.fill(0.);
+      kinetic.assign(n_species, std::vector<Stress>(slabs.n, zero));
+      contact = kinetic;
+    }
+
+
+
+    void
+    SlabAverage::add_sample(const DemSystem &system)
+    {
+      const Particles   &grains = system.particles();
+      const double       h      = slabs.width();
+      const unsigned int axis   = slabs.axis;
+      // each grain's volume in every slab it reaches: visit them once and
+      // keep the shares for the kinetic-stress pass
+      struct Share
+      {
+        unsigned int grain;
+        unsigned int slab;
+        double       volume;
+      };
+      std::vector<Share>   shares;
+      std::vector<Vector3> momentum(slabs.n);
+      std::vector<double>  sample_mass(slabs.n, 0.);
+      for (unsigned int i = 0; i < grains.size(); ++i)
+      {
+        if (grains.frozen[i])
+          continue;
+        const double c = grains.position[i][axis], r = grains.radius[i];
+        const double density = grains.mass[i] / (4. / 3. * pi * r * r * r);
+        const int    lowest
+          = std::max(0,
+                     static_cast<int>(std::floor((c - r - slabs.lower) / h)));
+        const int highest
+          = std::min(static_cast<int>(slabs.n) - 1,
+                     static_cast<int>(std::floor((c + r - slabs.lower) / h)));
+        for (int k = lowest; k <= highest; ++k)
+        {
+          const double a = slabs.lower + k * h;
+          const double v = sphere_volume_between(c, r, a, a + h);
+          if (v == 0.)
+            continue;
+          const unsigned int s = grains.species[i];
+          shares.push_back({i, static_cast<unsigned int>(k), v});
+          volume[s][k] += v;
+          mass[s][k] += density * v;
+          volume_velocity[s][k] += v * grains.velocity[i];
+          momentum[k] += density * v * grains.velocity[i];
+          sample_mass[k] += density * v;
+        }
+      }
+      // the kinetic stress about this sample's mass-weighted mixture
+      // velocity (seed 001 (B1))
+      for (unsigned int k = 0; k < slabs.n; ++k)
+        if (sample_mass[k] > 0.)
+          momentum[k] *= 1. / sample_mass[k];
+      for (const Share &share : shares)
+      {
+        const unsigned int i  = share.grain;
+        const double       r  = grains.radius[i];
+        const double  density = grains.mass[i] / (4. / 3. * pi * r * r * r);
+        const Vector3 v       = grains.velocity[i] - momentum[share.slab];
+        Stress       &k       = kinetic[grains.species[i]][share.slab];
+        for (unsigned int p = 0; p < 3; ++p)
+          for (unsigned int q = 0; q < 3; ++q)
+            k[3 * p + q]
+              += density * share.volume * v[p] * v[q] / slabs.volume();
+      }
+      const auto partial
+        = partial_contact_stress(system, slabs, n_species, split);
+      for (unsigned int s = 0; s < n_species; ++s)
+        for (unsigned int k = 0; k < slabs.n; ++k)
+          for (unsigned int c = 0; c < 9; ++c)
+            contact[s][k][c] += partial[s][k][c];
+      ++samples;
+    }
+
+
+
+    SlabProfiles
+    SlabAverage::profiles() const
+    {
+      SlabProfiles out;
+      out.axis          = slabs.axis;
+      out.n_samples     = samples;
+      const double norm = samples > 0 ? 1. / (samples * slabs.volume()) : 0.;
+      const double per_sample = samples > 0 ? 1. / samples : 0.;
+      const unsigned int n    = slabs.n;
+      Stress             zero;
+      zero.fill(0.);
+      out.solids_fraction.assign(n, 0.);
+      out.velocity.assign(n, Vector3());
+      out.kinetic_stress.assign(n, zero);
+      out.contact_stress.assign(n, zero);
+      std::vector<double> total_volume(n, 0.);
+      for (unsigned int k = 0; k < n; ++k)
+      {
+        out.height.push_back(slabs.lower + (k + 0.5) * slabs.width());
+        for (unsigned int s = 0; s < n_species; ++s)
+        {
+          total_volume[k] += volume[s][k];
+          out.velocity[k] += volume_velocity[s][k];
+          for (unsigned int c = 0; c < 9; ++c)
+          {
+            out.kinetic_stress[k][c] += per_sample * kinetic[s][k][c];
+            out.contact_stress[k][c] += per_sample * contact[s][k][c];
+          }
+        }
+        out.solids_fraction[k] = norm * total_volume[k];
+        if (total_volume[k] > 0.)
+          out.velocity[k] *= 1. / total_volume[k];
+      }
+      const unsigned int nn = 4 * slabs.axis;
+      for (unsigned int s = 0; s < n_species; ++s)
+      {
+        SpeciesProfiles p;
+        for (unsigned int k = 0; k < n; ++k)
+        {
+          const double f = norm * volume[s][k];
+          p.solids_fraction.push_back(f);
+          const double phi
+            = total_volume[k] > 0. ? volume[s][k] / total_volume[k] : 0.;
+          p.concentration.push_back(phi);
+          const Vector3 u = volume[s][k] > 0.
+                              ? (1. / volume[s][k]) * volume_velocity[s][k]
+                              : Vector3();
+          p.velocity.push_back(u);
+          p.flux.push_back(volume[s][k] > 0. ? phi * (u - out.velocity[k])
+                                             : Vector3());
+          Stress kinetic_s = kinetic[s][k], contact_s = contact[s][k];
+          for (unsigned int c = 0; c < 9; ++c)
+          {
+            kinetic_s[c] *= per_sample;
+            contact_s[c] *= per_sample;
+          }
+          // <u'u'> = sigma_k,aa / (f_s rho_s), mass per volume of slab
+          const double bulk_density = norm * mass[s][k];
+          Vector3      variance;
+          if (bulk_density > 0.)
+            for (unsigned int a = 0; a < 3; ++a)
+              variance[a] = kinetic_s[4 * a] / bulk_density;
+          p.variance.push_back(variance);
+          p.kinetic_stress.push_back(kinetic_s);
+          p.contact_stress.push_back(contact_s);
+          const double kinetic_total = out.kinetic_stress[k][nn],
+                       contact_total = out.contact_stress[k][nn];
+          p.kinetic_partition.push_back(
+            kinetic_total != 0. ? kinetic_s[nn] / kinetic_total : 0.);
+          p.contact_partition.push_back(
+            contact_total != 0. ? contact_s[nn] / contact_total : 0.);
+        }
+        out.species.push_back(p);
+      }
+      return out;
+    }
+
+
+
+    MeanSquareDisplacement::MeanSquareDisplacement(const unsigned int axis,
+                                                   const double       lower,
+                                                   const double       upper,
+                                                   const double       span,
+                                                   const double       interval,
+                                                   const unsigned int n_species)
+        : axis(axis)
+        , lower(lower)
+        , upper(upper)
+        , span(span)
+        , interval(interval)
+        , n_species(n_species)
+        , sum(static_cast<unsigned int>(std::round(span / interval)) + 1, 0.)
+        , count(sum.size(), 0)
+    {
+    }
+
+
+
+    void
+    MeanSquareDisplacement::add_sample(const Particles &grains,
+                                       const double     time)
+    {
+      const int lag
+        = origin_time < 0.
+            ? -1
+            : static_cast<int>(std::round((time - origin_time) / interval));
+      if (lag < 0 || lag >= static_cast<int>(sum.size()))
+      {
+        // a new origin: the grains that start in the bulk
+        origin_time = time;
+        tracked.clear();
+        start.clear();
+        for (unsigned int i = 0; i < grains.size(); ++i)
+          if (!grains.frozen[i] && grains.position[i][axis] >= lower
+              && grains.position[i][axis] <= upper)
+          {
+            tracked.push_back(i);
+            start.push_back(grains.position[i][axis]);
+          }
+        count[0] += 1;
+        return;
+      }
+      std::vector<double> drift(n_species, 0.), n(n_species, 0.);
+      for (unsigned int t = 0; t < tracked.size(); ++t)
+      {
+        const unsigned int s = grains.species[tracked[t]];
+        drift[s] += grains.position[tracked[t]][axis] - start[t];
+        n[s] += 1.;
+      }
+      for (unsigned int s = 0; s < n_species; ++s)
+        if (n[s] > 0.)
+          drift[s] /= n[s];
+      double msd = 0.;
+      for (unsigned int t = 0; t < tracked.size(); ++t)
+      {
+        const double dz = grains.position[tracked[t]][axis] - start[t]
+                          - drift[grains.species[tracked[t]]];
+        msd += dz * dz;
+      }
+      if (!tracked.empty())
+      {
+        sum[lag] += msd / tracked.size();
+        count[lag] += 1;
+      }
+    }
+
+
+
+    std::vector<std::array<double, 3>>
+    MeanSquareDisplacement::table() const
+    {
+      std::vector<std::array<double, 3>> rows;
+      for (unsigned int l = 0; l < sum.size(); ++l)
+        if (count[l] > 0)
+          rows.push_back({{l * interval, sum[l] / count[l], double(count[l])}});
+      return rows;
     }
   } // namespace dem
 } // namespace grainflow

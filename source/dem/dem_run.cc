@@ -7,31 +7,12 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 namespace grainflow
 {
   namespace dem
   {
-    namespace
-    {
-
-      /// the volume of a sphere (centre height c, radius r) between the
-      /// planes z = a and z = b
-      double
-      sphere_volume_between(const double c,
-                            const double r,
-                            const double a,
-                            const double b)
-      {
-        const double lo = std::max(a, c - r) - c, hi = std::min(b, c + r) - c;
-        if (hi <= lo)
-          return 0.;
-        return pi * (r * r * (hi - lo) - (hi * hi * hi - lo * lo * lo) / 3.);
-      }
-    } // namespace
-
-
-
     DemRunSummary
     run_periodic_chute(const DemParameters &p, const bool verbose)
     {
@@ -71,18 +52,18 @@ namespace grainflow
 
       // slabs from the base to the top of the settled bed (the depth at
       // f = 0.6, with a margin for dilation)
-      const Slabs    slabs{2, 0., 1.3 * p.depth, p.slabs, p.length * p.width};
-      const double   h             = slabs.width();
-      ChuteProfiles &profiles      = summary.profiles;
+      const Slabs slabs{2, 0., 1.3 * p.depth, p.slabs, p.length * p.width};
       const unsigned int n_species = p.species.size();
-      profiles.solids_fraction.assign(n_species,
-                                      std::vector<double>(slabs.n, 0.));
-      profiles.velocity.assign(slabs.n, 0.);
-      profiles.shear_stress.assign(slabs.n, 0.);
-      profiles.normal_stress.assign(slabs.n, 0.);
-      for (unsigned int k = 0; k < slabs.n; ++k)
-        profiles.height.push_back((k + 0.5) * h);
-      std::vector<double> momentum(slabs.n), mass(slabs.n);
+      SlabAverage        steady(slabs, n_species, p.contact_split),
+        window(slabs, n_species, p.contact_split);
+      // profiles are sampled every millisecond
+      const double           sample_interval = 1e-3;
+      MeanSquareDisplacement msd(2,
+                                 0.25 * p.depth,
+                                 0.75 * p.depth,
+                                 p.msd_span,
+                                 sample_interval,
+                                 n_species);
 
       // the initial configuration, for restarts and for other codes
       io::create_directories(p.directory);
@@ -106,10 +87,11 @@ namespace grainflow
 
       const auto         loop_start = std::chrono::steady_clock::now();
       const unsigned int sample_every
-        = std::max(1u, static_cast<unsigned int>(1e-3 / summary.time_step));
-      unsigned int samples = 0;
-      double       time    = 0.;
-      summary.n_steps      = 0;
+        = std::max(1u,
+                   static_cast<unsigned int>(sample_interval
+                                             / summary.time_step));
+      double time = 0., window_start = 0.;
+      summary.n_steps = 0;
       while (time < p.end_time * (1. - 1e-12))
       {
         system.step(summary.time_step);
@@ -130,99 +112,67 @@ namespace grainflow
           row.push_back(z / n);
         }
         summary.series.push_back(row);
+        if (p.window > 0.)
+        {
+          window.add_sample(system);
+          if (time >= window_start + p.window * (1. - 1e-9))
+          {
+            summary.windows.emplace_back(0.5 * (window_start + time),
+                                         window.profiles());
+            window.clear();
+            window_start = time;
+          }
+        }
         if (time < p.averaging_start)
           continue;
-        ++samples;
-        // slab means of this sample: velocity (by centres), then the
-        // kinetic stress about them
-        std::fill(momentum.begin(), momentum.end(), 0.);
-        std::fill(mass.begin(), mass.end(), 0.);
-        std::vector<Vector3> mean(slabs.n);
-        const auto           slab_of = [&](const double z)
-        {
-          const int k = static_cast<int>(std::floor(z / h));
-          return k < 0 || k >= static_cast<int>(slabs.n) ? -1 : k;
-        };
-        for (unsigned int i = 0; i < grains.size(); ++i)
-        {
-          if (grains.frozen[i])
-            continue;
-          const int k = slab_of(grains.position[i].z);
-          if (k < 0)
-            continue;
-          mean[k] += grains.mass[i] * grains.velocity[i];
-          mass[k] += grains.mass[i];
-          // only the slabs the sphere reaches
-          const int lowest
-            = std::max(0,
-                       static_cast<int>(std::floor(
-                         (grains.position[i].z - grains.radius[i]) / h)));
-          const int highest
-            = std::min(static_cast<int>(slabs.n) - 1,
-                       static_cast<int>(std::floor(
-                         (grains.position[i].z + grains.radius[i]) / h)));
-          for (int a = lowest; a <= highest; ++a)
-            profiles.solids_fraction[grains.species[i]][a]
-              += sphere_volume_between(grains.position[i].z,
-                                       grains.radius[i],
-                                       a * h,
-                                       (a + 1) * h)
-                 / (h * slabs.area);
-        }
-        for (unsigned int k = 0; k < slabs.n; ++k)
-          if (mass[k] > 0.)
-          {
-            mean[k] *= 1. / mass[k];
-            profiles.velocity[k] += mean[k].x;
-          }
-        const auto contact = slab_contact_stress(system, slabs);
-        for (unsigned int k = 0; k < slabs.n; ++k)
-        {
-          profiles.shear_stress[k] += contact[k][2];
-          profiles.normal_stress[k] += contact[k][8];
-        }
-        for (unsigned int i = 0; i < grains.size(); ++i)
-        {
-          const int k = grains.frozen[i] ? -1 : slab_of(grains.position[i].z);
-          if (k < 0)
-            continue;
-          const Vector3 v = grains.velocity[i] - mean[k];
-          profiles.shear_stress[k]
-            += grains.mass[i] * v.x * v.z / (h * slabs.area);
-          profiles.normal_stress[k]
-            += grains.mass[i] * v.z * v.z / (h * slabs.area);
-        }
+        steady.add_sample(system);
+        msd.add_sample(grains, time);
       }
       summary.loop_seconds = std::chrono::duration<double>(
                                std::chrono::steady_clock::now() - loop_start)
                                .count();
-      for (unsigned int k = 0; k < slabs.n; ++k)
-      {
-        for (auto &f : profiles.solids_fraction)
-          f[k] /= samples;
-        profiles.velocity[k] /= samples;
-        profiles.shear_stress[k] /= samples;
-        profiles.normal_stress[k] /= samples;
-      }
+      summary.profiles = steady.profiles();
+      summary.msd      = msd.table();
 
+      const std::string averaged
+        = std::to_string(summary.profiles.n_samples) + " samples (1 ms apart)";
       io::write_atomically(
         p.directory + "/dem_profiles.csv",
         [&](std::ostream &out)
         {
-          out
-            << "# z [m], solids fraction of each species, u_x [m/s], sigma_xz "
-               "[Pa], sigma_zz [Pa] (contact + kinetic), averaged over "
-            << samples << " samples from t = " << p.averaging_start << " s\n"
-            << std::setprecision(8);
-          for (unsigned int k = 0; k < slabs.n; ++k)
+          out << "# slab profiles across the depth, averaged over " << averaged
+              << " from t = " << p.averaging_start
+              << " s; stresses [Pa] positive in compression, contact + "
+                 "kinetic unless _k/_c; species 0.."
+              << n_species - 1 << " in the order of DEM/Mixture\n"
+              << summary.profiles.csv_header() << '\n';
+          summary.profiles.write_csv_rows(out);
+        });
+      io::write_atomically(
+        p.directory + "/dem_windows.csv",
+        [&](std::ostream &out)
+        {
+          out << "# slab profiles of time windows of " << p.window
+              << " s, t their mid time; columns as dem_profiles.csv\n"
+              << "t," << summary.profiles.csv_header() << '\n';
+          for (const auto &[t, profiles] : summary.windows)
           {
-            out << profiles.height[k];
-            for (const auto &f : profiles.solids_fraction)
-              out << ',' << f[k];
-            out << ',' << profiles.velocity[k] << ','
-                << profiles.shear_stress[k] << ',' << profiles.normal_stress[k]
-                << '\n';
+            std::ostringstream prefix;
+            prefix << std::setprecision(8) << t << ',';
+            profiles.write_csv_rows(out, prefix.str());
           }
+        });
+      io::write_atomically(
+        p.directory + "/dem_msd.csv",
+        [&](std::ostream &out)
+        {
+          out << "# mean-square displacement across the bed about each "
+                 "species' mean drift, grains starting in the middle half of "
+                 "the depth, from t = "
+              << p.averaging_start << " s\nlag,msd,origins\n"
+              << std::setprecision(8);
+          for (const auto &r : summary.msd)
+            out << r[0] << ',' << r[1] << ',' << r[2] << '\n';
         });
       io::write_atomically(
         p.directory + "/dem_series.csv",

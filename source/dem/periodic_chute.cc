@@ -98,6 +98,24 @@ namespace grainflow
                         "20",
                         Integer(1),
                         "Slabs across the depth for the profiles.");
+      prm.declare_entry("Window",
+                        "0.1",
+                        Double(0.),
+                        "Duration of the time windows of dem_windows.csv "
+                        "[s] (S(t), the early-time fluxes of `grainflow "
+                        "calibrate`); 0: no windows.");
+      prm.declare_entry("Contact split",
+                        "radius ratio",
+                        dealii::Patterns::Selection(contact_split_names()),
+                        "How a contact between two species is shared in the "
+                        "partial stresses: r_i/(r_i + r_j) (seed 003), "
+                        "r_i^3/(r_i^3 + r_j^3) (seed 002) or equally (seed "
+                        "001).");
+      prm.declare_entry("MSD lag",
+                        "0.05",
+                        Double(0.),
+                        "Longest lag of the mean-square displacement across "
+                        "the bed, dem_msd.csv [s], from the averaging start.");
       prm.leave_subsection();
       prm.leave_subsection();
     }
@@ -192,9 +210,19 @@ namespace grainflow
                     "the averaging must start at least 1 ms (one sample) "
                     "before the end time");
       prm.enter_subsection("Output");
-      p.directory = prm.get("Directory");
-      p.slabs     = prm.get_integer("Slabs");
+      p.directory     = prm.get("Directory");
+      p.slabs         = prm.get_integer("Slabs");
+      p.window        = prm.get_double("Window");
+      p.contact_split = contact_split_from_name(prm.get("Contact split"));
+      p.msd_span      = prm.get_double("MSD lag");
       prm.leave_subsection();
+      // profiles are sampled every millisecond
+      require_input(p.window == 0. || p.window >= 1e-3,
+                    "DEM/Output/Window",
+                    "a window must hold at least one sample (1 ms)");
+      require_input(p.msd_span >= 2e-3,
+                    "DEM/Output/MSD lag",
+                    "the lag must span at least two samples (2 ms)");
       prm.leave_subsection();
       return p;
     }

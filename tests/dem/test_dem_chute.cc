@@ -65,16 +65,15 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
   double      bulk_fraction = 0., n_bulk = 0.;
   for (unsigned int k = 0; k < p.height.size(); ++k)
   {
-    std::cout << "M6: z = " << p.height[k]
-              << " m: f = " << p.solids_fraction[0][k] + p.solids_fraction[1][k]
-              << ", u = " << p.velocity[k] << " m/s, -sigma_xz/sigma_zz = "
-              << (p.normal_stress[k] > 0.
-                    ? -p.shear_stress[k] / p.normal_stress[k]
+    std::cout << "M6: z = " << p.height[k] << " m: f = " << p.solids_fraction[k]
+              << ", u = " << p.velocity[k].x << " m/s, -sigma_xz/sigma_zz = "
+              << (p.stress(k, 2, 2) > 0.
+                    ? -p.stress(k, 0, 2) / p.stress(k, 2, 2)
                     : 0.)
               << std::endl;
     if (p.height[k] > 0.004 && p.height[k] < 0.014)
     {
-      bulk_fraction += p.solids_fraction[0][k] + p.solids_fraction[1][k];
+      bulk_fraction += p.solids_fraction[k];
       n_bulk += 1.;
     }
   }
@@ -82,7 +81,7 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
   EXPECT_GT(bulk_fraction / n_bulk, 0.5);
   EXPECT_LT(bulk_fraction / n_bulk, 0.66);
   // sheared: faster at the top of the bulk than at its base
-  EXPECT_GT(p.velocity[7], p.velocity[2]);
+  EXPECT_GT(p.velocity[7].x, p.velocity[2].x);
 }
 
 
@@ -99,12 +98,11 @@ TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
   unsigned int        checked  = 0;
   for (unsigned int k = 0; k < profiles.height.size(); ++k)
   {
-    const double f
-      = profiles.solids_fraction[0][k] + profiles.solids_fraction[1][k];
+    const double f = profiles.solids_fraction[k];
     // the bulk: dense, above the first layer on the base
     if (f < 0.4 || profiles.height[k] < 0.0015)
       continue;
-    const double ratio = -profiles.shear_stress[k] / profiles.normal_stress[k];
+    const double ratio = -profiles.stress(k, 0, 2) / profiles.stress(k, 2, 2);
     std::cout << "M5: z = " << profiles.height[k] << " m, f = " << f
               << ", -sigma_xz/sigma_zz = " << ratio << " (tan theta "
               << std::tan(p.angle) << ")" << std::endl;

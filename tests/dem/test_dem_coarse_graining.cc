@@ -60,9 +60,11 @@ TEST(M4, StaticColumnCarriesItsOverburden)
   double top = 0.;
   for (unsigned int i = 0; i < p.size(); ++i)
     top = std::max(top, p.position[i].z);
-  const Slabs  slabs{2, 0., top, 8, side * side};
-  const auto   stress = slab_contact_stress(system, slabs);
-  const double h      = slabs.width();
+  const Slabs slabs{2, 0., top, 8, side * side};
+  const auto  stress
+    = partial_contact_stress(system, slabs, 1, ContactSplit::radius_ratio)
+        .front();
+  const double h = slabs.width();
   // the weight above, by grain centres, averaged over each slab
   for (unsigned int k = 0; k + 1 < slabs.n; ++k)
   {
@@ -89,4 +91,81 @@ TEST(M4, StaticColumnCarriesItsOverburden)
             << std::endl;
   EXPECT_NEAR(total[2], total[6], 1e-3 * total[8]);
   EXPECT_NEAR(total[5], total[7], 1e-3 * total[8]);
+}
+
+
+
+TEST(PartialStress, ContactSplitByRadiusVolumeOrEqually)
+{
+  // two grains of two species (radii 1.5 and 1 mm) pressed together along
+  // z, and the small one on a frozen grain below it: the mixture's contact
+  // stress is shared by the split rule, the frozen grain's contact goes
+  // wholly to the small grain (PHYSICS.md "Coarse graining")
+  const Material glass{1e7, 0.22, 2500.};
+  const double   r0 = 1.5e-3, r1 = 1e-3;
+  DemSystem      system({{glass, r0}, {glass, r1}, {glass, r1}},
+                   glass,
+                   {0.9, 0.4, 0.9, 0.4},
+                   {},
+                   {0., 0., 0.});
+  auto          &grains = system.particles();
+  grains.add(2, r1, glass.density, {0., 0., 0.}, Vector3(), true);
+  grains.add(1, r1, glass.density, {0., 0., 1.99e-3});
+  grains.add(0, r0, glass.density, {0., 0., 1.99e-3 + 2.49e-3});
+  system.step(1e-9);
+  ASSERT_EQ(system.contacts().size(), 2u);
+  // one slab holding everything
+  const Slabs slabs{2, -2e-3, 8e-3, 1, 1e-4};
+  double      grain_pair = 0., with_frozen = 0.;
+  for (const Contact &c : system.contacts())
+  {
+    const bool frozen = grains.frozen[c.i] || grains.frozen[c.j];
+    (frozen ? with_frozen : grain_pair)
+      += c.force.z * c.branch.z / slabs.volume();
+  }
+  ASSERT_GT(grain_pair, 0.);
+  ASSERT_GT(with_frozen, 0.);
+  const std::vector<std::pair<ContactSplit, double>> rules{
+    {ContactSplit::radius_ratio, r0 / (r0 + r1)},
+    {ContactSplit::volume_ratio, r0 * r0 * r0 / (r0 * r0 * r0 + r1 * r1 * r1)},
+    {ContactSplit::equal, 0.5}};
+  for (const auto &[split, share] : rules)
+  {
+    const auto stress = partial_contact_stress(system, slabs, 2, split);
+    std::cout << "PartialStress: share of the large grain " << share
+              << ": sigma_zz " << stress[0][0][8] << " and " << stress[1][0][8]
+              << " Pa" << std::endl;
+    EXPECT_NEAR(stress[0][0][8], share * grain_pair, 1e-12 * grain_pair);
+    EXPECT_NEAR(stress[1][0][8],
+                (1. - share) * grain_pair + with_frozen,
+                1e-12 * grain_pair);
+  }
+}
+
+
+
+TEST(MeanSquareDisplacement, RemovesTheSpeciesDriftAndKeepsTheSpread)
+{
+  // species 0 drifts up as a block (segregation, no spread); species 1
+  // spreads, its grains moving up and down alternately at speed v: about
+  // the species' drift, <dz^2> = (n_1 / n) (v t)^2
+  Particles grains;
+  for (unsigned int i = 0; i < 30; ++i)
+    grains.add(i < 10 ? 0 : 1, 1e-3, 2500., {0., 0., 0.01});
+  grains.add(1, 1e-3, 2500., {0., 0., 0.05}); // starts outside: not tracked
+  MeanSquareDisplacement msd(2, 0., 0.02, 0.01, 1e-3, 2);
+  const double           v = 0.02;
+  for (unsigned int step = 0; step <= 10; ++step)
+  {
+    const double t = 1e-3 * step;
+    for (unsigned int i = 0; i < 30; ++i)
+      grains.position[i].z
+        = 0.01 + (i < 10 ? 3. * v * t : (i % 2 ? v * t : -v * t));
+    grains.position[30].z = 0.05 + 10. * v * t;
+    msd.add_sample(grains, t);
+  }
+  const auto table = msd.table();
+  ASSERT_EQ(table.size(), 11u);
+  for (const auto &row : table)
+    EXPECT_NEAR(row[1], 20. / 30. * v * v * row[0] * row[0], 1e-15);
 }

@@ -1,6 +1,7 @@
 #ifndef grainflow_dem_dem_run_h
 #define grainflow_dem_dem_run_h
 
+#include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/periodic_chute.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -12,33 +13,31 @@ namespace grainflow
 {
   namespace dem
   {
-    /// Time-averaged profiles across the depth of the chute, per slab
-    struct ChuteProfiles
-    {
-      std::vector<double>              height;          ///< slab centres [m]
-      std::vector<std::vector<double>> solids_fraction; ///< [species][slab]
-      std::vector<double>              velocity;        ///< u_x, mass-weighted
-      std::vector<double> shear_stress;  ///< sigma_xz, contact + kinetic
-      std::vector<double> normal_stress; ///< sigma_zz, contact + kinetic
-    };
-
     struct DemRunSummary
     {
-      unsigned int  n_grains;
-      unsigned int  n_steps;
-      double        time_step;
-      double        rayleigh_time;
-      double        hertz_time;
-      double        loop_seconds; ///< wall time of the time loop
-      ChuteProfiles profiles;
+      unsigned int n_grains;
+      unsigned int n_steps;
+      double       time_step;
+      double       rayleigh_time;
+      double       hertz_time;
+      double       loop_seconds; ///< wall time of the time loop
+      /// averaged from the averaging start to the end
+      SlabProfiles profiles;
+      /// the profiles of each time window, with the window's mid time
+      std::vector<std::pair<double, SlabProfiles>> windows;
+      /// lag, <dz^2>, origins (MeanSquareDisplacement)
+      std::vector<std::array<double, 3>> msd;
       /// t, then the mean height of each species' grains
       std::vector<std::vector<double>> series;
     };
 
     /**
      * `grainflow dem FILE.prm`: the periodic chute from the `DEM` section,
-     * stepped to the end time; profiles averaged from the averaging start,
-     * written with the time series as CSV into the output directory.
+     * stepped to the end time. Written into the output directory as CSV:
+     * dem_profiles.csv (averaged from the averaging start), dem_windows.csv
+     * (per time window), dem_msd.csv (mean-square displacement across the
+     * bed, from the averaging start), dem_series.csv (mean height of each
+     * species), dem_initial.csv (the grains at t = 0).
      */
     DemRunSummary
     run_periodic_chute(const DemParameters &parameters, const bool verbose);

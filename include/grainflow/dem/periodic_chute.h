@@ -1,6 +1,7 @@
 #ifndef grainflow_dem_periodic_chute_h
 #define grainflow_dem_periodic_chute_h
 
+#include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/dem_system.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -41,6 +42,9 @@ namespace grainflow
       double                         end_time;
       double                         averaging_start;
       unsigned int                   slabs;
+      double                         window; ///< of the windowed profiles [s]
+      ContactSplit                   contact_split; ///< of the partial stresses
+      double                         msd_span;      ///< longest MSD lag [s]
       unsigned int                   seed;
       std::string                    directory;
 
