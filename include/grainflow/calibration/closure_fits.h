@@ -1,0 +1,90 @@
+#ifndef grainflow_calibration_closure_fits_h
+#define grainflow_calibration_closure_fits_h
+
+#include <grainflow/calibration/least_squares.h>
+
+#include <string>
+#include <vector>
+
+namespace grainflow
+{
+  namespace calibration
+  {
+    /// A fitted closure constant with its standard error and the range of
+    /// the independent variable it was fitted on (PHYSICS.md
+    /// "Calibration")
+    struct FittedConstant
+    {
+      std::string  name;
+      double       value;
+      double       uncertainty;
+      std::string  variable; ///< "I", "phi", ...
+      double       lower, upper;
+      unsigned int n_data;
+      double       rms_residual;
+    };
+
+    /// A fitted closure: its constants, for one `grainflow run` section
+    struct ClosureFit
+    {
+      std::string                 what; ///< e.g. "mu(I) (R5)"
+      std::vector<FittedConstant> constants;
+    };
+
+    /// The data of one fit: independent x, dependent y
+    struct Samples
+    {
+      std::vector<double> x, y;
+      void
+      add(const double xi, const double yi)
+      {
+        x.push_back(xi);
+        y.push_back(yi);
+      }
+    };
+
+    /// mu(I) = mu_s + (mu_2 - mu_s)/(1 + I_0/I) (R5), x = I, y = mu, by
+    /// nonlinear least squares
+    ClosureFit
+    fit_friction_law(const Samples &mu_of_I);
+
+    /// f(I) = f_max - (f_max - f_min) I (R6), x = I, y = f
+    ClosureFit
+    fit_dilatancy(const Samples &f_of_I);
+
+    /// psi = phi + b phi (1 - phi) (seed 003 [5.2], [5.3]), x = phi of the
+    /// species, y = its psi; `name` "b_k" or "b_c"
+    ClosureFit
+    fit_partition(const Samples &psi_of_phi, const std::string &name);
+
+    /// K1: <v'v'> rho_p / p = a_k I^n_k, x = I, y = <v'v'> rho_p / p, by
+    /// nonlinear least squares (relative residuals: the fluctuations span
+    /// decades)
+    ClosureFit
+    fit_local_kinetic_stress(const Samples &fluctuation_of_I);
+
+    /// K2: <v'v'> = (xi_v^2 / 2) int d_mix gdot^2 dz, x = the integral, y =
+    /// <v'v'>
+    ClosureFit
+    fit_geometric_kinetic_stress(const Samples &fluctuation_of_integral);
+
+    /**
+     * The segregation-flux constants of S3 (seed 003 [2.11]): the measured
+     * flux F = (X - d G)/c_D, X the driving term (psi_c - psi_k)/rho
+     * dsigma_k/dz + (phi - psi_c) g_z, G = dphi/dz. d from the late-time
+     * balance X = d G (seed 003 section 6.2), x = G, y = X; then c_D from
+     * the early-time fluxes (section 6.1), x = X - d G, y = F.
+     */
+    ClosureFit
+    fit_segregation_flux(const Samples             &late_balance,
+                         const std::vector<double> &early_X,
+                         const std::vector<double> &early_G,
+                         const std::vector<double> &early_flux);
+
+    /// <dz^2> = 2 D lag + c (seed 002 App. D), x = lag, y = <dz^2>
+    ClosureFit
+    fit_diffusivity(const Samples &msd_of_lag);
+  } // namespace calibration
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,189 @@
+#include <grainflow/calibration/closure_fits.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace grainflow
+{
+  namespace calibration
+  {
+    namespace
+    {
+      FittedConstant
+      constant(const std::string         &name,
+               const LeastSquaresFit     &fit,
+               const unsigned int         j,
+               const std::string         &variable,
+               const std::vector<double> &x)
+      {
+        return {name,
+                fit.values[j],
+                fit.standard_errors[j],
+                variable,
+                *std::min_element(x.begin(), x.end()),
+                *std::max_element(x.begin(), x.end()),
+                fit.n_data,
+                fit.rms_residual};
+      }
+
+      std::vector<double>
+      transformed(const std::vector<double>           &x,
+                  const std::function<double(double)> &f)
+      {
+        std::vector<double> out(x.size());
+        std::transform(x.begin(), x.end(), out.begin(), f);
+        return out;
+      }
+    } // namespace
+
+
+
+    ClosureFit
+    fit_friction_law(const Samples &data)
+    {
+      // R5 as a function of (mu_s, mu_2, I_0)
+      const auto model = [](const std::vector<double> &p, const double I)
+      {
+        return p[0] + (p[1] - p[0]) / (1. + p[2] / I);
+      };
+      const double mu_min = *std::min_element(data.y.begin(), data.y.end()),
+                   mu_max = *std::max_element(data.y.begin(), data.y.end());
+      const double I_min  = *std::min_element(data.x.begin(), data.x.end()),
+                   I_max  = *std::max_element(data.x.begin(), data.x.end());
+      const LeastSquaresFit fit
+        = fit_nonlinear(model,
+                        data.x,
+                        data.y,
+                        {mu_min - 0.02, mu_max + 0.1, std::sqrt(I_min * I_max)},
+                        "mu(I) (R5)");
+      return {"mu(I) (R5)",
+              {constant("mu_s", fit, 0, "I", data.x),
+               constant("mu_2", fit, 1, "I", data.x),
+               constant("I_0", fit, 2, "I", data.x)}};
+    }
+
+
+
+    ClosureFit
+    fit_dilatancy(const Samples &data)
+    {
+      // f = f_max + s I, s = f_min - f_max
+      const LeastSquaresFit fit
+        = fit_linear({std::vector<double>(data.x.size(), 1.), data.x},
+                     data.y,
+                     "f(I) (R6)");
+      LeastSquaresFit f_min = fit;
+      f_min.values[1]       = fit.values[0] + fit.values[1];
+      f_min.standard_errors[1]
+        = std::hypot(fit.standard_errors[0], fit.standard_errors[1]);
+      return {"f(I) (R6)",
+              {constant("f_max", fit, 0, "I", data.x),
+               constant("f_min", f_min, 1, "I", data.x)}};
+    }
+
+
+
+    ClosureFit
+    fit_partition(const Samples &data, const std::string &name)
+    {
+      std::vector<double> excess(data.y);
+      for (unsigned int i = 0; i < excess.size(); ++i)
+        excess[i] -= data.x[i];
+      const LeastSquaresFit fit
+        = fit_linear({transformed(data.x,
+                                  [](const double phi)
+                                  {
+                                    return phi * (1. - phi);
+                                  })},
+                     excess,
+                     name + " (seed 003 [5.2]-[5.3])");
+      return {"partition " + name, {constant(name, fit, 0, "phi", data.x)}};
+    }
+
+
+
+    ClosureFit
+    fit_local_kinetic_stress(const Samples &data)
+    {
+      // ln F = ln a_k + n_k ln I: least squares of the relative residuals
+      for (unsigned int i = 0; i < data.x.size(); ++i)
+        if (!(data.x[i] > 0. && data.y[i] > 0.))
+          throw std::runtime_error(
+            "K1: the inertial number and the fluctuations must be positive");
+      const auto log = [](const double v)
+      {
+        return std::log(v);
+      };
+      LeastSquaresFit fit  = fit_linear({std::vector<double>(data.x.size(), 1.),
+                                         transformed(data.x, log)},
+                                       transformed(data.y, log),
+                                       "K1 local kinetic stress");
+      LeastSquaresFit a    = fit;
+      a.values[0]          = std::exp(fit.values[0]);
+      a.standard_errors[0] = a.values[0] * fit.standard_errors[0];
+      return {"K1 local kinetic stress",
+              {constant("a_k", a, 0, "I", data.x),
+               constant("n_k", fit, 1, "I", data.x)}};
+    }
+
+
+
+    ClosureFit
+    fit_geometric_kinetic_stress(const Samples &data)
+    {
+      // <v'v'> = s X with s = xi_v^2 / 2: xi_v = sqrt(2 s)
+      LeastSquaresFit fit
+        = fit_linear({data.x}, data.y, "K2 geometric kinetic stress");
+      const double s         = fit.values[0];
+      fit.values[0]          = std::sqrt(2. * std::max(s, 0.));
+      fit.standard_errors[0] = s > 0. ? fit.standard_errors[0] / fit.values[0]
+                                      : fit.standard_errors[0];
+      return {"K2 geometric kinetic stress",
+              {constant("xi_v", fit, 0, "int d gdot^2 dz", data.x)}};
+    }
+
+
+
+    ClosureFit
+    fit_segregation_flux(const Samples             &late,
+                         const std::vector<double> &early_X,
+                         const std::vector<double> &early_G,
+                         const std::vector<double> &early_flux)
+    {
+      const LeastSquaresFit d
+        = fit_linear({late.x}, late.y, "d (late-time balance, seed 003 6.2)");
+      std::vector<double> drive(early_X);
+      for (unsigned int i = 0; i < drive.size(); ++i)
+        drive[i] -= d.values[0] * early_G[i];
+      LeastSquaresFit inverse
+        = fit_linear({drive},
+                     early_flux,
+                     "c_D (early-time fluxes, seed 003 6.1)");
+      // c_D = 1 / slope
+      LeastSquaresFit c_D = inverse;
+      c_D.values[0]       = 1. / inverse.values[0];
+      c_D.standard_errors[0]
+        = inverse.standard_errors[0] * c_D.values[0] * c_D.values[0];
+      return {"S3 segregation flux",
+              {constant("c_D", c_D, 0, "driving term", drive),
+               constant("d", d, 0, "dphi/dz", late.x)}};
+    }
+
+
+
+    ClosureFit
+    fit_diffusivity(const Samples &data)
+    {
+      LeastSquaresFit fit
+        = fit_linear({data.x, std::vector<double>(data.x.size(), 1.)},
+                     data.y,
+                     "D (mean-square displacement)");
+      fit.values[0] *= 0.5;
+      fit.standard_errors[0] *= 0.5;
+      return {"diffusivity from the MSD",
+              {constant("D", fit, 0, "lag", data.x)}};
+    }
+  } // namespace calibration
+} // namespace grainflow
