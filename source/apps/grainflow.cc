@@ -3,6 +3,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 
+#include <grainflow/calibration/calibration.h>
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/version.h>
 #include <grainflow/dem/dem_run.h>
@@ -28,10 +29,14 @@ namespace
            "  grainflow run FILE.prm        run the scene FILE.prm describes\n"
            "  grainflow dem FILE.prm        run the DEM periodic chute of\n"
            "                                FILE.prm's DEM section\n"
+           "  grainflow calibrate FILE.prm  fit the continuum closures to the\n"
+           "                                DEM runs FILE.prm names; writes\n"
+           "                                a closures .prm for `run`\n"
            "  grainflow print-parameters    every entry with its default,\n"
            "                                range and documentation\n"
            "  grainflow print-parameters --prm   the same as a parameter file\n"
-           "  grainflow print-parameters dem [--prm]   the same for `dem`\n"
+           "  grainflow print-parameters dem|calibrate [--prm]   the same\n"
+           "                                for `dem` or `calibrate`\n"
            "  grainflow --help | --version\n\n"
            "Exit status: 0 success, 2 bad input (the message names file, line\n"
            "and entry; nothing is written), 1 numerical failure.\n";
@@ -127,14 +132,16 @@ main(int argc, char **argv)
     }
     if (command == "print-parameters")
     {
-      // `print-parameters [dem] [--prm]`: the entries of `run`, or of `dem`
-      bool dem = false, as_prm = false;
+      // `print-parameters [dem|calibrate] [--prm]`: the entries of `run`,
+      // `dem` or `calibrate`
+      bool dem = false, calibrate = false, as_prm = false;
       for (int a = 2; a < argc; ++a)
       {
         const std::string option = argv[a];
         dem |= option == "dem";
+        calibrate |= option == "calibrate";
         as_prm |= option == "--prm";
-        if (option != "dem" && option != "--prm")
+        if (option != "dem" && option != "calibrate" && option != "--prm")
         {
           if (is_root(comm))
             std::cerr << "grainflow: error: unknown option '" << option
@@ -145,6 +152,8 @@ main(int argc, char **argv)
       dealii::ParameterHandler prm;
       if (dem)
         grainflow::dem::DemParameters::declare_parameters(prm);
+      else if (calibrate)
+        grainflow::calibration::CalibrationParameters::declare_parameters(prm);
       else
         grainflow::simulator::declare_parameters(prm);
       if (is_root(comm))
@@ -156,7 +165,7 @@ main(int argc, char **argv)
                    | dealii::ParameterHandler::KeepDeclarationOrder));
       return 0;
     }
-    if (command == "run" || command == "dem")
+    if (command == "run" || command == "dem" || command == "calibrate")
     {
       if (argc != 3)
       {
@@ -174,6 +183,19 @@ main(int argc, char **argv)
           {
             grainflow::simulator::Simulator<2> simulator(prm, comm);
             simulator.run();
+          });
+      if (command == "calibrate")
+        return run_parameter_file(
+          argv[2],
+          comm,
+          grainflow::calibration::CalibrationParameters::declare_parameters,
+          [&](dealii::ParameterHandler &prm)
+          {
+            const auto parameters
+              = grainflow::calibration::CalibrationParameters::parse_parameters(
+                prm);
+            if (is_root(comm))
+              grainflow::calibration::calibrate(parameters, true);
           });
       // the DEM module runs on one process (threads later)
       return run_parameter_file(

@@ -65,8 +65,13 @@ namespace grainflow
                                  sample_interval,
                                  n_species);
 
-      // the initial configuration, for restarts and for other codes
       io::create_directories(p.directory);
+      io::write_atomically(p.directory + "/dem_parameters.prm",
+                           [&](std::ostream &out)
+                           {
+                             out << p.echo;
+                           });
+      // the initial configuration, for restarts and for other codes
       io::write_atomically(
         p.directory + "/dem_initial.csv",
         [&](std::ostream &out)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <sstream>
 
 namespace grainflow
 {
@@ -125,7 +126,10 @@ namespace grainflow
     DemParameters
     DemParameters::parse_parameters(dealii::ParameterHandler &prm)
     {
-      DemParameters p;
+      DemParameters      p;
+      std::ostringstream echo;
+      prm.print_parameters(echo, dealii::ParameterHandler::ShortPRM);
+      p.echo = echo.str();
       prm.enter_subsection("DEM");
       prm.enter_subsection("Mixture");
       const auto diameters = dealii::Utilities::string_to_double(

@@ -47,6 +47,9 @@ namespace grainflow
       double                         msd_span;      ///< longest MSD lag [s]
       unsigned int                   seed;
       std::string                    directory;
+      /// the whole parameter file as parsed, written next to the output
+      /// (dem_parameters.prm) so that `grainflow calibrate` knows the run
+      std::string echo;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

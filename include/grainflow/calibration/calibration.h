@@ -1,0 +1,65 @@
+#ifndef grainflow_calibration_calibration_h
+#define grainflow_calibration_calibration_h
+
+#include <grainflow/calibration/closure_fits.h>
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace grainflow
+{
+  namespace calibration
+  {
+    /**
+     * The `Calibration` section of a `grainflow calibrate` parameter file:
+     * the DEM runs to fit (their output directories, each holding the
+     * dem_parameters.prm it ran with) and how their slabs are selected.
+     */
+    struct CalibrationParameters
+    {
+      std::vector<std::string> runs;
+      unsigned int             tracked_species;
+      double                   minimum_solids_fraction;
+      unsigned int             excluded_slabs;
+      double                   early_time_end;
+      double                   late_time_start;
+      double                   msd_fit_start; ///< fraction of the longest lag
+      std::string              output_file;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      /// parse and check; throws InputError naming the entry
+      static CalibrationParameters
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /// What a calibration found: every closure fit, in the order written
+    struct CalibrationResult
+    {
+      std::vector<ClosureFit> fits;
+      double                  mean_solids_fraction;
+
+      /// the fitted constant called `name`
+      const FittedConstant &
+      constant(const std::string &name) const;
+    };
+
+    /**
+     * `grainflow calibrate FILE.prm` (PHYSICS.md "Calibration"): from the
+     * steady profiles of the runs, mu(I) (R5) over all their slabs, f(I)
+     * (R6), K1 and K2; from their time windows and steady profiles the
+     * partitions b_k and b_c of the tracked species; from the windows the
+     * S3 constants d (late-time balance) and c_D (early-time fluxes); from
+     * the mean-square displacement D. Writes the closures as a parameter
+     * file `grainflow run` includes, each value with its uncertainty and
+     * fitted range in a comment. Throws InputError when the data are
+     * missing or do not determine a closure (nothing is written then).
+     */
+    CalibrationResult
+    calibrate(const CalibrationParameters &parameters, const bool verbose);
+  } // namespace calibration
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,544 @@
+#include <grainflow/calibration/calibration.h>
+#include <grainflow/core/input_error.h>
+#include <grainflow/dem/periodic_chute.h>
+#include <grainflow/io/atomic_file.h>
+#include <grainflow/io/csv_table.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/utilities.h>
+
+#include <fstream>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+namespace grainflow
+{
+  namespace calibration
+  {
+    void
+    CalibrationParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using dealii::Patterns::Double;
+      using dealii::Patterns::Integer;
+      prm.enter_subsection("Calibration");
+      prm.declare_entry("DEM runs",
+                        "",
+                        dealii::Patterns::List(dealii::Patterns::Anything()),
+                        "Output directories of `grainflow dem` runs (each "
+                        "holds the dem_parameters.prm it ran with); mu(I) "
+                        "needs chutes at three or more angles.");
+      prm.declare_entry("Tracked species",
+                        "0",
+                        Integer(0),
+                        "The species whose concentration phi the S3 "
+                        "constants refer to (the large grains of seed 003), "
+                        "by its place in DEM/Mixture.");
+      prm.declare_entry("Minimum solids fraction",
+                        "0.45",
+                        Double(0., 1.),
+                        "Slabs of the dense bed: solids fraction at least "
+                        "this.");
+      prm.declare_entry("Excluded slabs",
+                        "1",
+                        Integer(1),
+                        "Slabs left out at the base and at the surface of "
+                        "the dense bed (layering at the base, the sparse "
+                        "top).");
+      prm.declare_entry("Early-time end",
+                        "0.5",
+                        Double(0.),
+                        "Windows whose mid time is before this [s] give c_D "
+                        "from their fluxes (seed 003 section 6.1).");
+      prm.declare_entry("Late-time start",
+                        "1",
+                        Double(0.),
+                        "Windows whose mid time is after this [s] give d "
+                        "from the balance of segregation and diffusion "
+                        "(seed 003 section 6.2).");
+      prm.declare_entry("MSD fit start",
+                        "0.5",
+                        Double(0., 1.),
+                        "D is fitted on the lags from this fraction of the "
+                        "longest one (past the ballistic start).");
+      prm.declare_entry("Output file",
+                        "output/closures.prm",
+                        dealii::Patterns::FileName(),
+                        "The closures as a parameter file for `grainflow "
+                        "run` (include FILE).");
+      prm.leave_subsection();
+    }
+
+
+
+    CalibrationParameters
+    CalibrationParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      CalibrationParameters p;
+      prm.enter_subsection("Calibration");
+      p.runs = dealii::Utilities::split_string_list(prm.get("DEM runs"));
+      p.tracked_species         = prm.get_integer("Tracked species");
+      p.minimum_solids_fraction = prm.get_double("Minimum solids fraction");
+      p.excluded_slabs          = prm.get_integer("Excluded slabs");
+      p.early_time_end          = prm.get_double("Early-time end");
+      p.late_time_start         = prm.get_double("Late-time start");
+      p.msd_fit_start           = prm.get_double("MSD fit start");
+      p.output_file             = prm.get("Output file");
+      prm.leave_subsection();
+      require_input(!p.runs.empty(),
+                    "Calibration/DEM runs",
+                    "name at least one DEM output directory");
+      require_input(p.early_time_end <= p.late_time_start,
+                    "Calibration/Early-time end",
+                    "the early times must end before the late ones start");
+      return p;
+    }
+
+
+
+    const FittedConstant &
+    CalibrationResult::constant(const std::string &name) const
+    {
+      for (const ClosureFit &fit : fits)
+        for (const FittedConstant &c : fit.constants)
+          if (c.name == name)
+            return c;
+      throw std::runtime_error("no fitted constant " + name);
+    }
+
+
+
+    namespace
+    {
+      const std::string runs_entry = "Calibration/DEM runs";
+
+      /// A DEM run's parameters and output tables
+      struct Run
+      {
+        std::string        directory;
+        dem::DemParameters parameters;
+      };
+
+      Run
+      read_run(const std::string &directory)
+      {
+        const std::string        file = directory + "/dem_parameters.prm";
+        dealii::ParameterHandler prm;
+        dem::DemParameters::declare_parameters(prm);
+        require_input(static_cast<bool>(std::ifstream(file)),
+                      runs_entry,
+                      "cannot read " + file
+                        + " (is it the output directory of a `grainflow "
+                          "dem` run?)");
+        try
+        {
+          prm.parse_input(file);
+          return {directory, dem::DemParameters::parse_parameters(prm)};
+        }
+        catch (const dealii::ExceptionBase &e)
+        {
+          std::ostringstream info;
+          e.print_info(info);
+          throw InputError(runs_entry, file + ": " + info.str());
+        }
+        catch (const InputError &e)
+        {
+          throw InputError(runs_entry,
+                           file + ": entry '" + e.entry + "': " + e.what());
+        }
+      }
+
+      /// One profile across the slabs with what the fits need, in the
+      /// columns of SlabProfiles::csv_header
+      struct Profile
+      {
+        std::vector<double> z, f, u, sigma_xz, sigma_zz, sigma_k;
+        std::vector<double> phi, psi_k, psi_c, flux; // tracked species
+        std::vector<double> d_mix, rho_mix;
+        /// the dense bed less the excluded slabs
+        std::vector<unsigned int> bulk;
+
+        double
+        h() const
+        {
+          return z[1] - z[0];
+        }
+        /// d/dz of `v` at slab k: central inside, one-sided at the ends
+        double
+        derivative(const std::vector<double> &v, const unsigned int k) const
+        {
+          const unsigned int a = k > 0 ? k - 1 : k,
+                             b = std::min<unsigned int>(k + 1, z.size() - 1);
+          return (v[b] - v[a]) / (z[b] - z[a]);
+        }
+      };
+
+      /// the profile in rows [begin, end) of `table`
+      Profile
+      read_profile(const io::CsvTable          &table,
+                   const unsigned int           begin,
+                   const unsigned int           end,
+                   const Run                   &run,
+                   const CalibrationParameters &p)
+      {
+        const auto       &species = run.parameters.species;
+        const std::string n       = std::to_string(p.tracked_species);
+        Profile           profile;
+        const auto        slice = [&](const std::string &name)
+        {
+          const auto &c = table.column(name);
+          return std::vector<double>(c.begin() + begin, c.begin() + end);
+        };
+        profile.z        = slice("z");
+        profile.f        = slice("f");
+        profile.u        = slice("u_x");
+        profile.sigma_xz = slice("sigma_xz");
+        profile.sigma_zz = slice("sigma_zz");
+        profile.sigma_k  = slice("sigma_k_zz");
+        profile.phi      = slice("phi_" + n);
+        profile.psi_k    = slice("psi_k_" + n);
+        profile.psi_c    = slice("psi_c_" + n);
+        profile.flux     = slice("flux_z_" + n);
+        profile.d_mix.assign(profile.z.size(), 0.);
+        profile.rho_mix.assign(profile.z.size(), 0.);
+        // R3, R4: mixture diameter and density by concentration
+        for (unsigned int s = 0; s < species.size(); ++s)
+        {
+          const auto phi = slice("phi_" + std::to_string(s));
+          for (unsigned int k = 0; k < phi.size(); ++k)
+          {
+            profile.d_mix[k] += phi[k] * species[s].diameter;
+            profile.rho_mix[k] += phi[k] * species[s].material.density;
+          }
+        }
+        // the longest run of dense slabs, less the excluded ends
+        unsigned int best_begin = 0, best_length = 0;
+        for (unsigned int k = 0; k < profile.z.size();)
+        {
+          unsigned int l = k;
+          while (l < profile.z.size()
+                 && profile.f[l] >= p.minimum_solids_fraction)
+            ++l;
+          if (l - k > best_length)
+          {
+            best_begin  = k;
+            best_length = l - k;
+          }
+          k = l + 1;
+        }
+        for (unsigned int k = best_begin + p.excluded_slabs;
+             k + p.excluded_slabs < best_begin + best_length;
+             ++k)
+          profile.bulk.push_back(k);
+        return profile;
+      }
+
+      /// the gravity component across the bed
+      double
+      normal_gravity(const dem::DemParameters &p)
+      {
+        return -p.gravity * std::cos(p.angle);
+      }
+
+      /// the fit, or an empty fit that says why it could not be made
+      ClosureFit
+      attempt(const std::string                 &what,
+              const std::function<ClosureFit()> &fit,
+              std::vector<std::string>          &failures)
+      {
+        try
+        {
+          return fit();
+        }
+        catch (const std::runtime_error &e)
+        {
+          failures.push_back(what + ": " + e.what());
+          return {what, {}};
+        }
+      }
+
+      /// where each constant goes in a `grainflow run` file
+      const std::map<std::string,
+                     std::pair<std::vector<std::string>, std::string>> &
+      destinations()
+      {
+        static const std::map<std::string,
+                              std::pair<std::vector<std::string>, std::string>>
+          table{
+            {"mu_s", {{"Rheology"}, "mu_s"}},
+            {"mu_2", {{"Rheology"}, "mu_2"}},
+            {"I_0", {{"Rheology"}, "I_0"}},
+            {"b_k", {{"Segregation", "Kinetic stress partition"}, "b_k"}},
+            {"b_c", {{"Segregation", "Kinetic stress partition"}, "b_c"}},
+            {"c_D", {{"Segregation", "Kinetic stress partition"}, "c_D"}},
+            {"d", {{"Segregation", "Kinetic stress partition"}, "d"}},
+            {"a_k", {{"Segregation", "Kinetic stress", "Local"}, "a_k"}},
+            {"n_k", {{"Segregation", "Kinetic stress", "Local"}, "n_k"}},
+            {"xi_v", {{"Segregation", "Kinetic stress", "Geometric"}, "xi_v"}},
+            {"D", {{"Segregation", "Diffusion", "Constant"}, "Diffusivity"}}};
+        return table;
+      }
+
+      void
+      write_closures(std::ostream                   &out,
+                     const CalibrationResult        &result,
+                     const std::vector<Run>         &runs,
+                     const std::vector<std::string> &failures)
+      {
+        out << "# Closures calibrated by `grainflow calibrate` from the DEM "
+               "runs\n";
+        for (const Run &run : runs)
+          out << "#   " << run.directory << " ("
+              << run.parameters.angle * 180. / dem::pi << " deg)\n";
+        out << "# (PHYSICS.md \"Calibration\"). Each value: its standard "
+               "error, the range\n# it was fitted on, the number of data, "
+               "the rms residual. Use it from a\n# `grainflow run` file "
+               "with: include THIS_FILE\n";
+        for (const std::string &f : failures)
+          out << "# not determined: " << f << '\n';
+        out << std::setprecision(6);
+        // one block per section, in the order of the destinations
+        std::vector<std::string> open;
+        const auto move_to = [&](const std::vector<std::string> &path)
+        {
+          unsigned int common = 0;
+          while (common < open.size() && common < path.size()
+                 && open[common] == path[common])
+            ++common;
+          while (open.size() > common)
+          {
+            open.pop_back();
+            out << std::string(2 * open.size(), ' ') << "end\n";
+          }
+          for (unsigned int l = common; l < path.size(); ++l)
+          {
+            out << std::string(2 * open.size(), ' ') << "subsection " << path[l]
+                << '\n';
+            open.push_back(path[l]);
+          }
+        };
+        for (const std::string section : {"Rheology", "Segregation"})
+          for (const ClosureFit &fit : result.fits)
+            for (const FittedConstant &c : fit.constants)
+            {
+              const auto it = destinations().find(c.name);
+              if (it == destinations().end()
+                  || it->second.first.front() != section)
+                continue;
+              move_to(it->second.first);
+              const std::string indent(2 * open.size(), ' ');
+              out << indent << "# " << fit.what << ": +- " << c.uncertainty
+                  << ", " << c.variable << " in [" << c.lower << ", " << c.upper
+                  << "], " << c.n_data << " data, rms residual "
+                  << c.rms_residual << '\n'
+                  << indent << "set " << it->second.second << " = " << c.value
+                  << '\n';
+            }
+        move_to({"Mixture"});
+        out << "  # the bulk mean; grainflow run's momentum equations are "
+               "incompressible\n";
+        for (const ClosureFit &fit : result.fits)
+          for (const FittedConstant &c : fit.constants)
+            if (c.name == "f_max" || c.name == "f_min")
+              out << "  # f(I) (R6): " << c.name << " = " << c.value << " +- "
+                  << c.uncertainty << ", I in [" << c.lower << ", " << c.upper
+                  << "]\n";
+        out << "  set Solids fraction = " << result.mean_solids_fraction
+            << '\n';
+        move_to({});
+      }
+    } // namespace
+
+
+
+    CalibrationResult
+    calibrate(const CalibrationParameters &p, const bool verbose)
+    {
+      std::vector<Run> runs;
+      for (const std::string &directory : p.runs)
+        runs.push_back(read_run(directory));
+
+      Samples             mu, f, local, geometric, psi_k, psi_c, late, msd;
+      std::vector<double> early_X, early_G, early_flux;
+      double              f_sum = 0.;
+      for (const Run &run : runs)
+      {
+        require_input(p.tracked_species < run.parameters.species.size(),
+                      "Calibration/Tracked species",
+                      "the runs have "
+                        + std::to_string(run.parameters.species.size())
+                        + " species");
+        const auto partitions = [&](const Profile &profile)
+        {
+          for (const unsigned int k : profile.bulk)
+          {
+            psi_k.add(profile.phi[k], profile.psi_k[k]);
+            psi_c.add(profile.phi[k], profile.psi_c[k]);
+          }
+        };
+
+        // the steady profiles: rheology and kinetic stress
+        const io::CsvTable steady(run.directory + "/dem_profiles.csv",
+                                  runs_entry);
+        const Profile      profile
+          = read_profile(steady, 0, steady.n_rows(), run, p);
+        std::vector<double> shear_rate(profile.z.size()),
+          integral(profile.z.size());
+        double sum = 0.;
+        for (unsigned int k = 0; k < profile.z.size(); ++k)
+        {
+          shear_rate[k] = std::abs(profile.derivative(profile.u, k));
+          // K2: int_0^z d_mix gdot^2 dz' by the midpoint rule
+          const double layer
+            = profile.d_mix[k] * shear_rate[k] * shear_rate[k] * profile.h();
+          integral[k] = sum + 0.5 * layer;
+          sum += layer;
+        }
+        for (const unsigned int k : profile.bulk)
+        {
+          const double pressure = profile.sigma_zz[k];
+          const double I        = shear_rate[k] * profile.d_mix[k]
+                           / std::sqrt(pressure / profile.rho_mix[k]); // R2
+          mu.add(I, std::abs(profile.sigma_xz[k]) / pressure);
+          f.add(I, profile.f[k]);
+          f_sum += profile.f[k];
+          // <v'v'> rho_p / p = sigma_k / (f p) (K1)
+          local.add(I, profile.sigma_k[k] / (profile.f[k] * pressure));
+          geometric.add(integral[k],
+                        profile.sigma_k[k]
+                          / (profile.f[k] * profile.rho_mix[k]));
+        }
+        partitions(profile);
+
+        // the time windows: partitions and the segregation flux (S3)
+        const io::CsvTable windows(run.directory + "/dem_windows.csv",
+                                   runs_entry);
+        const auto        &t = windows.column("t");
+        for (unsigned int begin = 0; begin < windows.n_rows();)
+        {
+          unsigned int end = begin;
+          while (end < windows.n_rows() && t[end] == t[begin])
+            ++end;
+          const Profile w = read_profile(windows, begin, end, run, p);
+          partitions(w);
+          for (const unsigned int k : w.bulk)
+          {
+            const double X
+              = (w.psi_c[k] - w.psi_k[k]) / (w.f[k] * w.rho_mix[k])
+                  * w.derivative(w.sigma_k, k)
+                + (w.phi[k] - w.psi_c[k]) * normal_gravity(run.parameters);
+            const double G = w.derivative(w.phi, k);
+            if (t[begin] <= p.early_time_end)
+            {
+              early_X.push_back(X);
+              early_G.push_back(G);
+              early_flux.push_back(w.flux[k]);
+            }
+            if (t[begin] >= p.late_time_start)
+              late.add(G, X);
+          }
+          begin = end;
+        }
+
+        // the mean-square displacement past the ballistic start
+        const io::CsvTable displacement(run.directory + "/dem_msd.csv",
+                                        runs_entry);
+        const auto        &lag     = displacement.column("lag");
+        const double       longest = lag.empty() ? 0. : lag.back();
+        for (unsigned int r = 0; r < displacement.n_rows(); ++r)
+          if (lag[r] >= p.msd_fit_start * longest)
+            msd.add(lag[r], displacement.column("msd")[r]);
+      }
+
+      CalibrationResult        result;
+      std::vector<std::string> failures;
+      result.mean_solids_fraction = mu.x.empty() ? 0. : f_sum / mu.x.size();
+      require_input(!mu.x.empty(),
+                    "Calibration/Minimum solids fraction",
+                    "no slab of the runs is dense enough");
+      result.fits
+        = {attempt(
+             "mu(I) (R5)",
+             [&]
+             {
+               return fit_friction_law(mu);
+             },
+             failures),
+           attempt(
+             "f(I) (R6)",
+             [&]
+             {
+               return fit_dilatancy(f);
+             },
+             failures),
+           attempt(
+             "K1",
+             [&]
+             {
+               return fit_local_kinetic_stress(local);
+             },
+             failures),
+           attempt(
+             "K2",
+             [&]
+             {
+               return fit_geometric_kinetic_stress(geometric);
+             },
+             failures),
+           attempt(
+             "b_k",
+             [&]
+             {
+               return fit_partition(psi_k, "b_k");
+             },
+             failures),
+           attempt(
+             "b_c",
+             [&]
+             {
+               return fit_partition(psi_c, "b_c");
+             },
+             failures),
+           attempt(
+             "S3 c_D and d",
+             [&]
+             {
+               return fit_segregation_flux(late, early_X, early_G, early_flux);
+             },
+             failures),
+           attempt(
+             "D",
+             [&]
+             {
+               return fit_diffusivity(msd);
+             },
+             failures)};
+
+      io::write_atomically(p.output_file,
+                           [&](std::ostream &out)
+                           {
+                             write_closures(out, result, runs, failures);
+                           });
+      if (verbose)
+      {
+        std::cout << "grainflow calibrate: " << runs.size() << " DEM run(s), "
+                  << mu.x.size() << " bulk slabs\n";
+        for (const ClosureFit &fit : result.fits)
+          for (const FittedConstant &c : fit.constants)
+            std::cout << "  " << std::setw(6) << c.name << " = "
+                      << std::setw(12) << c.value << " +- " << std::setw(10)
+                      << c.uncertainty << "  (" << fit.what << ", "
+                      << c.variable << " in [" << c.lower << ", " << c.upper
+                      << "], " << c.n_data << " data)\n";
+        for (const std::string &f : failures)
+          std::cout << "  not determined: " << f << '\n';
+        std::cout << "  written to " << p.output_file << std::endl;
+      }
+      return result;
+    }
+  } // namespace calibration
+} // namespace grainflow
