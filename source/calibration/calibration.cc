@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -43,12 +44,13 @@ namespace grainflow
                         Double(0., 1.),
                         "Slabs of the dense bed: solids fraction at least "
                         "this.");
-      prm.declare_entry("Excluded slabs",
-                        "1",
-                        Integer(1),
-                        "Slabs left out at the base and at the surface of "
-                        "the dense bed (layering at the base, the sparse "
-                        "top).");
+      prm.declare_entry("Excluded depth",
+                        "2",
+                        Double(0.),
+                        "Slabs within this many of the largest diameters of "
+                        "the base or the surface of the dense bed are left "
+                        "out (layering at the base, the sparse top; at least "
+                        "one slab each).");
       prm.declare_entry("Early-time end",
                         "0.5",
                         Double(0.),
@@ -83,7 +85,7 @@ namespace grainflow
       p.runs = dealii::Utilities::split_string_list(prm.get("DEM runs"));
       p.tracked_species         = prm.get_integer("Tracked species");
       p.minimum_solids_fraction = prm.get_double("Minimum solids fraction");
-      p.excluded_slabs          = prm.get_integer("Excluded slabs");
+      p.excluded_depth          = prm.get_double("Excluded depth");
       p.early_time_end          = prm.get_double("Early-time end");
       p.late_time_start         = prm.get_double("Late-time start");
       p.msd_fit_start           = prm.get_double("MSD fit start");
@@ -159,7 +161,7 @@ namespace grainflow
         std::vector<double> z, f, u, sigma_xz, sigma_zz, sigma_k;
         std::vector<double> phi, psi_k, psi_c, flux; // tracked species
         std::vector<double> d_mix, rho_mix;
-        /// the dense bed less the excluded slabs
+        /// the dense bed less the excluded depth at its ends
         std::vector<unsigned int> bulk;
 
         double
@@ -230,10 +232,18 @@ namespace grainflow
           }
           k = l + 1;
         }
-        for (unsigned int k = best_begin + p.excluded_slabs;
-             k + p.excluded_slabs < best_begin + best_length;
-             ++k)
-          profile.bulk.push_back(k);
+        double largest = 0.;
+        for (const auto &s : species)
+          largest = std::max(largest, s.diameter);
+        const double margin = p.excluded_depth * largest;
+        if (best_length > 2)
+          for (unsigned int k = best_begin + 1;
+               k + 1 < best_begin + best_length;
+               ++k)
+            if (profile.z[k] - profile.z[best_begin] >= margin
+                && profile.z[best_begin + best_length - 1] - profile.z[k]
+                     >= margin)
+              profile.bulk.push_back(k);
         return profile;
       }
 
@@ -283,6 +293,13 @@ namespace grainflow
         return table;
       }
 
+      /// a standard error above half the value: the data hardly fix it
+      bool
+      poorly_determined(const FittedConstant &c)
+      {
+        return !(c.uncertainty < 0.5 * std::abs(c.value));
+      }
+
       void
       write_closures(std::ostream                   &out,
                      const CalibrationResult        &result,
@@ -297,7 +314,8 @@ namespace grainflow
         out << "# (PHYSICS.md \"Calibration\"). Each value: its standard "
                "error, the range\n# it was fitted on, the number of data, "
                "the rms residual. Use it from a\n# `grainflow run` file "
-               "with: include THIS_FILE\n";
+               "with: include THIS_FILE\n# POORLY DETERMINED: a standard "
+               "error above half the value.\n";
         for (const std::string &f : failures)
           out << "# not determined: " << f << '\n';
         out << std::setprecision(6);
@@ -334,7 +352,8 @@ namespace grainflow
               out << indent << "# " << fit.what << ": +- " << c.uncertainty
                   << ", " << c.variable << " in [" << c.lower << ", " << c.upper
                   << "], " << c.n_data << " data, rms residual "
-                  << c.rms_residual << '\n'
+                  << c.rms_residual
+                  << (poorly_determined(c) ? "; POORLY DETERMINED" : "") << '\n'
                   << indent << "set " << it->second.second << " = " << c.value
                   << '\n';
             }
@@ -362,9 +381,14 @@ namespace grainflow
       for (const std::string &directory : p.runs)
         runs.push_back(read_run(directory));
 
-      Samples             mu, f, local, geometric, psi_k, psi_c, late, msd;
-      std::vector<double> early_X, early_G, early_flux;
-      double              f_sum = 0.;
+      Samples mu, f, local, geometric, psi_k, psi_c, msd;
+      /// a bulk slab of a time window: what the S3 flux depends on
+      struct FluxDatum
+      {
+        double t, phi, phi_gradient, kinetic_stress_gradient, gravity, flux;
+      };
+      std::vector<FluxDatum> flux_data;
+      double                 f_sum = 0.;
       for (const Run &run : runs)
       {
         require_input(p.tracked_species < run.parameters.species.size(),
@@ -426,21 +450,13 @@ namespace grainflow
           const Profile w = read_profile(windows, begin, end, run, p);
           partitions(w);
           for (const unsigned int k : w.bulk)
-          {
-            const double X
-              = (w.psi_c[k] - w.psi_k[k]) / (w.f[k] * w.rho_mix[k])
-                  * w.derivative(w.sigma_k, k)
-                + (w.phi[k] - w.psi_c[k]) * normal_gravity(run.parameters);
-            const double G = w.derivative(w.phi, k);
-            if (t[begin] <= p.early_time_end)
-            {
-              early_X.push_back(X);
-              early_G.push_back(G);
-              early_flux.push_back(w.flux[k]);
-            }
-            if (t[begin] >= p.late_time_start)
-              late.add(G, X);
-          }
+            flux_data.push_back(
+              {t[begin],
+               w.phi[k],
+               w.derivative(w.phi, k),
+               w.derivative(w.sigma_k, k) / (w.f[k] * w.rho_mix[k]),
+               normal_gravity(run.parameters),
+               w.flux[k]});
           begin = end;
         }
 
@@ -460,64 +476,83 @@ namespace grainflow
       require_input(!mu.x.empty(),
                     "Calibration/Minimum solids fraction",
                     "no slab of the runs is dense enough");
-      result.fits
-        = {attempt(
-             "mu(I) (R5)",
-             [&]
-             {
-               return fit_friction_law(mu);
-             },
-             failures),
-           attempt(
-             "f(I) (R6)",
-             [&]
-             {
-               return fit_dilatancy(f);
-             },
-             failures),
-           attempt(
-             "K1",
-             [&]
-             {
-               return fit_local_kinetic_stress(local);
-             },
-             failures),
-           attempt(
-             "K2",
-             [&]
-             {
-               return fit_geometric_kinetic_stress(geometric);
-             },
-             failures),
-           attempt(
-             "b_k",
-             [&]
-             {
-               return fit_partition(psi_k, "b_k");
-             },
-             failures),
-           attempt(
-             "b_c",
-             [&]
-             {
-               return fit_partition(psi_c, "b_c");
-             },
-             failures),
-           attempt(
-             "S3 c_D and d",
-             [&]
-             {
-               return fit_segregation_flux(late, early_X, early_G, early_flux);
-             },
-             failures),
-           attempt(
-             "D",
-             [&]
-             {
-               return fit_diffusivity(msd);
-             },
-             failures)};
+      const auto partition = [&](const std::string &name, const Samples &data)
+      {
+        return attempt(
+          name,
+          [&]
+          {
+            return fit_partition(data, name);
+          },
+          failures);
+      };
+      const ClosureFit b_k = partition("b_k", psi_k),
+                       b_c = partition("b_c", psi_c);
+      // the S3 driving term with the fitted partitions, as the continuum
+      // model has it (seed 003 [2.11], [5.4]): psi_c - psi_k = (b_c - b_k)
+      // phi (1 - phi), phi - psi_c = -b_c phi (1 - phi). The measured
+      // partitions of single slabs and windows are too noisy for it: g
+      // multiplies their scatter.
+      const auto segregation_flux = [&]
+      {
+        if (b_k.constants.empty() || b_c.constants.empty())
+          throw std::runtime_error("needs b_k and b_c");
+        const double bk = b_k.constants[0].value, bc = b_c.constants[0].value;
+        Samples      late;
+        std::vector<double> early_X, early_G, early_flux;
+        for (const FluxDatum &datum : flux_data)
+        {
+          const double mixing = datum.phi * (1. - datum.phi);
+          const double X = (bc - bk) * mixing * datum.kinetic_stress_gradient
+                           - bc * mixing * datum.gravity;
+          if (datum.t <= p.early_time_end)
+          {
+            early_X.push_back(X);
+            early_G.push_back(datum.phi_gradient);
+            early_flux.push_back(datum.flux);
+          }
+          if (datum.t >= p.late_time_start)
+            late.add(datum.phi_gradient, X);
+        }
+        return fit_segregation_flux(late, early_X, early_G, early_flux);
+      };
+      const auto fit = [&](const std::string &what, const auto &f)
+      {
+        return attempt(what, f, failures);
+      };
+      result.fits = {fit("mu(I) (R5)",
+                         [&]
+                         {
+                           return fit_friction_law(mu);
+                         }),
+                     fit("f(I) (R6)",
+                         [&]
+                         {
+                           return fit_dilatancy(f);
+                         }),
+                     fit("K1",
+                         [&]
+                         {
+                           return fit_local_kinetic_stress(local);
+                         }),
+                     fit("K2",
+                         [&]
+                         {
+                           return fit_geometric_kinetic_stress(geometric);
+                         }),
+                     b_k,
+                     b_c,
+                     fit("S3 c_D and d", segregation_flux),
+                     fit("D",
+                         [&]
+                         {
+                           return fit_diffusivity(msd);
+                         })};
 
+      const std::string directory
+        = std::filesystem::path(p.output_file).parent_path().string();
+      if (!directory.empty())
+        io::create_directories(directory);
       io::write_atomically(p.output_file,
                            [&](std::ostream &out)
                            {
@@ -533,7 +568,9 @@ namespace grainflow
                       << std::setw(12) << c.value << " +- " << std::setw(10)
                       << c.uncertainty << "  (" << fit.what << ", "
                       << c.variable << " in [" << c.lower << ", " << c.upper
-                      << "], " << c.n_data << " data)\n";
+                      << "], " << c.n_data << " data)"
+                      << (poorly_determined(c) ? " POORLY DETERMINED" : "")
+                      << '\n';
         for (const std::string &f : failures)
           std::cout << "  not determined: " << f << '\n';
         std::cout << "  written to " << p.output_file << std::endl;

@@ -22,7 +22,7 @@ namespace grainflow
       std::vector<std::string> runs;
       unsigned int             tracked_species;
       double                   minimum_solids_fraction;
-      unsigned int             excluded_slabs;
+      double                   excluded_depth; ///< in largest diameters
       double                   early_time_end;
       double                   late_time_start;
       double                   msd_fit_start; ///< fraction of the longest lag
