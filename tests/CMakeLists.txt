@@ -110,9 +110,13 @@ add_test(NAME dem_M5 COMMAND dem_tests --gtest_filter=M5.*)
 set_tests_properties(dem_M5 PROPERTIES LABELS slow)
 
 # Calibration of the closures from DEM (VALIDATION.md C1, C2).
-grainflow_gtest(calibration_tests calibration/test_closure_fits.cc)
+grainflow_gtest(calibration_tests calibration/test_closure_fits.cc
+  calibration/test_dem_to_closures.cc)
 add_test(NAME calibration_C1 COMMAND calibration_tests --gtest_filter=C1.*)
 set_tests_properties(calibration_C1 PROPERTIES LABELS unit)
+add_test(NAME calibration_dem_to_closures
+  COMMAND calibration_tests --gtest_filter=DemToClosures.*)
+set_tests_properties(calibration_dem_to_closures PROPERTIES LABELS regression)
 
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc common/run_case.cc)

@@ -10,11 +10,13 @@
 #include <fstream>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace grainflow
@@ -169,6 +171,23 @@ namespace grainflow
         {
           return z[1] - z[0];
         }
+        /// every field, for averaging
+        std::array<std::vector<double> *, 12>
+        fields()
+        {
+          return {{&z,
+                   &f,
+                   &u,
+                   &sigma_xz,
+                   &sigma_zz,
+                   &sigma_k,
+                   &phi,
+                   &psi_k,
+                   &psi_c,
+                   &flux,
+                   &d_mix,
+                   &rho_mix}};
+        }
         /// d/dz of `v` at slab k: central inside, one-sided at the ends
         double
         derivative(const std::vector<double> &v, const unsigned int k) const
@@ -178,6 +197,70 @@ namespace grainflow
           return (v[b] - v[a]) / (z[b] - z[a]);
         }
       };
+
+      double
+      largest_diameter(const Run &run)
+      {
+        double largest = 0.;
+        for (const auto &s : run.parameters.species)
+          largest = std::max(largest, s.diameter);
+        return largest;
+      }
+
+      /// the bulk of `profile`: the longest run of dense slabs, less the
+      /// excluded depth at its ends (and at least one slab each)
+      void
+      select_bulk(Profile                     &profile,
+                  const CalibrationParameters &p,
+                  const double                 largest)
+      {
+        profile.bulk.clear();
+        unsigned int best_begin = 0, best_length = 0;
+        for (unsigned int k = 0; k < profile.z.size();)
+        {
+          unsigned int l = k;
+          while (l < profile.z.size()
+                 && profile.f[l] >= p.minimum_solids_fraction)
+            ++l;
+          if (l - k > best_length)
+          {
+            best_begin  = k;
+            best_length = l - k;
+          }
+          k = l + 1;
+        }
+        const double margin = p.excluded_depth * largest;
+        if (best_length > 2)
+          for (unsigned int k = best_begin + 1;
+               k + 1 < best_begin + best_length;
+               ++k)
+            if (profile.z[k] - profile.z[best_begin] >= margin
+                && profile.z[best_begin + best_length - 1] - profile.z[k]
+                     >= margin)
+              profile.bulk.push_back(k);
+      }
+
+      /// the slab-by-slab mean of profiles on the same slabs
+      Profile
+      average(const std::vector<Profile>  &profiles,
+              const CalibrationParameters &p,
+              const double                 largest)
+      {
+        Profile mean = profiles.front();
+        for (unsigned int i = 1; i < profiles.size(); ++i)
+        {
+          auto       sum  = mean.fields();
+          const auto term = const_cast<Profile &>(profiles[i]).fields();
+          for (unsigned int f = 0; f < sum.size(); ++f)
+            for (unsigned int k = 0; k < sum[f]->size(); ++k)
+              (*sum[f])[k] += (*term[f])[k];
+        }
+        for (std::vector<double> *field : mean.fields())
+          for (double &v : *field)
+            v /= profiles.size();
+        select_bulk(mean, p, largest);
+        return mean;
+      }
 
       /// the profile in rows [begin, end) of `table`
       Profile
@@ -217,41 +300,37 @@ namespace grainflow
             profile.rho_mix[k] += phi[k] * species[s].material.density;
           }
         }
-        // the longest run of dense slabs, less the excluded ends
-        unsigned int best_begin = 0, best_length = 0;
-        for (unsigned int k = 0; k < profile.z.size();)
-        {
-          unsigned int l = k;
-          while (l < profile.z.size()
-                 && profile.f[l] >= p.minimum_solids_fraction)
-            ++l;
-          if (l - k > best_length)
-          {
-            best_begin  = k;
-            best_length = l - k;
-          }
-          k = l + 1;
-        }
-        double largest = 0.;
-        for (const auto &s : species)
-          largest = std::max(largest, s.diameter);
-        const double margin = p.excluded_depth * largest;
-        if (best_length > 2)
-          for (unsigned int k = best_begin + 1;
-               k + 1 < best_begin + best_length;
-               ++k)
-            if (profile.z[k] - profile.z[best_begin] >= margin
-                && profile.z[best_begin + best_length - 1] - profile.z[k]
-                     >= margin)
-              profile.bulk.push_back(k);
+        select_bulk(profile, p, largest_diameter(run));
         return profile;
       }
+
+      /// a bulk slab of an early window or of the late mean: what the S3
+      /// flux depends on
+      struct FluxDatum
+      {
+        bool   late;
+        double phi, phi_gradient, kinetic_stress_gradient, gravity, flux;
+      };
 
       /// the gravity component across the bed
       double
       normal_gravity(const dem::DemParameters &p)
       {
         return -p.gravity * std::cos(p.angle);
+      }
+
+      FluxDatum
+      flux_datum(const Profile     &w,
+                 const unsigned int k,
+                 const Run         &run,
+                 const bool         late)
+      {
+        return {late,
+                w.phi[k],
+                w.derivative(w.phi, k),
+                w.derivative(w.sigma_k, k) / (w.f[k] * w.rho_mix[k]),
+                normal_gravity(run.parameters),
+                w.flux[k]};
       }
 
       /// the fit, or an empty fit that says why it could not be made
@@ -291,6 +370,23 @@ namespace grainflow
             {"xi_v", {{"Segregation", "Kinetic stress", "Geometric"}, "xi_v"}},
             {"D", {{"Segregation", "Diffusion", "Constant"}, "Diffusivity"}}};
         return table;
+      }
+
+      /// the constants that only make sense positive
+      const std::set<std::string> &
+      positive_constants()
+      {
+        static const std::set<std::string> names{"mu_s",
+                                                 "mu_2",
+                                                 "I_0",
+                                                 "f_max",
+                                                 "f_min",
+                                                 "a_k",
+                                                 "xi_v",
+                                                 "c_D",
+                                                 "d",
+                                                 "D"};
+        return names;
       }
 
       /// a standard error above half the value: the data hardly fix it
@@ -383,10 +479,6 @@ namespace grainflow
 
       Samples mu, f, local, geometric, psi_k, psi_c, msd;
       /// a bulk slab of a time window: what the S3 flux depends on
-      struct FluxDatum
-      {
-        double t, phi, phi_gradient, kinetic_stress_gradient, gravity, flux;
-      };
       std::vector<FluxDatum> flux_data;
       double                 f_sum = 0.;
       for (const Run &run : runs)
@@ -439,9 +531,10 @@ namespace grainflow
         partitions(profile);
 
         // the time windows: partitions and the segregation flux (S3)
-        const io::CsvTable windows(run.directory + "/dem_windows.csv",
+        const io::CsvTable   windows(run.directory + "/dem_windows.csv",
                                    runs_entry);
-        const auto        &t = windows.column("t");
+        const auto          &t = windows.column("t");
+        std::vector<Profile> late_windows;
         for (unsigned int begin = 0; begin < windows.n_rows();)
         {
           unsigned int end = begin;
@@ -449,15 +542,20 @@ namespace grainflow
             ++end;
           const Profile w = read_profile(windows, begin, end, run, p);
           partitions(w);
-          for (const unsigned int k : w.bulk)
-            flux_data.push_back(
-              {t[begin],
-               w.phi[k],
-               w.derivative(w.phi, k),
-               w.derivative(w.sigma_k, k) / (w.f[k] * w.rho_mix[k]),
-               normal_gravity(run.parameters),
-               w.flux[k]});
+          if (t[begin] <= p.early_time_end)
+            for (const unsigned int k : w.bulk)
+              flux_data.push_back(flux_datum(w, k, run, false));
+          if (t[begin] >= p.late_time_start)
+            late_windows.push_back(w);
           begin = end;
+        }
+        // the late-time balance on the mean of the late windows: the
+        // gradients of single windows are noise
+        if (!late_windows.empty())
+        {
+          const Profile mean = average(late_windows, p, largest_diameter(run));
+          for (const unsigned int k : mean.bulk)
+            flux_data.push_back(flux_datum(mean, k, run, true));
         }
 
         // the mean-square displacement past the ballistic start
@@ -505,13 +603,13 @@ namespace grainflow
           const double mixing = datum.phi * (1. - datum.phi);
           const double X = (bc - bk) * mixing * datum.kinetic_stress_gradient
                            - bc * mixing * datum.gravity;
-          if (datum.t <= p.early_time_end)
+          if (!datum.late)
           {
             early_X.push_back(X);
             early_G.push_back(datum.phi_gradient);
             early_flux.push_back(datum.flux);
           }
-          if (datum.t >= p.late_time_start)
+          else
             late.add(datum.phi_gradient, X);
         }
         return fit_segregation_flux(late, early_X, early_G, early_flux);
@@ -548,6 +646,21 @@ namespace grainflow
                          {
                            return fit_diffusivity(msd);
                          })};
+      // a constant the continuum needs positive is not written when the
+      // data give it the wrong sign (e.g. d before the late windows reach
+      // the balance)
+      for (ClosureFit &fit : result.fits)
+        for (auto c = fit.constants.begin(); c != fit.constants.end();)
+          if (positive_constants().count(c->name) && !(c->value > 0.))
+          {
+            std::ostringstream why;
+            why << c->name << " = " << c->value << " +- " << c->uncertainty
+                << " is not positive";
+            failures.push_back(fit.what + ": " + why.str());
+            c = fit.constants.erase(c);
+          }
+          else
+            ++c;
 
       const std::string directory
         = std::filesystem::path(p.output_file).parent_path().string();
