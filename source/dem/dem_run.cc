@@ -57,7 +57,9 @@ namespace grainflow
       SlabAverage        steady(slabs, n_species, p.contact_split),
         window(slabs, n_species, p.contact_split);
       // profiles are sampled every millisecond
-      const double           sample_interval = 1e-3;
+      const double sample_interval = 1e-3;
+      // the slabs of the dense bed, for S(t)
+      const double           dense_bed = 0.45;
       MeanSquareDisplacement msd(2,
                                  0.25 * p.depth,
                                  0.75 * p.depth,
@@ -139,6 +141,40 @@ namespace grainflow
       summary.profiles = steady.profiles();
       summary.msd      = msd.table();
 
+      // S(t) over the dense slabs of each window, about the window's
+      // volume-weighted concentration of species 0 (seed 003 (4.1))
+      for (const auto &[t, w] : summary.windows)
+      {
+        std::vector<double> bins;
+        double              volume = 0., large = 0.;
+        for (unsigned int k = 0; k < w.height.size(); ++k)
+          if (w.solids_fraction[k] >= dense_bed)
+          {
+            bins.push_back(w.species[0].concentration[k]);
+            volume += w.solids_fraction[k];
+            large += w.species[0].solids_fraction[k];
+          }
+        if (bins.size() > 1)
+          summary.segregation.emplace_back(
+            t,
+            transport::segregation_index(bins, large / volume));
+      }
+      if (summary.segregation.size() > 2)
+      {
+        std::vector<double> t, S;
+        for (const auto &[time, s] : summary.segregation)
+        {
+          t.push_back(time);
+          S.push_back(s);
+        }
+        summary.segregation_fit
+          = transport::fit_saturating_exponential(t,
+                                                  S,
+                                                  false,
+                                                  p.window,
+                                                  100. * p.end_time);
+      }
+
       const std::string averaged
         = std::to_string(summary.profiles.n_samples) + " samples (1 ms apart)";
       io::write_atomically(
@@ -166,6 +202,21 @@ namespace grainflow
             prefix << std::setprecision(8) << t << ',';
             profiles.write_csv_rows(out, prefix.str());
           }
+        });
+      io::write_atomically(
+        p.directory + "/dem_segregation.csv",
+        [&](std::ostream &out)
+        {
+          const auto &f = summary.segregation_fit;
+          out << "# S(t) of species 0 over the slabs with f >= " << dense_bed
+              << " of each window (seed 003 (4.1)); fit S_f - S_o "
+                 "exp(-t/tau_c): S_f = "
+              << f.final_value << ", S_o = " << f.amplitude
+              << ", tau_c = " << f.time_scale << " s, rms residual "
+              << f.residual << "\nt,S\n"
+              << std::setprecision(8);
+          for (const auto &[t, S] : summary.segregation)
+            out << t << ',' << S << '\n';
         });
       io::write_atomically(
         p.directory + "/dem_msd.csv",
@@ -198,6 +249,12 @@ namespace grainflow
                   << summary.n_grains * double(summary.n_steps)
                        / summary.loop_seconds
                   << " grain-steps/s); profiles and series in " << p.directory
+                  << std::endl;
+      if (verbose && !summary.segregation.empty())
+        std::cout << "  S(t) " << summary.segregation.front().second << " -> "
+                  << summary.segregation.back().second
+                  << "; fit S_f = " << summary.segregation_fit.final_value
+                  << ", tau_c = " << summary.segregation_fit.time_scale << " s"
                   << std::endl;
       return summary;
     }

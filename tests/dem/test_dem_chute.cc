@@ -60,6 +60,18 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
   // the large grains rise relative to the small ones, by more than a
   // tenth of a small grain
   EXPECT_GT(rise_last - rise_first, 2e-4);
+  // S(t) grows (VALIDATION.md M6): the last windows against the first
+  // ones of the landed bed, by 30 % over the random-mixture level (about
+  // 0.09 on these slabs)
+  ASSERT_GE(s.segregation.size(), 6u);
+  for (const auto &[t, S] : s.segregation)
+    std::cout << "M6: S(" << t << " s) = " << S << std::endl;
+  const double S_early
+    = 0.5 * (s.segregation[1].second + s.segregation[2].second);
+  const double S_late
+    = 0.5
+      * (s.segregation.rbegin()[0].second + s.segregation.rbegin()[1].second);
+  EXPECT_GT(S_late, 1.3 * S_early);
 
   const auto &p             = s.profiles;
   double      bulk_fraction = 0., n_bulk = 0.;

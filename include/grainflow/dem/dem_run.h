@@ -3,6 +3,7 @@
 
 #include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/periodic_chute.h>
+#include <grainflow/transport/segregation_measures.h>
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -29,6 +30,10 @@ namespace grainflow
       std::vector<std::array<double, 3>> msd;
       /// t, then the mean height of each species' grains
       std::vector<std::vector<double>> series;
+      /// S(t) of species 0 over the dense slabs of each window (seed 003
+      /// (4.1)), and its fit S_f - S_o exp(-t/tau_c) (4.2)
+      std::vector<std::pair<double, double>> segregation;
+      transport::ExponentialFit              segregation_fit;
     };
 
     /**
@@ -37,7 +42,8 @@ namespace grainflow
      * dem_profiles.csv (averaged from the averaging start), dem_windows.csv
      * (per time window), dem_msd.csv (mean-square displacement across the
      * bed, from the averaging start), dem_series.csv (mean height of each
-     * species), dem_initial.csv (the grains at t = 0).
+     * species), dem_segregation.csv (S(t) of the windows and its fit),
+     * dem_initial.csv (the grains at t = 0).
      */
     DemRunSummary
     run_periodic_chute(const DemParameters &parameters, const bool verbose);
