@@ -125,30 +125,123 @@ namespace grainflow
 
 
 
+    std::vector<std::pair<std::string, std::vector<double>>>
+    SlabProfiles::columns() const
+    {
+      // the flow is along x, the slabs across `axis`
+      const std::string  axes = "xyz", n(1, axes[axis]);
+      const unsigned int nn   = 4 * axis;
+      std::vector<std::pair<std::string, std::vector<double>>> out;
+      const auto add = [&](const std::string &name, const auto &value)
+      {
+        std::vector<double> column;
+        for (unsigned int k = 0; k < height.size(); ++k)
+          column.push_back(value(k));
+        out.emplace_back(name, column);
+      };
+      add(n,
+          [&](const unsigned int k)
+          {
+            return height[k];
+          });
+      add("f",
+          [&](const unsigned int k)
+          {
+            return solids_fraction[k];
+          });
+      for (unsigned int a = 0; a < 3; ++a)
+        add(std::string("u_") + axes[a],
+            [&](const unsigned int k)
+            {
+              return velocity[k][a];
+            });
+      add("sigma_x" + n,
+          [&](const unsigned int k)
+          {
+            return stress(k, 0, axis);
+          });
+      add("sigma_" + n + n,
+          [&](const unsigned int k)
+          {
+            return stress(k, axis, axis);
+          });
+      add("sigma_k_" + n + n,
+          [&](const unsigned int k)
+          {
+            return kinetic_stress[k][nn];
+          });
+      add("sigma_c_" + n + n,
+          [&](const unsigned int k)
+          {
+            return contact_stress[k][nn];
+          });
+      for (unsigned int s = 0; s < species.size(); ++s)
+      {
+        const SpeciesProfiles &p = species[s];
+        const std::string      i = "_" + std::to_string(s);
+        add("f" + i,
+            [&](const unsigned int k)
+            {
+              return p.solids_fraction[k];
+            });
+        add("phi" + i,
+            [&](const unsigned int k)
+            {
+              return p.concentration[k];
+            });
+        add("u_x" + i,
+            [&](const unsigned int k)
+            {
+              return p.velocity[k].x;
+            });
+        add("u_" + n + i,
+            [&](const unsigned int k)
+            {
+              return p.velocity[k][axis];
+            });
+        for (unsigned int a = 0; a < 3; ++a)
+          add(std::string("var_") + axes[a] + i,
+              [&](const unsigned int k)
+              {
+                return p.variance[k][a];
+              });
+        add("flux_" + n + i,
+            [&](const unsigned int k)
+            {
+              return p.flux[k][axis];
+            });
+        add("sigma_k_" + n + n + i,
+            [&](const unsigned int k)
+            {
+              return p.kinetic_stress[k][nn];
+            });
+        add("sigma_c_" + n + n + i,
+            [&](const unsigned int k)
+            {
+              return p.contact_stress[k][nn];
+            });
+        add("psi_k" + i,
+            [&](const unsigned int k)
+            {
+              return p.kinetic_partition[k];
+            });
+        add("psi_c" + i,
+            [&](const unsigned int k)
+            {
+              return p.contact_partition[k];
+            });
+      }
+      return out;
+    }
+
+
+
     std::string
     SlabProfiles::csv_header() const
     {
-      const std::string axes = "xyz", n(1, axes[axis]);
-      // the flow is along x, the slabs across `axis`
-      std::string header = n + ",f,u_x,u_y,u_z,sigma_x" + n + ",sigma_" + n + n
-                           + ",sigma_k_" + n + n + ",sigma_c_" + n + n;
-      for (unsigned int s = 0; s < species.size(); ++s)
-      {
-        const std::string i = "_" + std::to_string(s);
-        for (const std::string &name : {std::string("f"),
-                                        std::string("phi"),
-                                        std::string("u_x"),
-                                        "u_" + n,
-                                        std::string("var_x"),
-                                        std::string("var_y"),
-                                        std::string("var_z"),
-                                        "flux_" + n,
-                                        "sigma_k_" + n + n,
-                                        "sigma_c_" + n + n,
-                                        std::string("psi_k"),
-                                        std::string("psi_c")})
-          header += "," + name + i;
-      }
+      std::string header;
+      for (const auto &column : columns())
+        header += (header.empty() ? "" : ",") + column.first;
       return header;
     }
 
@@ -158,21 +251,13 @@ namespace grainflow
     SlabProfiles::write_csv_rows(std::ostream      &out,
                                  const std::string &prefix) const
     {
-      const unsigned int nn = 4 * axis;
+      const auto table = columns();
       out << std::setprecision(8);
       for (unsigned int k = 0; k < height.size(); ++k)
       {
-        out << prefix << height[k] << ',' << solids_fraction[k] << ','
-            << velocity[k].x << ',' << velocity[k].y << ',' << velocity[k].z
-            << ',' << stress(k, 0, axis) << ',' << stress(k, axis, axis) << ','
-            << kinetic_stress[k][nn] << ',' << contact_stress[k][nn];
-        for (const SpeciesProfiles &s : species)
-          out << ',' << s.solids_fraction[k] << ',' << s.concentration[k] << ','
-              << s.velocity[k].x << ',' << s.velocity[k][axis] << ','
-              << s.variance[k].x << ',' << s.variance[k].y << ','
-              << s.variance[k].z << ',' << s.flux[k][axis] << ','
-              << s.kinetic_stress[k][nn] << ',' << s.contact_stress[k][nn]
-              << ',' << s.kinetic_partition[k] << ',' << s.contact_partition[k];
+        out << prefix;
+        for (unsigned int c = 0; c < table.size(); ++c)
+          out << (c ? "," : "") << table[c].second[k];
         out << '\n';
       }
     }

@@ -2,6 +2,9 @@
 #include <grainflow/dem/dem_run.h>
 #include <grainflow/io/atomic_file.h>
 
+#include <deal.II/base/hdf5.h>
+#include <deal.II/lac/full_matrix.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -13,6 +16,68 @@ namespace grainflow
 {
   namespace dem
   {
+    namespace
+    {
+      /**
+       * dem_profiles.h5: group "profiles" (the averaged columns), group
+       * "windows" ("t", and each column as a windows x slabs matrix),
+       * "segregation" (t, S), "msd" (lag, msd); written to a temporary
+       * file and renamed when complete.
+       */
+      void
+      write_hdf5(const DemRunSummary &summary, const std::string &path)
+      {
+        {
+          dealii::HDF5::File file(io::temporary_name(path),
+                                  dealii::HDF5::File::FileAccessMode::create);
+          auto               profiles = file.create_group("profiles");
+          profiles.set_attribute("samples", summary.profiles.n_samples);
+          for (const auto &[name, column] : summary.profiles.columns())
+            profiles.write_dataset(name, column);
+          auto                windows = file.create_group("windows");
+          std::vector<double> t;
+          const auto          names = summary.profiles.columns();
+          std::vector<dealii::FullMatrix<double>> matrices(
+            names.size(),
+            dealii::FullMatrix<double>(summary.windows.size(),
+                                       summary.profiles.height.size()));
+          for (unsigned int w = 0; w < summary.windows.size(); ++w)
+          {
+            t.push_back(summary.windows[w].first);
+            const auto columns = summary.windows[w].second.columns();
+            for (unsigned int c = 0; c < columns.size(); ++c)
+              for (unsigned int k = 0; k < columns[c].second.size(); ++k)
+                matrices[c](w, k) = columns[c].second[k];
+          }
+          windows.write_dataset("t", t);
+          if (!summary.windows.empty())
+            for (unsigned int c = 0; c < names.size(); ++c)
+              windows.write_dataset(names[c].first, matrices[c]);
+          auto                segregation = file.create_group("segregation");
+          std::vector<double> ts, S;
+          for (const auto &[time, s] : summary.segregation)
+          {
+            ts.push_back(time);
+            S.push_back(s);
+          }
+          segregation.write_dataset("t", ts);
+          segregation.write_dataset("S", S);
+          auto                msd = file.create_group("msd");
+          std::vector<double> lag, value;
+          for (const auto &row : summary.msd)
+          {
+            lag.push_back(row[0]);
+            value.push_back(row[1]);
+          }
+          msd.write_dataset("lag", lag);
+          msd.write_dataset("msd", value);
+        }
+        io::commit_temporary(path);
+      }
+    } // namespace
+
+
+
     DemRunSummary
     run_periodic_chute(const DemParameters &p, const bool verbose)
     {
@@ -203,6 +268,8 @@ namespace grainflow
             profiles.write_csv_rows(out, prefix.str());
           }
         });
+      if (p.write_hdf5)
+        write_hdf5(summary, p.directory + "/dem_profiles.h5");
       io::write_atomically(
         p.directory + "/dem_segregation.csv",
         [&](std::ostream &out)

@@ -112,6 +112,11 @@ namespace grainflow
                         "partial stresses: r_i/(r_i + r_j) (seed 003), "
                         "r_i^3/(r_i^3 + r_j^3) (seed 002) or equally (seed "
                         "001).");
+      prm.declare_entry("HDF5",
+                        "true",
+                        dealii::Patterns::Bool(),
+                        "Also write the profiles, windows, S(t) and MSD to "
+                        "dem_profiles.h5.");
       prm.declare_entry("MSD lag",
                         "0.05",
                         Double(0.),
@@ -219,6 +224,7 @@ namespace grainflow
       p.window        = prm.get_double("Window");
       p.contact_split = contact_split_from_name(prm.get("Contact split"));
       p.msd_span      = prm.get_double("MSD lag");
+      p.write_hdf5    = prm.get_bool("HDF5");
       prm.leave_subsection();
       // profiles are sampled every millisecond
       require_input(p.window == 0. || p.window >= 1e-3,

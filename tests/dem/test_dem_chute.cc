@@ -3,7 +3,9 @@
 // large grains rise, and the steady flow carries tan theta at every depth.
 #include <grainflow/dem/dem_run.h>
 
+#include <deal.II/base/hdf5.h>
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/lac/full_matrix.h>
 
 #include <gtest/gtest.h>
 
@@ -94,6 +96,22 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
   EXPECT_LT(bulk_fraction / n_bulk, 0.66);
   // sheared: faster at the top of the bulk than at its base
   EXPECT_GT(p.velocity[7].x, p.velocity[2].x);
+
+  // the HDF5 file holds the same profiles and every window
+  dealii::HDF5::File file(std::string(GRAINFLOW_TEST_OUTPUT)
+                            + "/dem_chute/dem_profiles.h5",
+                          dealii::HDF5::File::FileAccessMode::open);
+  const auto         f
+    = file.open_group("profiles").open_dataset("f").read<std::vector<double>>();
+  ASSERT_EQ(f.size(), p.height.size());
+  for (unsigned int k = 0; k < f.size(); ++k)
+    EXPECT_EQ(f[k], p.solids_fraction[k]);
+  const auto phi = file.open_group("windows")
+                     .open_dataset("phi_0")
+                     .read<dealii::FullMatrix<double>>();
+  ASSERT_EQ(phi.m(), s.windows.size());
+  ASSERT_EQ(phi.n(), p.height.size());
+  EXPECT_EQ(phi(3, 5), s.windows[3].second.species[0].concentration[5]);
 }
 
 

@@ -123,7 +123,11 @@ namespace grainflow
         return contact_stress[k][3 * a + b] + kinetic_stress[k][3 * a + b];
       }
 
-      /// the CSV column names, comma-separated (species s suffixed _s)
+      /// the named columns of the output files, one value per slab:
+      /// mixture first, then each species s with names suffixed _s
+      std::vector<std::pair<std::string, std::vector<double>>>
+      columns() const;
+      /// the column names, comma-separated
       std::string
       csv_header() const;
       /// one CSV line per slab, each started by `prefix` (e.g. "t,")

@@ -45,6 +45,7 @@ namespace grainflow
       double                         window; ///< of the windowed profiles [s]
       ContactSplit                   contact_split; ///< of the partial stresses
       double                         msd_span;      ///< longest MSD lag [s]
+      bool                           write_hdf5;    ///< dem_profiles.h5 too
       unsigned int                   seed;
       std::string                    directory;
       /// the whole parameter file as parsed, written next to the output

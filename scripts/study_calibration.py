@@ -1,0 +1,159 @@
+#!/usr/bin/env python3
+"""VALIDATION.md C2, the slow study of issue 5: DEM chutes -> `grainflow
+calibrate` -> `grainflow run` on the same chute, side by side with the DEM:
+the velocity profile across the depth and the segregation time scale.
+Writes doc/calibration_c2.md.
+
+  scripts/study_calibration.py                 # DEM sweep (~40 min), then the rest
+  scripts/study_calibration.py --skip-dem      # reuse output/calibration
+"""
+import argparse
+import glob
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+
+from grainflow_bench import EXE, ROOT, block
+
+PHI_BULK = 0.45  # the dense bed, as `grainflow calibrate` selects it
+
+
+def table(path):
+    """A grainflow CSV (comment lines, a header line) as name -> array."""
+    lines = [l for l in open(path) if not l.startswith("#")]
+    names = lines[0].strip().split(",")
+    data = np.array([[float(v) for v in l.split(",")] for l in lines[1:]])
+    return {n: data[:, i] for i, n in enumerate(names)}
+
+
+def bed_height(profile):
+    """Where f falls to half its bulk value, between slab centres."""
+    z, f = profile["z"], profile["f"]
+    bulk = np.median(f[f >= PHI_BULK])
+    k = np.where(f >= 0.5 * bulk)[0][-1]
+    return z[k] + (z[k + 1] - z[k]) * (f[k] - 0.5 * bulk) / (f[k] - f[k + 1])
+
+
+def fitted(path):
+    """'S_f - S_o exp(-t/tau_c) = ...' of a segregation_fit.csv, or of the
+    header of a dem_segregation.csv: (S_f, tau_c)."""
+    text = open(path).read()
+    if "tau_c = " in text:
+        S_f = float(text.split("S_f = ")[1].split(",")[0])
+        return S_f, float(text.split("tau_c = ")[1].split(" ")[0])
+    row = [l for l in text.splitlines() if l.startswith("S_f")][0].split(",")
+    return float(row[1]), float(row[3])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--output", default=os.path.join(ROOT, "output",
+                                                         "calibration"))
+    parser.add_argument("--angles", default="21,22,23,24,25")
+    parser.add_argument("--angle", default="23",
+                        help="the chute run by grainflow run")
+    parser.add_argument("--end-time", default="12")
+    parser.add_argument("--averaging-start", default="8")
+    parser.add_argument("--skip-dem", action="store_true")
+    args = parser.parse_args()
+    output = os.path.abspath(args.output)
+    late = f"Late-time start={args.averaging_start}"
+
+    if not args.skip_dem:
+        subprocess.run([sys.executable,
+                        os.path.join(ROOT, "scripts", "calibrate_from_dem.py"),
+                        "--angles", args.angles, "--end-time", args.end_time,
+                        "--averaging-start", args.averaging_start,
+                        "--output", output, "--calibration", late],
+                       check=True)
+    else:
+        subprocess.run([EXE, "calibrate",
+                        os.path.join(output, "calibrate.prm")], check=True)
+    closures = os.path.join(output, "closures.prm")
+    dem_dir = os.path.join(output, f"chute_{args.angle}deg")
+    dem = table(os.path.join(dem_dir, "dem_profiles.csv"))
+    H = bed_height(dem)
+
+    # the continuum chute: the DEM mixture and bed, the calibrated closures,
+    # S3 with the local kinetic stress K1 (the geometric K2 grows upward
+    # from the base, the chute's fluctuations do not)
+    text = open(os.path.join(ROOT, "prm", "size_segregation_chute.prm")).read()
+    text += f"include {closures}\n"
+    run_dir = os.path.join(output, f"continuum_{args.angle}deg")
+    for entry, value in [
+            ("Scene/Inclined chute/Inclination angle", args.angle),
+            ("Scene/Inclined chute/Depth", f"{H:.6g}"),
+            ("Segregation/Closure", "kinetic stress partition"),
+            ("Segregation/Kinetic stress/Model", "local"),
+            ("Time stepping/End time", args.end_time),
+            ("Output/Directory", run_dir),
+            ("Output/VTU", "false")]:
+        text += block(entry, value)
+    prm = os.path.join(output, f"continuum_{args.angle}deg.prm")
+    open(prm, "w").write(text)
+    log = subprocess.run([EXE, "run", prm], capture_output=True, text=True)
+    print(log.stdout[-3000:], log.stderr)
+    if log.returncode:
+        sys.exit("grainflow run failed")
+
+    last = sorted(glob.glob(os.path.join(run_dir, "profile-depth-*.csv")))[-1]
+    continuum = table(last)
+    bulk = dem["f"] >= PHI_BULK
+    z = dem["z"][bulk]
+    u_dem = dem["u_x"][bulk]
+    u_cont = np.interp(z, continuum["distance"], continuum["u0"])
+    slip = u_dem[0] - (u_dem[1] - u_dem[0]) / (z[1] - z[0]) * z[0]
+    rel = np.linalg.norm(u_cont - u_dem) / np.linalg.norm(u_dem)
+    rel_slip = np.linalg.norm(u_cont + slip - u_dem) / np.linalg.norm(u_dem)
+    S_dem, tau_dem = fitted(os.path.join(dem_dir, "dem_segregation.csv"))
+    S_cont, tau_cont = fitted(os.path.join(run_dir, "segregation_fit.csv"))
+
+    lines = ["# C2: DEM chute -> closures -> grainflow chute",
+             "",
+             "Generated by `scripts/study_calibration.py` (VALIDATION.md C2,",
+             "issue 5). DEM: `prm/dem_periodic_chute.prm` at "
+             f"{args.angles} deg, {args.end_time} s, averaged from "
+             f"{args.averaging_start} s; closures `grainflow calibrate`; "
+             f"continuum: `prm/size_segregation_chute.prm` at {args.angle} "
+             f"deg with the DEM bed height H = {H * 1e3:.2f} mm, the "
+             "closures included, S3 with K1.",
+             "",
+             "## Closures",
+             "",
+             "```",
+             open(closures).read().rstrip(),
+             "```",
+             "",
+             f"## Velocity across the depth at {args.angle} deg",
+             "",
+             "| z [mm] | DEM u [m/s] | grainflow u [m/s] | difference |",
+             "|---|---|---|---|"]
+    for zi, a, b in zip(z, u_dem, u_cont):
+        lines.append(f"| {zi * 1e3:.2f} | {a:.4f} | {b:.4f} | "
+                     f"{(b - a) / a * 100:+.1f} % |")
+    lines += ["",
+              f"Relative L2 difference over the dense slabs: {rel * 100:.1f} %"
+              f" (C2 asks for 10 %); with the DEM's slip at the rough base "
+              f"({slip:.3f} m/s, extrapolated) added to the no-slip "
+              f"continuum: {rel_slip * 100:.1f} %.",
+              "",
+              "## Segregation time scale",
+              "",
+              "| | S_f | tau_c [s] |",
+              "|---|---|---|",
+              f"| DEM (dem_segregation.csv) | {S_dem:.3f} | {tau_dem:.2f} |",
+              f"| grainflow (segregation_fit.csv) | {S_cont:.3f} | "
+              f"{tau_cont:.2f} |",
+              "",
+              f"tau_c differs by {(tau_cont - tau_dem) / tau_dem * 100:+.0f} %"
+              " (C2 asks for 30 %)."]
+    out = os.path.join(ROOT, "doc", "calibration_c2.md")
+    open(out, "w").write("\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()
