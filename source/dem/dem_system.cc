@@ -1,5 +1,7 @@
 #include <grainflow/dem/dem_system.h>
 
+#include <deal.II/base/thread_management.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <limits>
@@ -156,42 +158,84 @@ namespace grainflow
         grains.force[i]  = grains.mass[i] * gravity;
         grains.torque[i] = Vector3();
       }
+      // the pairs in one contiguous share per thread: thread 0 adds into
+      // the grains' forces (so one thread is the serial loop exactly), the
+      // others into buffers summed afterwards in thread order, so the
+      // result does not depend on the scheduling
+      const unsigned int n_pairs   = neighbour_pairs.size();
+      const auto         pair_loop = [&](const unsigned int    t,
+                                 std::vector<Vector3> &force_sum,
+                                 std::vector<Vector3> &torque_sum,
+                                 double               &elastic_sum,
+                                 std::vector<Contact> &contacts)
+      {
+        const unsigned int begin = std::uint64_t(n_pairs) * t / n_threads,
+                           end   = std::uint64_t(n_pairs) * (t + 1) / n_threads;
+        for (unsigned int k = begin; k < end; ++k)
+        {
+          const auto [i, j] = neighbour_pairs[k];
+          const Vector3 gap
+            = grains.position[i] - grains.position[j] + neighbour_shifts[k];
+          const double reach = grains.radius[i] + grains.radius[j];
+          if (dot(gap, gap) >= reach * reach)
+          {
+            neighbour_springs[k] = Vector3(); // open: the history is gone
+            continue;
+          }
+          const double  distance = norm(gap);
+          const double  overlap  = reach - distance;
+          const Vector3 normal   = (1. / distance) * gap; // from j to i
+          // contact point: the middle of the overlap
+          const Vector3 arm_i = -(grains.radius[i] - 0.5 * overlap) * normal;
+          const Vector3 arm_j = (grains.radius[j] - 0.5 * overlap) * normal;
+          const Vector3 relative
+            = (grains.velocity[i] + cross(grains.angular_velocity[i], arm_i))
+              - (grains.velocity[j] + cross(grains.angular_velocity[j], arm_j));
+          const PairConstants &pair  = neighbour_constants[k];
+          const Vector3        force = contact_force(pair,
+                                              normal,
+                                              overlap,
+                                              relative,
+                                              time_step,
+                                              neighbour_springs[k]);
+          force_sum[i] += force;
+          force_sum[j] -= force;
+          torque_sum[i] += cross(arm_i, force);
+          torque_sum[j] -= cross(arm_j, force);
+          elastic_sum += normal_elastic_energy(pair, overlap);
+          contacts.push_back({i, static_cast<int>(j), force, gap});
+        }
+      };
       elastic = 0.;
       open_contacts.clear();
-
-      for (unsigned int k = 0; k < neighbour_pairs.size(); ++k)
+      thread_buffers.resize(n_threads - 1);
       {
-        const auto [i, j] = neighbour_pairs[k];
-        const Vector3 gap
-          = grains.position[i] - grains.position[j] + neighbour_shifts[k];
-        const double reach = grains.radius[i] + grains.radius[j];
-        if (dot(gap, gap) >= reach * reach)
+        dealii::Threads::TaskGroup<void> tasks;
+        for (unsigned int t = 1; t < n_threads; ++t)
+          tasks += dealii::Threads::new_task(
+            [&, t]()
+            {
+              ThreadBuffer &b = thread_buffers[t - 1];
+              b.force.assign(n, Vector3());
+              b.torque.assign(n, Vector3());
+              b.elastic = 0.;
+              b.contacts.clear();
+              pair_loop(t, b.force, b.torque, b.elastic, b.contacts);
+            });
+        pair_loop(0, grains.force, grains.torque, elastic, open_contacts);
+        tasks.join_all();
+      }
+      for (const ThreadBuffer &b : thread_buffers)
+      {
+        for (unsigned int i = 0; i < n; ++i)
         {
-          neighbour_springs[k] = Vector3(); // open: the history is gone
-          continue;
+          grains.force[i] += b.force[i];
+          grains.torque[i] += b.torque[i];
         }
-        const double  distance = norm(gap);
-        const double  overlap  = reach - distance;
-        const Vector3 normal   = (1. / distance) * gap; // from j to i
-        // contact point: the middle of the overlap
-        const Vector3 arm_i = -(grains.radius[i] - 0.5 * overlap) * normal;
-        const Vector3 arm_j = (grains.radius[j] - 0.5 * overlap) * normal;
-        const Vector3 relative
-          = (grains.velocity[i] + cross(grains.angular_velocity[i], arm_i))
-            - (grains.velocity[j] + cross(grains.angular_velocity[j], arm_j));
-        const PairConstants &pair  = neighbour_constants[k];
-        const Vector3        force = contact_force(pair,
-                                            normal,
-                                            overlap,
-                                            relative,
-                                            time_step,
-                                            neighbour_springs[k]);
-        grains.force[i] += force;
-        grains.force[j] -= force;
-        grains.torque[i] += cross(arm_i, force);
-        grains.torque[j] -= cross(arm_j, force);
-        elastic += normal_elastic_energy(pair, overlap);
-        open_contacts.push_back({i, static_cast<int>(j), force, gap});
+        elastic += b.elastic;
+        open_contacts.insert(open_contacts.end(),
+                             b.contacts.begin(),
+                             b.contacts.end());
       }
 
       for (unsigned int w = 0; w < walls.size(); ++w)
@@ -266,6 +310,14 @@ namespace grainflow
                               grains.angular_velocity[i]);
       return energy;
     }
+
+    void
+    DemSystem::set_threads(const unsigned int threads)
+    {
+      n_threads = std::max(1u, threads);
+    }
+
+
 
     const std::vector<Contact> &
     DemSystem::contacts() const

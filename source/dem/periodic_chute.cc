@@ -89,6 +89,12 @@ namespace grainflow
                         Double(0.),
                         "Profiles are averaged from this time to the end [s].");
       prm.declare_entry("Random seed", "1", Integer(0), "Of the insertion.");
+      prm.declare_entry("Threads",
+                        "1",
+                        Integer(1),
+                        "Threads sharing the contact loop (the result "
+                        "changes with them only in the order of the force "
+                        "sums).");
       prm.leave_subsection();
       prm.enter_subsection("Output");
       prm.declare_entry("Directory",
@@ -207,6 +213,7 @@ namespace grainflow
       p.end_time           = prm.get_double("End time");
       p.averaging_start    = prm.get_double("Averaging start");
       p.seed               = prm.get_integer("Random seed");
+      p.threads            = prm.get_integer("Threads");
       prm.leave_subsection();
       require_input(p.time_step_fraction > 0. && p.time_step_fraction <= 0.2,
                     "DEM/Time stepping/Time step",
@@ -376,6 +383,7 @@ namespace grainflow
                            "cannot place the grains without overlap in the "
                            "insertion column: make the chute longer or wider");
       }
+      system.set_threads(p.threads);
       return system;
     }
   } // namespace dem

@@ -141,3 +141,45 @@ TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
   }
   EXPECT_GE(checked, 10u);
 }
+
+
+
+TEST(Threads, TwoThreadsFollowOneThread)
+{
+  // the chute landed on its base (30000 steps, 0.23 s), then copied, and
+  // both copies stepped 200 more with the contact loop on one and on two
+  // threads: the same system to the rounding of the force sums (over
+  // longer times the chaos of the packing amplifies any rounding to the
+  // size of a grain, so trajectories are compared over a short time)
+  const DemParameters p   = small_chute("1", "0.5", "dem_threads");
+  DemSystem           one = build_periodic_chute(p);
+  const double        dt  = 0.1 * one.rayleigh_time();
+  for (unsigned int k = 0; k < 30000; ++k)
+    one.step(dt);
+  DemSystem two = one;
+  two.set_threads(2);
+  for (unsigned int k = 0; k < 200; ++k)
+  {
+    one.step(dt);
+    two.step(dt);
+  }
+  double largest = 0., largest_force = 0., force_scale = 0.;
+  for (unsigned int i = 0; i < one.particles().size(); ++i)
+  {
+    largest = std::max(largest,
+                       norm(one.particles().position[i]
+                            - two.particles().position[i]));
+    largest_force
+      = std::max(largest_force,
+                 norm(one.particles().force[i] - two.particles().force[i]));
+    force_scale = std::max(force_scale, norm(one.particles().force[i]));
+  }
+  std::cout << "Threads: " << one.contacts().size()
+            << " contacts; largest differences: position " << largest
+            << " m, force " << largest_force << " N of " << force_scale << " N"
+            << std::endl;
+  EXPECT_GT(one.contacts().size(), 300u);
+  EXPECT_EQ(one.contacts().size(), two.contacts().size());
+  EXPECT_LT(largest, 1e-12);
+  EXPECT_LT(largest_force, 1e-9 * force_scale);
+}

@@ -73,6 +73,12 @@ namespace grainflow
       const Particles &
       particles() const;
 
+      /// share the contact loop among `threads` threads (default 1); the
+      /// result depends on the number of threads only through the order of
+      /// the force sums
+      void
+      set_threads(const unsigned int threads);
+
       /// one velocity-Verlet step
       void
       step(const double time_step);
@@ -140,6 +146,15 @@ namespace grainflow
       std::vector<PairConstants> wall_pair_constants;
       double                     elastic        = 0.;
       bool                       forces_current = false;
+      /// the contact-loop sums of threads 1, 2, ...
+      struct ThreadBuffer
+      {
+        std::vector<Vector3> force, torque;
+        double               elastic = 0.;
+        std::vector<Contact> contacts;
+      };
+      unsigned int              n_threads = 1;
+      std::vector<ThreadBuffer> thread_buffers;
     };
   } // namespace dem
 } // namespace grainflow

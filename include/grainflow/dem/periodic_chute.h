@@ -47,6 +47,7 @@ namespace grainflow
       double                         msd_span;      ///< longest MSD lag [s]
       bool                           write_hdf5;    ///< dem_profiles.h5 too
       unsigned int                   seed;
+      unsigned int                   threads;
       std::string                    directory;
       /// the whole parameter file as parsed, written next to the output
       /// (dem_parameters.prm) so that `grainflow calibrate` knows the run
