@@ -7,8 +7,8 @@ grains (same depth, same contact parameters), for END_TIME seconds from the
 insertion (the grains fall onto the base and start to flow), and reports
 grain-steps per second of the time loop (the run's own timing). The same
 initial grains, contact law, step and number of steps then run in LIGGGHTS
-(Debian package liggghts), from the loop time it prints. One thread each:
-grainflow's DEM has no threads yet.
+(Debian package liggghts), from the loop time it prints.
+LIGGGHTS runs on one core; grainflow on one thread, then on two.
 Usage: scripts/benchmark_dem.py [END_TIME]   (default 0.05 s)
 """
 import math
@@ -25,12 +25,13 @@ from grainflow_bench import EXE, ROOT, block, write_benchmark  # noqa: E402
 CASE = os.path.join(ROOT, "prm", "dem_periodic_chute.prm")
 
 
-def run(scale, end_time):
+def run(scale, end_time, threads=1):
     out = tempfile.mkdtemp(prefix="grainflow-dem-bench-")
     text = open(CASE).read()
     for path, value in (("DEM/Chute/Length", 0.03 * scale), ("DEM/Chute/Width", 0.015 * scale),
                         ("DEM/Time stepping/End time", end_time),
                         ("DEM/Time stepping/Averaging start", end_time / 2),
+                        ("DEM/Time stepping/Threads", threads),
                         ("DEM/Output/Directory", out)):
         text += block(path, value)
     prm = os.path.join(out, "case.prm")
@@ -99,20 +100,23 @@ def main():
     lines = ["# DEM benchmarks", "",
              "Written by `scripts/benchmark_dem.py`: `prm/dem_periodic_chute.prm` (3/2 mm, "
              "E = 1e7 Pa, e = 0.9, mu = 0.4, 24 deg, 30 mm deep) with the periodic length and "
-             "width scaled, from the insertion, one thread on this 2-core machine, "
+             "width scaled, from the insertion, on this 2-core machine, "
              "Release. Grains include the frozen base.", "",
              "## Throughput", "",
              "| grains | simulated [s] | steps | grainflow loop [s] | grainflow grain-steps/s | LIGGGHTS loop [s] "
-             "| LIGGGHTS grain-steps/s | LIGGGHTS / grainflow time |", "|---|---|---|---|---|---|---|---|"]
+             "| LIGGGHTS grain-steps/s | LIGGGHTS / grainflow time | grainflow 2 threads loop [s] "
+             "| 2-thread speed-up |", "|---|---|---|---|---|---|---|---|---|---|"]
     angle = math.radians(float(re.search(r"set Inclination angle\s*=\s*([0-9.e+-]+)", open(CASE).read()).group(1)))
     # the first end_time seconds at three sizes (the O(N) check: falling,
     # landing, starting to flow), then the small chute on into dense flow
     for scale, duration in ((0.87, end_time), (2.74, end_time), (8.66, end_time), (0.87, 10 * end_time)):
         r = run(scale, duration)
         other = liggghts(r["out"], r["steps"], r["dt"], angle, r["length"], r["width"])
+        two = run(scale, duration, threads=2)
         n = r["grains"] * r["steps"]
-        lines.append("| %d | %g | %d | %.3g | %.3g | %.3g | %.3g | %.2f |" % (
-            r["grains"], duration, r["steps"], r["loop"], n / r["loop"], other, n / other, other / r["loop"]))
+        lines.append("| %d | %g | %d | %.3g | %.3g | %.3g | %.3g | %.2f | %.3g | %.2f |" % (
+            r["grains"], duration, r["steps"], r["loop"], n / r["loop"], other, n / other, other / r["loop"],
+            two["loop"], r["loop"] / two["loop"]))
         print(lines[-1], flush=True)
     write_benchmark("dem", lines)
 
