@@ -15,6 +15,7 @@ import subprocess
 import sys
 
 import numpy as np
+from scipy.optimize import curve_fit
 
 from grainflow_bench import EXE, ROOT, block
 
@@ -60,18 +61,28 @@ def main():
     parser.add_argument("--skip-dem", action="store_true")
     args = parser.parse_args()
     output = os.path.abspath(args.output)
-    late = f"Late-time start={args.averaging_start}"
+    # c_D from the windows up to a sixth of the run (the flow developed, the
+    # gradients of phi still small),
+    # d from the steady part
+    settings = {"Early-time end": f"{float(args.end_time) / 6:g}",
+                "Late-time start": args.averaging_start}
 
     if not args.skip_dem:
         subprocess.run([sys.executable,
                         os.path.join(ROOT, "scripts", "calibrate_from_dem.py"),
                         "--angles", args.angles, "--end-time", args.end_time,
                         "--averaging-start", args.averaging_start,
-                        "--output", output, "--calibration", late],
+                        "--output", output]
+                       + sum((["--calibration", f"{k}={v}"]
+                              for k, v in settings.items()), []),
                        check=True)
     else:
-        subprocess.run([EXE, "calibrate",
-                        os.path.join(output, "calibrate.prm")], check=True)
+        text = open(os.path.join(output, "calibrate.prm")).read()
+        for k, v in settings.items():
+            text += block("Calibration/" + k, v)
+        path = os.path.join(output, "calibrate_study.prm")
+        open(path, "w").write(text)
+        subprocess.run([EXE, "calibrate", path], check=True)
     closures = os.path.join(output, "closures.prm")
     dem_dir = os.path.join(output, f"chute_{args.angle}deg")
     dem = table(os.path.join(dem_dir, "dem_profiles.csv"))
@@ -108,7 +119,33 @@ def main():
     slip = u_dem[0] - (u_dem[1] - u_dem[0]) / (z[1] - z[0]) * z[0]
     rel = np.linalg.norm(u_cont - u_dem) / np.linalg.norm(u_dem)
     rel_slip = np.linalg.norm(u_cont + slip - u_dem) / np.linalg.norm(u_dem)
+    # the bulk the closures were fitted on: the shear rate, and the
+    # velocity relative to the bottom of that bulk
+    gdot_dem = np.gradient(dem["u_x"], dem["z"])[bulk]
+    gdot_cont = np.interp(z, continuum["distance"], continuum["shear_rate"])
+    largest = max(float(s) for s in
+                  [l.split("=")[1] for l in open(os.path.join(dem_dir,
+                                                              "dem_parameters.prm"))
+                   if "set Diameters" in l][0].split(","))
+    core = (z - z[0] >= 2 * largest) & (z[-1] - z >= 2 * largest)
+    rel_gdot = (np.linalg.norm(gdot_cont[core] - gdot_dem[core])
+                / np.linalg.norm(gdot_dem[core]))
+    base = np.where(core)[0][0]
+    du_dem = u_dem[core] - u_dem[base]
+    du_cont = u_cont[core] - u_cont[base]
+    rel_core = np.linalg.norm(du_cont - du_dem) / np.linalg.norm(du_dem)
     S_dem, tau_dem = fitted(os.path.join(dem_dir, "dem_segregation.csv"))
+    # the DEM's S carries the sampling noise of a finite mixture (a random
+    # one has S about S_0 of the first windows after the landing); removed
+    # in quadrature, S_signal = sqrt(S^2 - S_0^2), then fitted alike
+    series = table(os.path.join(dem_dir, "dem_segregation.csv"))
+    t_dem, S_raw = series["t"], series["S"]
+    landed = (t_dem > 0.1) & (t_dem < 0.4)
+    S_0 = S_raw[landed].mean()
+    S_signal = np.sqrt(np.maximum(S_raw ** 2 - S_0 ** 2, 0.))
+    (S_sig_f, _, tau_sig), _ = curve_fit(
+        lambda t, a, b, tau: a - b * np.exp(-t / tau), t_dem, S_signal,
+        p0=(S_signal[-1], S_signal[-1], tau_dem))
     S_cont, tau_cont = fitted(os.path.join(run_dir, "segregation_fit.csv"))
 
     lines = ["# C2: DEM chute -> closures -> grainflow chute",
@@ -129,27 +166,38 @@ def main():
              "",
              f"## Velocity across the depth at {args.angle} deg",
              "",
-             "| z [mm] | DEM u [m/s] | grainflow u [m/s] | difference |",
-             "|---|---|---|---|"]
-    for zi, a, b in zip(z, u_dem, u_cont):
+             "| z [mm] | DEM u [m/s] | grainflow u [m/s] | difference "
+             "| DEM shear rate [1/s] | grainflow shear rate [1/s] "
+             "| difference | fitted bulk |",
+             "|---|---|---|---|---|---|---|---|"]
+    for zi, a, b, ga, gb, c in zip(z, u_dem, u_cont, gdot_dem, gdot_cont,
+                                   core):
         lines.append(f"| {zi * 1e3:.2f} | {a:.4f} | {b:.4f} | "
-                     f"{(b - a) / a * 100:+.1f} % |")
+                     f"{(b - a) / a * 100:+.1f} % | {ga:.2f} | {gb:.2f} | "
+                     f"{(gb - ga) / ga * 100:+.1f} % | {'yes' if c else ''} |")
     lines += ["",
               f"Relative L2 difference over the dense slabs: {rel * 100:.1f} %"
               f" (C2 asks for 10 %); with the DEM's slip at the rough base "
               f"({slip:.3f} m/s, extrapolated) added to the no-slip "
-              f"continuum: {rel_slip * 100:.1f} %.",
+              f"continuum: {rel_slip * 100:.1f} %. In the bulk the "
+              f"closures were fitted on (more than two large diameters "
+              f"from the base and the top): shear rate {rel_gdot * 100:.1f} "
+              f"%, velocity relative to the bottom of that bulk "
+              f"{rel_core * 100:.1f} %.",
               "",
               "## Segregation time scale",
               "",
               "| | S_f | tau_c [s] |",
               "|---|---|---|",
               f"| DEM (dem_segregation.csv) | {S_dem:.3f} | {tau_dem:.2f} |",
+              f"| DEM, noise level S_0 = {S_0:.3f} removed | {S_sig_f:.3f} | "
+              f"{tau_sig:.2f} |",
               f"| grainflow (segregation_fit.csv) | {S_cont:.3f} | "
               f"{tau_cont:.2f} |",
               "",
               f"tau_c differs by {(tau_cont - tau_dem) / tau_dem * 100:+.0f} %"
-              " (C2 asks for 30 %)."]
+              f" from the DEM's, {(tau_cont - tau_sig) / tau_sig * 100:+.0f} %"
+              " from its noise-free part (C2 asks for 30 %)."]
     out = os.path.join(ROOT, "doc", "calibration_c2.md")
     open(out, "w").write("\n".join(lines) + "\n")
     print("\n".join(lines))

@@ -225,6 +225,9 @@ namespace grainflow
       summary.final_velocity_profile = velocity_profile();
       summary.final_centres          = transport->centres_of_mass(1);
       write_fields(time, ++output_index);
+      // the line profiles of the final flow (none in the kinematic mode)
+      if (flow)
+        output.write_profiles(*flow, *the_scene, output_index);
 
       // fits at the end: S* (seed 003 (4.2)) and alpha (seed 002 (12))
       std::vector<double> t, S, alpha;
