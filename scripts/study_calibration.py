@@ -58,13 +58,18 @@ def main():
                         help="the chute run by grainflow run")
     parser.add_argument("--end-time", default="12")
     parser.add_argument("--averaging-start", default="8")
+    parser.add_argument("--early-start", default="0",
+                        help="windows for c_D from this time [s]")
+    parser.add_argument("--early-end", default="2",
+                        help="windows for c_D to this time [s]")
     parser.add_argument("--skip-dem", action="store_true")
     args = parser.parse_args()
     output = os.path.abspath(args.output)
     # c_D from the windows up to a sixth of the run (the flow developed, the
     # gradients of phi still small),
     # d from the steady part
-    settings = {"Early-time end": f"{float(args.end_time) / 6:g}",
+    settings = {"Early-time start": args.early_start,
+                "Early-time end": args.early_end,
                 "Late-time start": args.averaging_start}
 
     if not args.skip_dem:

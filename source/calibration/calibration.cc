@@ -53,6 +53,12 @@ namespace grainflow
                         "the base or the surface of the dense bed are left "
                         "out (layering at the base, the sparse top; at least "
                         "one slab each).");
+      prm.declare_entry("Early-time start",
+                        "0",
+                        Double(0.),
+                        "Windows whose mid time is from this [s] to the "
+                        "early-time end give c_D (after the flow has "
+                        "developed, before the gradients of phi have).");
       prm.declare_entry("Early-time end",
                         "0.5",
                         Double(0.),
@@ -88,6 +94,7 @@ namespace grainflow
       p.tracked_species         = prm.get_integer("Tracked species");
       p.minimum_solids_fraction = prm.get_double("Minimum solids fraction");
       p.excluded_depth          = prm.get_double("Excluded depth");
+      p.early_time_start        = prm.get_double("Early-time start");
       p.early_time_end          = prm.get_double("Early-time end");
       p.late_time_start         = prm.get_double("Late-time start");
       p.msd_fit_start           = prm.get_double("MSD fit start");
@@ -96,6 +103,9 @@ namespace grainflow
       require_input(!p.runs.empty(),
                     "Calibration/DEM runs",
                     "name at least one DEM output directory");
+      require_input(p.early_time_start < p.early_time_end,
+                    "Calibration/Early-time start",
+                    "the early times must start before they end");
       require_input(p.early_time_end <= p.late_time_start,
                     "Calibration/Early-time end",
                     "the early times must end before the late ones start");
@@ -542,7 +552,7 @@ namespace grainflow
             ++end;
           const Profile w = read_profile(windows, begin, end, run, p);
           partitions(w);
-          if (t[begin] <= p.early_time_end)
+          if (t[begin] >= p.early_time_start && t[begin] <= p.early_time_end)
             for (const unsigned int k : w.bulk)
               flux_data.push_back(flux_datum(w, k, run, false));
           if (t[begin] >= p.late_time_start)

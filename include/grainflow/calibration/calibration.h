@@ -23,7 +23,7 @@ namespace grainflow
       unsigned int             tracked_species;
       double                   minimum_solids_fraction;
       double                   excluded_depth; ///< in largest diameters
-      double                   early_time_end;
+      double                   early_time_start, early_time_end;
       double                   late_time_start;
       double                   msd_fit_start; ///< fraction of the longest lag
       std::string              output_file;
