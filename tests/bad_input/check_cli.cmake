@@ -1,6 +1,6 @@
 # --version, --help and print-parameters exit 0 and say what they should.
 foreach(_args "--version" "--help" "print-parameters" "print-parameters;--prm"
-              "print-parameters;dem")
+              "print-parameters;dem" "print-parameters;calibrate")
   execute_process(COMMAND ${GRAINFLOW} ${_args}
     RESULT_VARIABLE _status OUTPUT_VARIABLE _out ERROR_VARIABLE _err)
   if(NOT _status EQUAL 0)
@@ -29,6 +29,15 @@ foreach(_entry "Volume fractions" "Restitution" "Rayleigh")
     message(FATAL_ERROR "print-parameters dem lacks '${_entry}'")
   endif()
 endforeach()
+# the calibration entries
+foreach(_entry "DEM runs" "Tracked species" "Excluded depth" "MSD fit start")
+  if(NOT _ok_print-parameters_calibrate MATCHES "${_entry}")
+    message(FATAL_ERROR "print-parameters calibrate lacks '${_entry}'")
+  endif()
+endforeach()
+if(NOT _ok_--help MATCHES "grainflow calibrate FILE.prm")
+  message(FATAL_ERROR "--help does not list calibrate")
+endif()
 execute_process(COMMAND ${GRAINFLOW} frobnicate RESULT_VARIABLE _status
   OUTPUT_QUIET ERROR_QUIET)
 if(NOT _status EQUAL 2)
