@@ -101,7 +101,7 @@ endforeach()
 
 # DEM reference module (VALIDATION.md M1-M6).
 grainflow_gtest(dem_tests dem/test_dem_contact.cc dem/test_dem_coarse_graining.cc
-  dem/test_dem_chute.cc)
+  dem/test_dem_chute.cc common/dem_case.cc)
 foreach(_case M1 M2 M3 M4 M6 CellList PartialStress MeanSquareDisplacement Threads)
   add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
   set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
@@ -111,7 +111,7 @@ set_tests_properties(dem_M5 PROPERTIES LABELS slow)
 
 # Calibration of the closures from DEM (VALIDATION.md C1, C2).
 grainflow_gtest(calibration_tests calibration/test_closure_fits.cc
-  calibration/test_dem_to_closures.cc)
+  calibration/test_dem_to_closures.cc common/dem_case.cc)
 add_test(NAME calibration_C1 COMMAND calibration_tests --gtest_filter=C1.*)
 set_tests_properties(calibration_C1 PROPERTIES LABELS unit)
 add_test(NAME calibration_dem_to_closures

@@ -8,6 +8,8 @@
 #include <grainflow/dem/dem_run.h>
 #include <grainflow/simulator/simulator.h>
 
+#include "../common/dem_case.h"
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <gtest/gtest.h>
@@ -25,29 +27,17 @@ TEST(DemToClosures, ThreeChutesCalibrateTheContinuum)
   std::vector<double>      angles{22., 24., 26.};
   for (const double angle : angles)
   {
-    // prm/dem_periodic_chute.prm on a 20 x 12 mm chute, 20 mm deep (507
-    // grains), 1.5 s, averaged over the last 0.75 s
-    dealii::ParameterHandler prm;
-    dem::DemParameters::declare_parameters(prm);
-    prm.parse_input(std::string(GRAINFLOW_SOURCE_DIR)
-                    + "/prm/dem_periodic_chute.prm");
-    prm.enter_subsection("DEM");
-    prm.enter_subsection("Chute");
-    prm.set("Length", "0.02");
-    prm.set("Width", "0.012");
-    prm.set("Depth", "0.02");
-    prm.set("Inclination angle", std::to_string(angle));
-    prm.leave_subsection();
-    prm.enter_subsection("Time stepping");
-    prm.set("End time", "1.5");
-    prm.set("Averaging start", "0.75");
-    prm.leave_subsection();
-    prm.enter_subsection("Output");
-    runs.push_back(root + "/chute_" + std::to_string(int(angle)));
-    prm.set("Directory", runs.back());
-    prm.leave_subsection();
-    prm.leave_subsection();
-    dem::run_periodic_chute(dem::DemParameters::parse_parameters(prm), false);
+    // the 20 x 12 mm chute, 20 mm deep (507 grains), 1.5 s, averaged over
+    // the last 0.75 s
+    const std::string name
+      = "dem_to_closures/chute_" + std::to_string(int(angle));
+    runs.push_back(std::string(GRAINFLOW_TEST_OUTPUT) + "/" + name);
+    dem::run_periodic_chute(grainflow::testing::small_dem_chute("1.5",
+                                                                "0.75",
+                                                                name,
+                                                                std::to_string(
+                                                                  angle)),
+                            false);
   }
 
   dealii::ParameterHandler prm;

@@ -3,6 +3,8 @@
 // large grains rise, and the steady flow carries tan theta at every depth.
 #include <grainflow/dem/dem_run.h>
 
+#include "../common/dem_case.h"
+
 #include <deal.II/base/hdf5.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/lac/full_matrix.h>
@@ -14,36 +16,7 @@
 
 using namespace grainflow::dem;
 
-namespace
-{
-  // prm/dem_periodic_chute.prm on a smaller chute (20 x 12 mm, 20 mm
-  // deep: about 500 grains)
-  DemParameters
-  small_chute(const std::string &end_time,
-              const std::string &averaging_start,
-              const std::string &directory)
-  {
-    dealii::ParameterHandler prm;
-    DemParameters::declare_parameters(prm);
-    prm.parse_input(std::string(GRAINFLOW_SOURCE_DIR)
-                    + "/prm/dem_periodic_chute.prm");
-    prm.enter_subsection("DEM");
-    prm.enter_subsection("Chute");
-    prm.set("Length", "0.02");
-    prm.set("Width", "0.012");
-    prm.set("Depth", "0.02");
-    prm.leave_subsection();
-    prm.enter_subsection("Time stepping");
-    prm.set("End time", end_time);
-    prm.set("Averaging start", averaging_start);
-    prm.leave_subsection();
-    prm.enter_subsection("Output");
-    prm.set("Directory", std::string(GRAINFLOW_TEST_OUTPUT) + "/" + directory);
-    prm.leave_subsection();
-    prm.leave_subsection();
-    return DemParameters::parse_parameters(prm);
-  }
-} // namespace
+using grainflow::testing::small_dem_chute;
 
 
 
@@ -51,7 +24,7 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
 {
   // 1 s: about ten seconds
   const DemRunSummary s
-    = run_periodic_chute(small_chute("1", "0.5", "dem_chute"), false);
+    = run_periodic_chute(small_dem_chute("1", "0.5", "dem_chute"), false);
 
   const auto  &first = s.series.front(), &last = s.series.back();
   const double rise_first = first[1] - first[2], rise_last = last[1] - last[2];
@@ -122,7 +95,7 @@ TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
   // -sigma_xz / sigma_zz = tan theta at every depth, for the stress of
   // contacts plus fluctuations (VALIDATION.md M5, 2 %); averaged over
   // 7-10 s, when the flow has settled (two minutes: label slow)
-  const DemParameters p        = small_chute("10", "7", "dem_chute_steady");
+  const DemParameters p        = small_dem_chute("10", "7", "dem_chute_steady");
   const DemRunSummary s        = run_periodic_chute(p, false);
   const auto         &profiles = s.profiles;
   unsigned int        checked  = 0;
@@ -151,7 +124,7 @@ TEST(Threads, TwoThreadsFollowOneThread)
   // threads: the same system to the rounding of the force sums (over
   // longer times the chaos of the packing amplifies any rounding to the
   // size of a grain, so trajectories are compared over a short time)
-  const DemParameters p   = small_chute("1", "0.5", "dem_threads");
+  const DemParameters p   = small_dem_chute("1", "0.5", "dem_threads");
   DemSystem           one = build_periodic_chute(p);
   const double        dt  = 0.1 * one.rayleigh_time();
   for (unsigned int k = 0; k < 30000; ++k)
