@@ -1,6 +1,6 @@
 #include <grainflow/dem/dem_system.h>
+#include <grainflow/dem/worker_pool.h>
 
-#include <deal.II/base/thread_management.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -162,8 +162,11 @@ namespace grainflow
       // the grains' forces (so one thread is the serial loop exactly), the
       // others into buffers summed afterwards in thread order, so the
       // result does not depend on the scheduling
-      const unsigned int n_pairs   = neighbour_pairs.size();
-      const auto         pair_loop = [&](const unsigned int    t,
+      const unsigned int n_pairs = neighbour_pairs.size();
+      // every array through a local pointer: the threads then share no
+      // written cache line (the vector headers of this object sit next to
+      // the ones thread 0 appends to)
+      const auto pair_loop = [&](const unsigned int    t,
                                  std::vector<Vector3> &force_sum,
                                  std::vector<Vector3> &torque_sum,
                                  double               &elastic_sum,
@@ -171,59 +174,78 @@ namespace grainflow
       {
         const unsigned int begin = std::uint64_t(n_pairs) * t / n_threads,
                            end   = std::uint64_t(n_pairs) * (t + 1) / n_threads;
+        const auto *const           pairs     = neighbour_pairs.data();
+        const auto *const           shifts    = neighbour_shifts.data();
+        const auto *const           constants = neighbour_constants.data();
+        Vector3 *const              springs   = neighbour_springs.data();
+        const Vector3 *const        position  = grains.position.data(),
+                             *const velocity  = grains.velocity.data(),
+                             *const spin      = grains.angular_velocity.data();
+        const double *const         radius    = grains.radius.data();
+        Vector3 *const              force     = force_sum.data();
+        Vector3 *const              torque    = torque_sum.data();
+        double                      energy    = 0.;
+        std::vector<Contact>        found;
         for (unsigned int k = begin; k < end; ++k)
         {
-          const auto [i, j] = neighbour_pairs[k];
-          const Vector3 gap
-            = grains.position[i] - grains.position[j] + neighbour_shifts[k];
-          const double reach = grains.radius[i] + grains.radius[j];
+          const auto [i, j]   = pairs[k];
+          const Vector3 gap   = position[i] - position[j] + shifts[k];
+          const double  reach = radius[i] + radius[j];
           if (dot(gap, gap) >= reach * reach)
           {
-            neighbour_springs[k] = Vector3(); // open: the history is gone
+            springs[k] = Vector3(); // open: the history is gone
             continue;
           }
           const double  distance = norm(gap);
           const double  overlap  = reach - distance;
           const Vector3 normal   = (1. / distance) * gap; // from j to i
           // contact point: the middle of the overlap
-          const Vector3 arm_i = -(grains.radius[i] - 0.5 * overlap) * normal;
-          const Vector3 arm_j = (grains.radius[j] - 0.5 * overlap) * normal;
-          const Vector3 relative
-            = (grains.velocity[i] + cross(grains.angular_velocity[i], arm_i))
-              - (grains.velocity[j] + cross(grains.angular_velocity[j], arm_j));
-          const PairConstants &pair  = neighbour_constants[k];
-          const Vector3        force = contact_force(pair,
-                                              normal,
-                                              overlap,
-                                              relative,
-                                              time_step,
-                                              neighbour_springs[k]);
-          force_sum[i] += force;
-          force_sum[j] -= force;
-          torque_sum[i] += cross(arm_i, force);
-          torque_sum[j] -= cross(arm_j, force);
-          elastic_sum += normal_elastic_energy(pair, overlap);
-          contacts.push_back({i, static_cast<int>(j), force, gap});
+          const Vector3 arm_i    = -(radius[i] - 0.5 * overlap) * normal;
+          const Vector3 arm_j    = (radius[j] - 0.5 * overlap) * normal;
+          const Vector3 relative = (velocity[i] + cross(spin[i], arm_i))
+                                   - (velocity[j] + cross(spin[j], arm_j));
+          const PairConstants &pair = constants[k];
+          const Vector3        f    = contact_force(pair,
+                                          normal,
+                                          overlap,
+                                          relative,
+                                          time_step,
+                                          springs[k]);
+          force[i] += f;
+          force[j] -= f;
+          torque[i] += cross(arm_i, f);
+          torque[j] -= cross(arm_j, f);
+          energy += normal_elastic_energy(pair, overlap);
+          found.push_back({i, static_cast<int>(j), f, gap});
         }
+        elastic_sum += energy;
+        contacts.insert(contacts.end(), found.begin(), found.end());
       };
       elastic = 0.;
       open_contacts.clear();
       thread_buffers.resize(n_threads - 1);
-      {
-        dealii::Threads::TaskGroup<void> tasks;
-        for (unsigned int t = 1; t < n_threads; ++t)
-          tasks += dealii::Threads::new_task(
-            [&, t]()
-            {
-              ThreadBuffer &b = thread_buffers[t - 1];
-              b.force.assign(n, Vector3());
-              b.torque.assign(n, Vector3());
-              b.elastic = 0.;
-              b.contacts.clear();
-              pair_loop(t, b.force, b.torque, b.elastic, b.contacts);
-            });
+      if (n_threads == 1)
         pair_loop(0, grains.force, grains.torque, elastic, open_contacts);
-        tasks.join_all();
+      else
+      {
+        if (!workers || workers->size() != n_threads)
+          workers = std::make_shared<WorkerPool>(n_threads);
+        workers->run(
+          [&](const unsigned int t)
+          {
+            if (t == 0)
+              return pair_loop(0,
+                               grains.force,
+                               grains.torque,
+                               elastic,
+                               open_contacts);
+            ThreadBuffer &b = thread_buffers[t - 1];
+            b.force.assign(n, Vector3());
+            b.torque.assign(n, Vector3());
+            b.elastic = 0.;
+            b.contacts.clear();
+            pair_loop(t, b.force, b.torque, b.elastic, b.contacts);
+          });
       }
       for (const ThreadBuffer &b : thread_buffers)
       {

@@ -5,12 +5,15 @@
 #include <grainflow/dem/neighbour_search.h>
 #include <grainflow/dem/particles.h>
 
+#include <memory>
 #include <vector>
 
 namespace grainflow
 {
   namespace dem
   {
+    class WorkerPool;
+
     /// A species of grain: its material and its contact coefficients with
     /// every other species and with the walls (PHYSICS.md section 4)
     struct Species
@@ -155,6 +158,9 @@ namespace grainflow
       };
       unsigned int              n_threads = 1;
       std::vector<ThreadBuffer> thread_buffers;
+      /// kept across steps (a copy of the system shares it: both run on
+      /// the caller's thread)
+      std::shared_ptr<WorkerPool> workers;
     };
   } // namespace dem
 } // namespace grainflow
