@@ -10,6 +10,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 namespace grainflow
@@ -240,6 +241,37 @@ namespace grainflow
                                                   100. * p.end_time);
       }
 
+      // alpha(t) relative to the centres once the layered bed has landed
+      if (p.layered && n_species == 2)
+      {
+        const auto reference
+          = std::find_if(summary.series.begin(),
+                         summary.series.end(),
+                         [&](const std::vector<double> &row)
+                         {
+                           return row[0] >= p.alpha_reference;
+                         });
+        std::vector<double> t, alpha;
+        for (auto row = reference; row != summary.series.end(); ++row)
+        {
+          const double a = transport::degree_of_segregation((*row)[1],
+                                                            (*row)[2],
+                                                            (*reference)[1],
+                                                            (*reference)[2],
+                                                            p.depth);
+          summary.alpha.emplace_back((*row)[0], a);
+          t.push_back((*row)[0] - (*reference)[0]);
+          alpha.push_back(a);
+        }
+        if (t.size() > 2)
+          summary.alpha_fit
+            = transport::fit_saturating_exponential(t,
+                                                    alpha,
+                                                    true,
+                                                    sample_interval,
+                                                    100. * p.end_time);
+      }
+
       const std::string averaged
         = std::to_string(summary.profiles.n_samples) + " samples (1 ms apart)";
       io::write_atomically(
@@ -301,12 +333,26 @@ namespace grainflow
         p.directory + "/dem_series.csv",
         [&](std::ostream &out)
         {
-          out << "# t [s], mean height of each species' grains [m]\n"
-              << std::setprecision(8);
-          for (const auto &row : summary.series)
+          out << "# t [s], mean height of each species' grains [m]";
+          if (!summary.alpha.empty())
+            out << ", alpha from t = " << summary.alpha.front().first
+                << " s (seed 002 (11)); fit alpha_f (1 - exp(-(t - t_ref)/"
+                   "tau_s)): alpha_f = "
+                << summary.alpha_fit.final_value
+                << ", tau_s = " << summary.alpha_fit.time_scale << " s";
+          out << '\n' << std::setprecision(8);
+          const std::size_t first_alpha
+            = summary.series.size() - summary.alpha.size();
+          for (std::size_t r = 0; r < summary.series.size(); ++r)
           {
+            const auto &row = summary.series[r];
             for (unsigned int c = 0; c < row.size(); ++c)
               out << (c ? "," : "") << row[c];
+            if (!summary.alpha.empty())
+              out << ','
+                  << (r >= first_alpha
+                        ? summary.alpha[r - first_alpha].second
+                        : std::numeric_limits<double>::quiet_NaN());
             out << '\n';
           }
         });
@@ -316,6 +362,12 @@ namespace grainflow
                   << summary.n_grains * double(summary.n_steps)
                        / summary.loop_seconds
                   << " grain-steps/s); profiles and series in " << p.directory
+                  << std::endl;
+      if (verbose && !summary.alpha.empty())
+        std::cout << "  alpha(t) " << summary.alpha.back().second
+                  << " at t = " << summary.alpha.back().first
+                  << " s; fit alpha_f = " << summary.alpha_fit.final_value
+                  << ", tau_s = " << summary.alpha_fit.time_scale << " s"
                   << std::endl;
       if (verbose && !summary.segregation.empty())
         std::cout << "  S(t) " << summary.segregation.front().second << " -> "

@@ -70,6 +70,13 @@ namespace grainflow
                         "0.015",
                         Double(0.),
                         "Periodic width along y [m].");
+      prm.declare_entry("Initial arrangement",
+                        "mixed",
+                        dealii::Patterns::Selection("mixed|layered"),
+                        "mixed: the species placed at random; layered: "
+                        "stacked in bands in the order of DEM/Mixture from "
+                        "the base up (seed 002's segregated start; the "
+                        "default mixture has its large grains below).");
       prm.declare_entry("Depth",
                         "0.03",
                         Double(0.),
@@ -123,6 +130,12 @@ namespace grainflow
                         dealii::Patterns::Bool(),
                         "Also write the profiles, windows, S(t) and MSD to "
                         "dem_profiles.h5.");
+      prm.declare_entry("Alpha reference time",
+                        "0.3",
+                        Double(0.),
+                        "alpha(t) of a layered start (seed 002 (11)) is "
+                        "taken relative to the species' centres at this time "
+                        "[s], when the grains have landed.");
       prm.declare_entry("MSD lag",
                         "0.05",
                         Double(0.),
@@ -193,6 +206,7 @@ namespace grainflow
       p.length  = prm.get_double("Length");
       p.width   = prm.get_double("Width");
       p.depth   = prm.get_double("Depth");
+      p.layered = prm.get("Initial arrangement") == "layered";
       p.gravity = prm.get_double("Gravity");
       prm.leave_subsection();
       require_input(p.depth > 0.,
@@ -226,12 +240,13 @@ namespace grainflow
                     "the averaging must start at least 1 ms (one sample) "
                     "before the end time");
       prm.enter_subsection("Output");
-      p.directory     = prm.get("Directory");
-      p.slabs         = prm.get_integer("Slabs");
-      p.window        = prm.get_double("Window");
-      p.contact_split = contact_split_from_name(prm.get("Contact split"));
-      p.msd_span      = prm.get_double("MSD lag");
-      p.write_hdf5    = prm.get_bool("HDF5");
+      p.directory       = prm.get("Directory");
+      p.slabs           = prm.get_integer("Slabs");
+      p.window          = prm.get_double("Window");
+      p.contact_split   = contact_split_from_name(prm.get("Contact split"));
+      p.msd_span        = prm.get_double("MSD lag");
+      p.write_hdf5      = prm.get_bool("HDF5");
+      p.alpha_reference = prm.get_double("Alpha reference time");
       prm.leave_subsection();
       // profiles are sampled every millisecond
       require_input(p.window == 0. || p.window >= 1e-3,
@@ -361,15 +376,29 @@ namespace grainflow
         }
         return false;
       };
+      // the band of the column each species is placed in
+      std::vector<double> band_bottom(p.species.size(), floor),
+        band_top(p.species.size(), floor + column);
+      if (p.layered)
+      {
+        double below = 0.;
+        for (unsigned int s = 0; s < p.species.size(); ++s)
+        {
+          band_bottom[s] = floor + column * below;
+          below += p.species[s].volume_fraction;
+          band_top[s] = floor + column * below;
+        }
+      }
       for (const unsigned int k : order)
       {
-        const double r      = radii[k];
-        bool         placed = false;
+        const double r = radii[k], bottom = band_bottom[kinds[k]],
+                     top = band_top[kinds[k]];
+        bool placed      = false;
         for (unsigned int attempt = 0; attempt < 100000 && !placed; ++attempt)
         {
           const Vector3 x{unit(random) * p.length,
                           unit(random) * p.width,
-                          floor + r + unit(random) * (column - 2. * r)};
+                          bottom + r + unit(random) * (top - bottom - 2. * r)};
           if (overlaps(x, r))
             continue;
           int i, j, l;

@@ -89,6 +89,44 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
 
 
 
+TEST(M6, LayeredStartDegreeOfSegregationGrows)
+{
+  // the large grains inserted below the small ones (seed 002's segregated
+  // start): alpha(t) of seed 002 (11), relative to the landed bed at
+  // 0.3 s, grows as they rise through the small ones (1 s: ten seconds)
+  DemParameters p = small_dem_chute("1", "0.5", "dem_chute_layered");
+  ASSERT_FALSE(p.layered);
+  dealii::ParameterHandler prm;
+  DemParameters::declare_parameters(prm);
+  prm.parse_input_from_string(p.echo);
+  prm.enter_subsection("DEM");
+  prm.enter_subsection("Chute");
+  prm.set("Initial arrangement", "layered");
+  prm.leave_subsection();
+  prm.leave_subsection();
+  p                 = DemParameters::parse_parameters(prm);
+  const auto  s     = run_periodic_chute(p, false);
+  const auto &alpha = s.alpha;
+  ASSERT_GT(alpha.size(), 600u);
+  // the mean of the first and of the last 0.1 s
+  const auto mean = [&](const std::size_t begin)
+  {
+    double sum = 0.;
+    for (std::size_t k = begin; k < begin + 100; ++k)
+      sum += alpha[k].second;
+    return sum / 100.;
+  };
+  const double early = mean(0), late = mean(alpha.size() - 100);
+  std::cout << "M6 layered: alpha " << early << " over " << alpha.front().first
+            << "-" << alpha[99].first << " s, " << late << " over the last "
+            << "0.1 s; fit alpha_f = " << s.alpha_fit.final_value
+            << ", tau_s = " << s.alpha_fit.time_scale << " s" << std::endl;
+  EXPECT_EQ(alpha.front().second, 0.);
+  EXPECT_GT(late, early + 0.01);
+}
+
+
+
 TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
 {
   // steady uniform chute flow: the momentum balance along the slope gives

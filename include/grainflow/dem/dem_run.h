@@ -34,6 +34,11 @@ namespace grainflow
       /// (4.1)), and its fit S_f - S_o exp(-t/tau_c) (4.2)
       std::vector<std::pair<double, double>> segregation;
       transport::ExponentialFit              segregation_fit;
+      /// alpha(t) of species 0 against 1 from the centres of mass (seed 002
+      /// (11)), from the reference time on, for a layered start of two
+      /// species; its fit alpha_f (1 - exp(-(t - t_ref)/tau_s)) (12)
+      std::vector<std::pair<double, double>> alpha;
+      transport::ExponentialFit              alpha_fit;
     };
 
     /**

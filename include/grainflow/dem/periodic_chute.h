@@ -47,8 +47,13 @@ namespace grainflow
       double                         msd_span;      ///< longest MSD lag [s]
       bool                           write_hdf5;    ///< dem_profiles.h5 too
       unsigned int                   seed;
-      unsigned int                   threads;
-      std::string                    directory;
+      /// insertion: species mixed at random, or stacked in bands in the
+      /// order of the mixture from the base up (seed 002's segregated start)
+      bool layered;
+      /// alpha(t) is taken relative to the centres at this time [s]
+      double       alpha_reference;
+      unsigned int threads;
+      std::string  directory;
       /// the whole parameter file as parsed, written next to the output
       /// (dem_parameters.prm) so that `grainflow calibrate` knows the run
       std::string echo;
