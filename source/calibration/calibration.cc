@@ -10,7 +10,6 @@
 #include <fstream>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -181,23 +180,6 @@ namespace grainflow
         {
           return z[1] - z[0];
         }
-        /// every field, for averaging
-        std::array<std::vector<double> *, 12>
-        fields()
-        {
-          return {{&z,
-                   &f,
-                   &u,
-                   &sigma_xz,
-                   &sigma_zz,
-                   &sigma_k,
-                   &phi,
-                   &psi_k,
-                   &psi_c,
-                   &flux,
-                   &d_mix,
-                   &rho_mix}};
-        }
         /// d/dz of `v` at slab k: central inside, one-sided at the ends
         double
         derivative(const std::vector<double> &v, const unsigned int k) const
@@ -257,17 +239,24 @@ namespace grainflow
               const double                 largest)
       {
         Profile mean = profiles.front();
-        for (unsigned int i = 1; i < profiles.size(); ++i)
-        {
-          auto       sum  = mean.fields();
-          const auto term = const_cast<Profile &>(profiles[i]).fields();
-          for (unsigned int f = 0; f < sum.size(); ++f)
-            for (unsigned int k = 0; k < sum[f]->size(); ++k)
-              (*sum[f])[k] += (*term[f])[k];
-        }
-        for (std::vector<double> *field : mean.fields())
-          for (double &v : *field)
-            v /= profiles.size();
+        for (std::vector<double> Profile::*field : {&Profile::z,
+                                                    &Profile::f,
+                                                    &Profile::u,
+                                                    &Profile::sigma_xz,
+                                                    &Profile::sigma_zz,
+                                                    &Profile::sigma_k,
+                                                    &Profile::phi,
+                                                    &Profile::psi_k,
+                                                    &Profile::psi_c,
+                                                    &Profile::flux,
+                                                    &Profile::d_mix,
+                                                    &Profile::rho_mix})
+          for (unsigned int k = 0; k < (mean.*field).size(); ++k)
+          {
+            for (unsigned int i = 1; i < profiles.size(); ++i)
+              (mean.*field)[k] += (profiles[i].*field)[k];
+            (mean.*field)[k] /= profiles.size();
+          }
         select_bulk(mean, p, largest);
         return mean;
       }

@@ -365,6 +365,26 @@ namespace grainflow
 
 
 
+    void
+    SlabAverage::add(const SlabAverage &other)
+    {
+      for (unsigned int s = 0; s < n_species; ++s)
+        for (unsigned int k = 0; k < slabs.n; ++k)
+        {
+          volume[s][k] += other.volume[s][k];
+          mass[s][k] += other.mass[s][k];
+          volume_velocity[s][k] += other.volume_velocity[s][k];
+          for (unsigned int c = 0; c < 9; ++c)
+          {
+            kinetic[s][k][c] += other.kinetic[s][k][c];
+            contact[s][k][c] += other.contact[s][k][c];
+          }
+        }
+      samples += other.samples;
+    }
+
+
+
     SlabProfiles
     SlabAverage::profiles() const
     {

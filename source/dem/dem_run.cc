@@ -120,8 +120,10 @@ namespace grainflow
       // f = 0.6, with a margin for dilation)
       const Slabs slabs{2, 0., 1.3 * p.depth, p.slabs, p.length * p.width};
       const unsigned int n_species = p.species.size();
-      SlabAverage        steady(slabs, n_species, p.contact_split),
-        window(slabs, n_species, p.contact_split);
+      // each sample is coarse-grained once and added to the window and,
+      // from the averaging start, to the steady average
+      SlabAverage sample(slabs, n_species, p.contact_split), steady = sample,
+                                                             window = sample;
       // profiles are sampled every millisecond
       const double sample_interval = 1e-3;
       // the slabs of the dense bed, for S(t)
@@ -185,9 +187,15 @@ namespace grainflow
           row.push_back(z / n);
         }
         summary.series.push_back(row);
+        const bool averaging = time >= p.averaging_start;
+        if (p.window > 0. || averaging)
+        {
+          sample.clear();
+          sample.add_sample(system);
+        }
         if (p.window > 0.)
         {
-          window.add_sample(system);
+          window.add(sample);
           if (time >= window_start + p.window * (1. - 1e-9))
           {
             summary.windows.emplace_back(0.5 * (window_start + time),
@@ -196,9 +204,9 @@ namespace grainflow
             window_start = time;
           }
         }
-        if (time < p.averaging_start)
+        if (!averaging)
           continue;
-        steady.add_sample(system);
+        steady.add(sample);
         msd.add_sample(grains, time);
       }
       summary.loop_seconds = std::chrono::duration<double>(

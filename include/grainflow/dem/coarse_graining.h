@@ -152,6 +152,9 @@ namespace grainflow
 
       void
       add_sample(const DemSystem &system);
+      /// the samples of another average on the same slabs
+      void
+      add(const SlabAverage &other);
       void
       clear();
       unsigned int
