@@ -11,12 +11,63 @@ namespace grainflow
 {
   namespace dem
   {
-    DemSystem::DemSystem(const std::vector<Species>    &species,
-                         const Material                &wall_material,
-                         const ContactCoefficients     &coefficients,
-                         const std::vector<PlanarWall> &walls,
-                         const Vector3                 &gravity,
-                         const PeriodicBox             &box)
+    Wall
+    Wall::plane(const Vector3 &point, const Vector3 &normal)
+    {
+      Wall w;
+      w.point     = point;
+      w.direction = (1. / norm(normal)) * normal;
+      return w;
+    }
+
+    Wall
+    Wall::cylinder(const Vector3 &axis_point,
+                   const Vector3 &axis,
+                   const double   radius,
+                   const double   angular_velocity)
+    {
+      Wall w;
+      w.shape            = Shape::cylinder;
+      w.point            = axis_point;
+      w.direction        = (1. / norm(axis)) * axis;
+      w.radius           = radius;
+      w.angular_velocity = angular_velocity;
+      return w;
+    }
+
+    double
+    Wall::distance(const Vector3 &x, Vector3 &normal) const
+    {
+      if (shape == Shape::plane)
+      {
+        normal = direction;
+        return dot(x - point, direction);
+      }
+      // the part of x - point across the axis
+      const Vector3 from_axis
+        = (x - point) - dot(x - point, direction) * direction;
+      const double r = norm(from_axis);
+      // on the axis every direction is as near: take any across it
+      normal = r > 0. ? (-1. / r) * from_axis : Vector3();
+      return radius - r;
+    }
+
+    Vector3
+    Wall::velocity(const Vector3 &surface_point) const
+    {
+      if (shape == Shape::plane)
+        return Vector3();
+      return angular_velocity * cross(direction, surface_point - point);
+    }
+
+
+
+    DemSystem::DemSystem(const std::vector<Species> &species,
+                         const Material             &wall_material,
+                         const ContactCoefficients  &coefficients,
+                         const std::vector<Wall>    &walls,
+                         const Vector3              &gravity,
+                         const PeriodicBox          &box)
         : species(species)
         , wall_material(wall_material)
         , coefficients(coefficients)
@@ -266,18 +317,18 @@ namespace grainflow
           if (grains.frozen[i])
             continue;
           Vector3     &spring = wall_springs[i * walls.size() + w];
-          const double distance
-            = dot(grains.position[i] - walls[w].point, walls[w].normal);
-          const double overlap = grains.radius[i] - distance;
+          Vector3      normal;
+          const double distance = walls[w].distance(grains.position[i], normal);
+          const double overlap  = grains.radius[i] - distance;
           if (overlap <= 0.)
           {
             spring = Vector3();
             continue;
           }
-          const Vector3 &normal = walls[w].normal;
-          const Vector3  arm    = -distance * normal;
-          const Vector3  relative
-            = grains.velocity[i] + cross(grains.angular_velocity[i], arm);
+          const Vector3 arm = -distance * normal;
+          const Vector3 relative
+            = grains.velocity[i] + cross(grains.angular_velocity[i], arm)
+              - walls[w].velocity(grains.position[i] + arm);
           const PairConstants &pair = wall_pair_constants[i];
           const Vector3        force
             = contact_force(pair, normal, overlap, relative, time_step, spring);
@@ -351,6 +402,12 @@ namespace grainflow
     DemSystem::periodic_box() const
     {
       return box;
+    }
+
+    const std::vector<Wall> &
+    DemSystem::boundary_walls() const
+    {
+      return walls;
     }
 
     double

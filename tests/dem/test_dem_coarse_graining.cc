@@ -24,7 +24,7 @@ TEST(M4, StaticColumnCarriesItsOverburden)
   DemSystem                              system({{glass, 0.5 * d}},
                    glass,
                    {0.5, 0.4, 0.5, 0.4},
-                   {{Vector3(), {0., 0., 1.}}},
+                   {Wall::plane(Vector3(), {0., 0., 1.})},
                    {0., 0., -g},
                    box);
   std::mt19937                           random(11);

@@ -156,7 +156,7 @@ namespace
     DemSystem    system({{glass, radius}},
                      glass,
                      {0.9, friction, 0.9, friction},
-                     {{Vector3(), {0., 0., 1.}}},
+                     {Wall::plane(Vector3(), {0., 0., 1.})},
                      Vector3());
     system.particles().add(0,
                            radius,
@@ -223,16 +223,16 @@ namespace
   double
   energy_drift(const double steps_per_rayleigh_time)
   {
-    const double            radius = 1e-3, L = 8e-3;
-    std::vector<PlanarWall> box;
+    const double      radius = 1e-3, L = 8e-3;
+    std::vector<Wall> box;
     for (unsigned int d = 0; d < 3; ++d)
     {
       Vector3 n;
       n[d] = 1.;
-      box.push_back({Vector3(), n});
+      box.push_back(Wall::plane(Vector3(), n));
       Vector3 far;
       far[d] = L;
-      box.push_back({far, -n});
+      box.push_back(Wall::plane(far, -n));
     }
     DemSystem                              system({{glass, radius}},
                      glass,
@@ -316,4 +316,38 @@ TEST(CellList, FindsTheSamePairsAsAllPairs)
   EXPECT_EQ(cells.size(), found.size()); // no pair twice
   EXPECT_EQ(cells, all);
   EXPECT_GT(all.size(), 100u);
+}
+
+
+
+TEST(M3, RotatingCylinderDragsAGrain)
+{
+  // a grain resting on the inside of a slowly rotating drum of 1 m radius
+  // (locally a moving belt): friction brings its contact point to the
+  // wall's velocity (rolling without slip), the centre to 2/7 of it (a solid
+  // sphere, I = 2/5 m r^2)
+  const double radius = 1e-3, R = 1., omega = 0.1;
+  const Wall   drum = Wall::cylinder(Vector3(), {0., 1., 0.}, R, omega);
+  Vector3      normal;
+  EXPECT_NEAR(drum.distance({0., 5., -0.25}, normal), 0.75, 1e-15);
+  EXPECT_NEAR(normal.z, 1., 1e-15);
+  DemSystem system({{glass, radius}},
+                   glass,
+                   {0.9, 0.4, 0.9, 0.4},
+                   {drum},
+                   {0., 0., -9.81});
+  system.particles().add(0, radius, glass.density, {0., 0., -R + radius});
+  const double dt = 0.1 * system.rayleigh_time();
+  for (double t = 0.; t < 0.1; t += dt)
+    system.step(dt);
+  const auto   &p       = system.particles();
+  const Vector3 contact = p.position[0] + Vector3{0., 0., -radius};
+  const Vector3 wall    = drum.velocity({0., 0., -R});
+  // the bottom of the drum moves along -x for a rotation about +y
+  EXPECT_NEAR(wall.x, -omega * R, 1e-12);
+  const Vector3 slip = p.velocity[0]
+                       + cross(p.angular_velocity[0], contact - p.position[0])
+                       - wall;
+  EXPECT_LT(norm(slip), 0.01 * omega * R);
+  EXPECT_NEAR(p.velocity[0].x, 2. / 7. * wall.x, 0.01 * omega * R);
 }

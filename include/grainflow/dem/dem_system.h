@@ -32,12 +32,46 @@ namespace grainflow
       double wall_friction;
     };
 
-    /// An infinite plane through `point`, `normal` its unit normal into
-    /// the granular side
-    struct PlanarWall
+    /**
+     * A rigid wall of infinite mass (seed 003 section 3): an infinite plane,
+     * or the inside of a circular cylinder rotating about its axis (the drum
+     * of seeds 003/004). The contact is a Hertz-Mindlin contact with a flat
+     * surface (PHYSICS.md section 4), the relative velocity taken against
+     * the wall's own velocity at the contact point.
+     */
+    struct Wall
     {
+      enum class Shape
+      {
+        plane,
+        cylinder
+      };
+      Shape shape = Shape::plane;
+      /// plane: a point of it; cylinder: a point of the axis
       Vector3 point;
-      Vector3 normal;
+      /// plane: the unit normal into the granular side; cylinder: the unit
+      /// axis
+      Vector3 direction;
+      /// cylinder: the radius, grains inside
+      double radius = 0.;
+      /// cylinder: the rotation rate about the axis [rad/s], right-handed
+      double angular_velocity = 0.;
+
+      static Wall
+      plane(const Vector3 &point, const Vector3 &normal);
+      static Wall
+      cylinder(const Vector3 &axis_point,
+               const Vector3 &axis,
+               const double   radius,
+               const double   angular_velocity);
+
+      /// the distance of x from the surface, positive on the granular side;
+      /// `normal` is set to the unit normal into the granular side there
+      double
+      distance(const Vector3 &x, Vector3 &normal) const;
+      /// the wall's velocity at a point of its surface
+      Vector3
+      velocity(const Vector3 &surface_point) const;
     };
 
     /// A contact of the last force evaluation: the force on grain i and the
@@ -64,12 +98,12 @@ namespace grainflow
     class DemSystem
     {
     public:
-      DemSystem(const std::vector<Species>    &species,
-                const Material                &wall_material,
-                const ContactCoefficients     &coefficients,
-                const std::vector<PlanarWall> &walls,
-                const Vector3                 &gravity,
-                const PeriodicBox             &box = PeriodicBox());
+      DemSystem(const std::vector<Species> &species,
+                const Material             &wall_material,
+                const ContactCoefficients  &coefficients,
+                const std::vector<Wall>    &walls,
+                const Vector3              &gravity,
+                const PeriodicBox          &box = PeriodicBox());
 
       Particles &
       particles();
@@ -94,6 +128,8 @@ namespace grainflow
       contacts() const;
       const PeriodicBox &
       periodic_box() const;
+      const std::vector<Wall> &
+      boundary_walls() const;
 
       /// Hertz normal-spring energy of the contacts at the last force
       /// evaluation
@@ -119,15 +155,15 @@ namespace grainflow
       void
       compute_forces(const double time_step);
 
-      std::vector<Species>    species;
-      Material                wall_material;
-      ContactCoefficients     coefficients;
-      std::vector<PlanarWall> walls;
-      Vector3                 gravity;
-      PeriodicBox             box;
-      std::vector<Contact>    open_contacts;
-      Particles               grains;
-      CellList                search;
+      std::vector<Species> species;
+      Material             wall_material;
+      ContactCoefficients  coefficients;
+      std::vector<Wall>    walls;
+      Vector3              gravity;
+      PeriodicBox          box;
+      std::vector<Contact> open_contacts;
+      Particles            grains;
+      CellList             search;
       /// Verlet list: the pairs within the contact distance plus a skin at
       /// the last build, their constants and their tangential springs
       /// delta_t (zero while open); rebuilt once a grain has moved by half
