@@ -27,8 +27,9 @@ namespace
         << ": dense granular mixtures, mu(I) flow and segregation\n\n"
            "Usage:\n"
            "  grainflow run FILE.prm        run the scene FILE.prm describes\n"
-           "  grainflow dem FILE.prm        run the DEM periodic chute of\n"
-           "                                FILE.prm's DEM section\n"
+           "  grainflow dem FILE.prm        run the DEM scene of FILE.prm's\n"
+           "                                DEM section (inclined chute,\n"
+           "                                vertical chute, rotating drum)\n"
            "  grainflow calibrate FILE.prm  fit the continuum closures to the\n"
            "                                DEM runs FILE.prm names; writes\n"
            "                                a closures .prm for `run`\n"
@@ -207,7 +208,7 @@ main(int argc, char **argv)
           const auto parameters
             = grainflow::dem::DemParameters::parse_parameters(prm);
           if (is_root(comm))
-            grainflow::dem::run_periodic_chute(parameters, true);
+            grainflow::dem::run_dem(parameters, true);
         });
     }
     if (is_root(comm))

@@ -1,6 +1,6 @@
 #include <grainflow/calibration/calibration.h>
 #include <grainflow/core/input_error.h>
-#include <grainflow/dem/periodic_chute.h>
+#include <grainflow/dem/dem_parameters.h>
 #include <grainflow/io/atomic_file.h>
 #include <grainflow/io/csv_table.h>
 

@@ -1,5 +1,6 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/dem/coarse_graining.h>
+#include <grainflow/io/csv_table.h>
 
 #include <algorithm>
 #include <cmath>
@@ -239,10 +240,7 @@ namespace grainflow
     std::string
     SlabProfiles::csv_header() const
     {
-      std::string header;
-      for (const auto &column : columns())
-        header += (header.empty() ? "" : ",") + column.first;
-      return header;
+      return io::csv_header(columns());
     }
 
 
@@ -251,15 +249,7 @@ namespace grainflow
     SlabProfiles::write_csv_rows(std::ostream      &out,
                                  const std::string &prefix) const
     {
-      const auto table = columns();
-      out << std::setprecision(8);
-      for (unsigned int k = 0; k < height.size(); ++k)
-      {
-        out << prefix;
-        for (unsigned int c = 0; c < table.size(); ++c)
-          out << (c ? "," : "") << table[c].second[k];
-        out << '\n';
-      }
+      io::write_csv_rows(out, columns(), prefix);
     }
 
 

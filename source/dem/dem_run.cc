@@ -1,5 +1,6 @@
 #include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/dem_run.h>
+#include <grainflow/dem/scenes.h>
 #include <grainflow/io/atomic_file.h>
 
 #include <deal.II/base/hdf5.h>
@@ -11,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 namespace grainflow
@@ -80,9 +82,9 @@ namespace grainflow
 
 
     DemRunSummary
-    run_periodic_chute(const DemParameters &p, const bool verbose)
+    run_dem(const DemParameters &p, const bool verbose)
     {
-      DemSystem        system = build_periodic_chute(p);
+      DemSystem        system = build_scene(p);
       const Particles &grains = system.particles();
       DemRunSummary    summary;
       summary.n_grains      = grains.size();
@@ -105,10 +107,22 @@ namespace grainflow
                                                         p.contact.friction);
       summary.hertz_time
         = pair.hertz_contact_time(std::sqrt(p.gravity * d_min));
+      const bool         drum = p.scene == DemScene::rotating_drum;
+      std::ostringstream scene;
+      if (drum)
+        scene << "rotating drum R = " << p.drum.radius << " m, "
+              << p.drum.thickness << " m thick, "
+              << p.drum.angular_velocity * 60. / (2. * pi) << " rpm";
+      else if (p.scene == DemScene::vertical_chute)
+        scene << "vertical chute " << p.length << " x " << p.width
+              << " m, walls " << p.gap
+              << " m apart, <f> = " << p.mean_solids_fraction;
+      else
+        scene << "inclined chute " << p.length << " x " << p.width << " m at "
+              << p.angle * 180. / pi << " deg";
       if (verbose)
-        std::cout << "grainflow dem: periodic chute " << p.length << " x "
-                  << p.width << " m at " << p.angle * 180. / pi << " deg, "
-                  << summary.n_grains << " grains (including the frozen base)\n"
+        std::cout << "grainflow dem: " << scene.str() << ", "
+                  << summary.n_grains << " grains (frozen ones included)\n"
                   << "  time step " << summary.time_step
                   << " s = " << p.time_step_fraction << " t_Rayleigh ("
                   << summary.rayleigh_time
@@ -117,8 +131,17 @@ namespace grainflow
                   << summary.hertz_time << " s)" << std::endl;
 
       // slabs from the base to the top of the settled bed (the depth at
-      // f = 0.6, with a margin for dilation)
-      const Slabs slabs{2, 0., 1.3 * p.depth, p.slabs, p.length * p.width};
+      // f = 0.6, with a margin for dilation), or wall to wall
+      const bool   vertical = p.scene == DemScene::vertical_chute;
+      const double bed      = vertical ? p.gap : p.depth;
+      const Slabs  slabs{2,
+                        0.,
+                        vertical ? p.gap : 1.3 * p.depth,
+                        p.slabs,
+                        p.length * p.width};
+      std::optional<DrumObserver> drum_observer;
+      if (drum)
+        drum_observer.emplace(p);
       const unsigned int n_species = p.species.size();
       // each sample is coarse-grained once and added to the window and,
       // from the averaging start, to the steady average
@@ -129,8 +152,8 @@ namespace grainflow
       // the slabs of the dense bed, for S(t)
       const double           dense_bed = 0.45;
       MeanSquareDisplacement msd(2,
-                                 0.25 * p.depth,
-                                 0.75 * p.depth,
+                                 0.25 * bed,
+                                 0.75 * bed,
                                  p.msd_span,
                                  sample_interval,
                                  n_species);
@@ -147,8 +170,8 @@ namespace grainflow
         [&](std::ostream &out)
         {
           out << "# x [m], y [m], z [m], radius [m], density [kg/m^3], "
-                 "species, frozen; periodic box "
-              << p.length << " x " << p.width << " m\n"
+                 "species, frozen; "
+              << scene.str() << "\n"
               << std::setprecision(12);
           for (unsigned int i = 0; i < grains.size(); ++i)
             out << grains.position[i].x << ',' << grains.position[i].y << ','
@@ -174,6 +197,11 @@ namespace grainflow
         ++summary.n_steps;
         if (summary.n_steps % sample_every != 0)
           continue;
+        if (drum)
+        {
+          drum_observer->add_sample(grains, time);
+          continue;
+        }
         std::vector<double> row{time};
         for (unsigned int s = 0; s < n_species; ++s)
         {
@@ -212,6 +240,26 @@ namespace grainflow
       summary.loop_seconds = std::chrono::duration<double>(
                                std::chrono::steady_clock::now() - loop_start)
                                .count();
+      if (drum)
+      {
+        drum_observer->finish();
+        drum_observer->write(p.directory);
+        summary.drum_series     = drum_observer->series;
+        summary.grid            = drum_observer->grid;
+        summary.grid_windows    = drum_observer->windows;
+        summary.segregation     = drum_observer->segregation;
+        summary.segregation_fit = drum_observer->segregation_fit;
+        if (verbose)
+        {
+          const DrumState &last = summary.drum_series.back();
+          std::cout << "  " << summary.n_steps << " steps in "
+                    << summary.loop_seconds << " s; at t = " << last.time
+                    << " s the surface at " << last.angle
+                    << " deg; grid, angle and S(t) in " << p.directory
+                    << std::endl;
+        }
+        return summary;
+      }
       summary.profiles = steady.profiles();
       summary.msd      = msd.table();
 
@@ -234,20 +282,11 @@ namespace grainflow
             transport::segregation_index(bins, large / volume));
       }
       if (summary.segregation.size() > 2)
-      {
-        std::vector<double> t, S;
-        for (const auto &[time, s] : summary.segregation)
-        {
-          t.push_back(time);
-          S.push_back(s);
-        }
         summary.segregation_fit
-          = transport::fit_saturating_exponential(t,
-                                                  S,
+          = transport::fit_saturating_exponential(summary.segregation,
                                                   false,
                                                   p.window,
                                                   100. * p.end_time);
-      }
 
       // alpha(t) relative to the centres once the layered bed has landed
       if (p.layered && n_species == 2)
@@ -266,7 +305,7 @@ namespace grainflow
                                                             (*row)[2],
                                                             (*reference)[1],
                                                             (*reference)[2],
-                                                            p.depth);
+                                                            bed);
           summary.alpha.emplace_back((*row)[0], a);
           t.push_back((*row)[0] - (*reference)[0]);
           alpha.push_back(a);
@@ -310,21 +349,17 @@ namespace grainflow
         });
       if (p.write_hdf5)
         write_hdf5(summary, p.directory + "/dem_profiles.h5");
-      io::write_atomically(
-        p.directory + "/dem_segregation.csv",
-        [&](std::ostream &out)
-        {
-          const auto &f = summary.segregation_fit;
-          out << "# S(t) of species 0 over the slabs with f >= " << dense_bed
-              << " of each window (seed 003 (4.1)); fit S_f - S_o "
-                 "exp(-t/tau_c): S_f = "
-              << f.final_value << ", S_o = " << f.amplitude
-              << ", tau_c = " << f.time_scale << " s, rms residual "
-              << f.residual << "\nt,S\n"
-              << std::setprecision(8);
-          for (const auto &[t, S] : summary.segregation)
-            out << t << ',' << S << '\n';
-        });
+      io::write_atomically(p.directory + "/dem_segregation.csv",
+                           [&](std::ostream &out)
+                           {
+                             transport::write_segregation_csv(
+                               out,
+                               "the slabs with f >= "
+                                 + std::to_string(dense_bed)
+                                 + " of each window",
+                               summary.segregation,
+                               summary.segregation_fit);
+                           });
       io::write_atomically(
         p.directory + "/dem_msd.csv",
         [&](std::ostream &out)
@@ -341,7 +376,8 @@ namespace grainflow
         p.directory + "/dem_series.csv",
         [&](std::ostream &out)
         {
-          out << "# t [s], mean height of each species' grains [m]";
+          out << "# t [s], mean z of each species' grains [m] (height above "
+                 "the base, or distance from the first wall)";
           if (!summary.alpha.empty())
             out << ", alpha from t = " << summary.alpha.front().first
                 << " s (seed 002 (11)); fit alpha_f (1 - exp(-(t - t_ref)/"

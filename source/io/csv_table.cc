@@ -1,6 +1,8 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/io/csv_table.h>
 
+#include <iomanip>
+
 #include <deal.II/base/utilities.h>
 
 #include <algorithm>
@@ -73,6 +75,35 @@ namespace grainflow
                     entry,
                     path + ": no column '" + name + "'");
       return columns[it - names.begin()];
+    }
+
+
+
+    std::string
+    csv_header(const NamedColumns &columns)
+    {
+      std::string header;
+      for (const auto &column : columns)
+        header += (header.empty() ? "" : ",") + column.first;
+      return header;
+    }
+
+
+
+    void
+    write_csv_rows(std::ostream       &out,
+                   const NamedColumns &columns,
+                   const std::string  &prefix)
+    {
+      out << std::setprecision(8);
+      const std::size_t n = columns.empty() ? 0 : columns.front().second.size();
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        out << prefix;
+        for (unsigned int c = 0; c < columns.size(); ++c)
+          out << (c ? "," : "") << columns[c].second[k];
+        out << '\n';
+      }
     }
   } // namespace io
 } // namespace grainflow

@@ -1,5 +1,7 @@
 #include <grainflow/transport/segregation_measures.h>
 
+#include <iomanip>
+
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -131,6 +133,42 @@ namespace grainflow
           a = c;
       }
       return fit_for(t, y, through_origin, std::exp(0.5 * (a + b)));
+    }
+
+
+
+    ExponentialFit
+    fit_saturating_exponential(
+      const std::vector<std::pair<double, double>> &series,
+      const bool                                    through_origin,
+      const double                                  tau_min,
+      const double                                  tau_max)
+    {
+      std::vector<double> t, y;
+      for (const auto &[time, value] : series)
+      {
+        t.push_back(time);
+        y.push_back(value);
+      }
+      return fit_saturating_exponential(t, y, through_origin, tau_min, tau_max);
+    }
+
+
+
+    void
+    write_segregation_csv(std::ostream      &out,
+                          const std::string &selection,
+                          const std::vector<std::pair<double, double>> &series,
+                          const ExponentialFit                         &fit)
+    {
+      out << "# S(t) of species 0 over " << selection
+          << " (seed 003 (4.1)); fit S_f - S_o exp(-t/tau_c): S_f = "
+          << fit.final_value << ", S_o = " << fit.amplitude
+          << ", tau_c = " << fit.time_scale << " s, rms residual "
+          << fit.residual << "\nt,S\n"
+          << std::setprecision(8);
+      for (const auto &[t, S] : series)
+        out << t << ',' << S << '\n';
     }
   } // namespace transport
 } // namespace grainflow

@@ -32,7 +32,7 @@ TEST(DemToClosures, ThreeChutesCalibrateTheContinuum)
     const std::string name
       = "dem_to_closures/chute_" + std::to_string(int(angle));
     runs.push_back(std::string(GRAINFLOW_TEST_OUTPUT) + "/" + name);
-    dem::run_periodic_chute(grainflow::testing::small_dem_chute("1.5",
+    dem::run_dem(grainflow::testing::small_dem_chute("1.5",
                                                                 "0.75",
                                                                 name,
                                                                 std::to_string(

@@ -1,7 +1,7 @@
 #ifndef grainflow_tests_dem_case_h
 #define grainflow_tests_dem_case_h
 
-#include <grainflow/dem/periodic_chute.h>
+#include <grainflow/dem/dem_parameters.h>
 
 #include <string>
 

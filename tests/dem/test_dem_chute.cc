@@ -2,6 +2,7 @@
 // bed has a dense solids fraction, it flows downslope faster at the top, the
 // large grains rise, and the steady flow carries tan theta at every depth.
 #include <grainflow/dem/dem_run.h>
+#include <grainflow/dem/scenes.h>
 
 #include "../common/dem_case.h"
 
@@ -24,7 +25,7 @@ TEST(M6, LargeGrainsRiseInAPeriodicChute)
 {
   // 1 s: about ten seconds
   const DemRunSummary s
-    = run_periodic_chute(small_dem_chute("1", "0.5", "dem_chute"), false);
+    = run_dem(small_dem_chute("1", "0.5", "dem_chute"), false);
 
   const auto  &first = s.series.front(), &last = s.series.back();
   const double rise_first = first[1] - first[2], rise_last = last[1] - last[2];
@@ -105,7 +106,7 @@ TEST(M6, LayeredStartDegreeOfSegregationGrows)
   prm.leave_subsection();
   prm.leave_subsection();
   p                 = DemParameters::parse_parameters(prm);
-  const auto  s     = run_periodic_chute(p, false);
+  const auto  s     = run_dem(p, false);
   const auto &alpha = s.alpha;
   ASSERT_GT(alpha.size(), 600u);
   // the mean of the first and of the last 0.1 s
@@ -134,7 +135,7 @@ TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
   // contacts plus fluctuations (VALIDATION.md M5, 2 %); averaged over
   // 7-10 s, when the flow has settled (two minutes: label slow)
   const DemParameters p        = small_dem_chute("10", "7", "dem_chute_steady");
-  const DemRunSummary s        = run_periodic_chute(p, false);
+  const DemRunSummary s        = run_dem(p, false);
   const auto         &profiles = s.profiles;
   unsigned int        checked  = 0;
   for (unsigned int k = 0; k < profiles.height.size(); ++k)
@@ -163,7 +164,7 @@ TEST(Threads, TwoThreadsFollowOneThread)
   // longer times the chaos of the packing amplifies any rounding to the
   // size of a grain, so trajectories are compared over a short time)
   const DemParameters p   = small_dem_chute("1", "0.5", "dem_threads");
-  DemSystem           one = build_periodic_chute(p);
+  DemSystem           one = build_scene(p);
   const double        dt  = 0.1 * one.rayleigh_time();
   for (unsigned int k = 0; k < 30000; ++k)
     one.step(dt);

@@ -2,7 +2,9 @@
 #define grainflow_dem_dem_run_h
 
 #include <grainflow/dem/coarse_graining.h>
-#include <grainflow/dem/periodic_chute.h>
+#include <grainflow/dem/dem_parameters.h>
+#include <grainflow/dem/drum_observer.h>
+#include <grainflow/dem/grid_average.h>
 #include <grainflow/transport/segregation_measures.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -39,19 +41,28 @@ namespace grainflow
       /// species; its fit alpha_f (1 - exp(-(t - t_ref)/tau_s)) (12)
       std::vector<std::pair<double, double>> alpha;
       transport::ExponentialFit              alpha_fit;
+      /// rotating drum (instead of the slab fields above, which stay
+      /// empty): the angle and radial distances of every sample, the 2D grid
+      /// averaged from the averaging start and per window; `segregation` is
+      /// then S(t) over the central 1/7 of the drum
+      std::vector<DrumState>                       drum_series;
+      GridProfiles                                 grid;
+      std::vector<std::pair<double, GridProfiles>> grid_windows;
     };
 
     /**
-     * `grainflow dem FILE.prm`: the periodic chute from the `DEM` section,
-     * stepped to the end time. Written into the output directory as CSV:
-     * dem_profiles.csv (averaged from the averaging start), dem_windows.csv
-     * (per time window), dem_msd.csv (mean-square displacement across the
-     * bed, from the averaging start), dem_series.csv (mean height of each
-     * species), dem_segregation.csv (S(t) of the windows and its fit),
-     * dem_initial.csv (the grains at t = 0).
+     * `grainflow dem FILE.prm`: the scene of the `DEM` section (build_scene)
+     * stepped to the end time. Written into the output directory: always
+     * dem_parameters.prm (the run's parameters), dem_initial.csv (the
+     * grains at t = 0) and dem_segregation.csv (S(t) of the windows and its
+     * fit); for the chutes, with slabs across z, dem_profiles.csv (averaged
+     * from the averaging start), dem_windows.csv (per time window),
+     * dem_msd.csv (mean-square displacement across the bed), dem_series.csv
+     * (mean z of each species, alpha(t) of a layered start) and
+     * dem_profiles.h5; for the drum the DrumObserver's files.
      */
     DemRunSummary
-    run_periodic_chute(const DemParameters &parameters, const bool verbose);
+    run_dem(const DemParameters &parameters, const bool verbose);
   } // namespace dem
 } // namespace grainflow
 

@@ -1,7 +1,9 @@
 #ifndef grainflow_io_csv_table_h
 #define grainflow_io_csv_table_h
 
+#include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace grainflow
@@ -36,6 +38,19 @@ namespace grainflow
       std::vector<std::vector<double>> columns;
       std::vector<std::vector<double>> rows;
     };
+
+    /// Named columns of equal length, as the coarse-grained profiles give
+    using NamedColumns
+      = std::vector<std::pair<std::string, std::vector<double>>>;
+
+    /// the column names, comma-separated
+    std::string
+    csv_header(const NamedColumns &columns);
+    /// one CSV line per row of the columns, each started by `prefix`
+    void
+    write_csv_rows(std::ostream       &out,
+                   const NamedColumns &columns,
+                   const std::string  &prefix = "");
   } // namespace io
 } // namespace grainflow
 

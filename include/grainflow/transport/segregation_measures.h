@@ -1,6 +1,9 @@
 #ifndef grainflow_transport_segregation_measures_h
 #define grainflow_transport_segregation_measures_h
 
+#include <ostream>
+#include <string>
+#include <utility>
 #include <vector>
 
 namespace grainflow
@@ -54,6 +57,21 @@ namespace grainflow
                                const bool                 through_origin,
                                const double               tau_min,
                                const double               tau_max);
+    /// S(t) as CSV ("t,S" rows) after a comment line: S of species 0 over
+    /// `selection`, and the fit of seed 003 (4.2)
+    void
+    write_segregation_csv(std::ostream      &out,
+                          const std::string &selection,
+                          const std::vector<std::pair<double, double>> &series,
+                          const ExponentialFit                         &fit);
+
+    /// the same on (t, y) pairs
+    ExponentialFit
+    fit_saturating_exponential(
+      const std::vector<std::pair<double, double>> &series,
+      const bool                                    through_origin,
+      const double                                  tau_min,
+      const double                                  tau_max);
   } // namespace transport
 } // namespace grainflow
 

@@ -1,5 +1,5 @@
 #include <grainflow/core/input_error.h>
-#include <grainflow/dem/periodic_chute.h>
+#include <grainflow/dem/dem_parameters.h>
 
 #include <deal.II/base/patterns.h>
 #include <deal.II/base/utilities.h>
@@ -20,6 +20,16 @@ namespace grainflow
       using dealii::Patterns::Integer;
       using dealii::Patterns::List;
       prm.enter_subsection("DEM");
+      prm.declare_entry("Scene",
+                        "inclined chute",
+                        dealii::Patterns::Selection(
+                          "inclined chute|vertical chute|rotating drum"),
+                        "inclined chute: periodic along x and y, rough base, "
+                        "gravity at the inclination angle (seed 003); "
+                        "vertical chute: periodic along x (gravity) and y, "
+                        "rough walls at z = 0 and z = gap (seed 001); "
+                        "rotating drum: thin drum about the y axis, periodic "
+                        "along it (seeds 003/004).");
       prm.enter_subsection("Mixture");
       prm.declare_entry("Diameters",
                         "3e-3, 2e-3",
@@ -56,6 +66,13 @@ namespace grainflow
                         "Normal coefficient of restitution e; the Tsuji "
                         "damping follows from it (PHYSICS.md section 4).");
       prm.declare_entry("Friction", "0.4", Double(0.), "Grain-grain mu.");
+      prm.declare_entry("Wall friction",
+                        "0.3",
+                        Double(0.),
+                        "Grain-wall mu of the smooth drum wall (seed 003 "
+                        "table 2: 0.3 against steel); the rough walls of the "
+                        "chutes are frozen grains and take DEM/Contact/"
+                        "Friction.");
       prm.leave_subsection();
       prm.enter_subsection("Chute");
       prm.declare_entry("Inclination angle",
@@ -82,7 +99,55 @@ namespace grainflow
                         Double(0.),
                         "Depth of the bed at a solids fraction of 0.6 [m]; "
                         "sets the number of grains.");
-      prm.declare_entry("Gravity", "9.81", Double(0.), "g [m/s^2].");
+      prm.declare_entry("Gravity",
+                        "9.81",
+                        Double(0.),
+                        "g [m/s^2], of every scene.");
+      prm.leave_subsection();
+      prm.enter_subsection("Vertical chute");
+      prm.declare_entry("Gap",
+                        "0.05",
+                        Double(0.),
+                        "Distance between the two rough walls [m] (seed "
+                        "001: 50 mm); the periodic length along the flow and "
+                        "the width are DEM/Chute/Length and Width.");
+      prm.declare_entry("Mean solids fraction",
+                        "0.6",
+                        Double(0., 0.62),
+                        "<f> between the mean tops of the walls' grains: "
+                        "sets the number of grains (seed 001: 0.2-0.6).");
+      prm.leave_subsection();
+      prm.enter_subsection("Drum");
+      prm.declare_entry("Radius",
+                        "0.036",
+                        Double(0.),
+                        "R [m] (seed 003: 72 mm diameter).");
+      prm.declare_entry("Thickness",
+                        "0.03",
+                        Double(0.),
+                        "Periodic length along the axis [m] (seed 003: 30 "
+                        "mm).");
+      prm.declare_entry("Fill fraction",
+                        "0.5",
+                        Double(0., 1.),
+                        "Share of the drum's cross-section the bed fills at "
+                        "a solids fraction of 0.6.");
+      prm.declare_entry("Rotation rate",
+                        "16",
+                        Double(0.),
+                        "[rpm] about +y (seed 003: 16 rpm); the wall's "
+                        "friction is DEM/Contact/Wall friction.");
+      prm.declare_entry("Grid cells",
+                        "36",
+                        Integer(2),
+                        "Cells of the 2D coarse-graining grid across the "
+                        "drum's diameter, each way (dem_grid.csv).");
+      prm.declare_entry("Surface bins",
+                        "15",
+                        Integer(2),
+                        "Vertical bins across the drum whose top grains "
+                        "give the dynamic angle by a least-squares line "
+                        "(seed 003 figure 1).");
       prm.leave_subsection();
       prm.enter_subsection("Time stepping");
       prm.declare_entry("Time step",
@@ -155,6 +220,10 @@ namespace grainflow
       prm.print_parameters(echo, dealii::ParameterHandler::ShortPRM);
       p.echo = echo.str();
       prm.enter_subsection("DEM");
+      const std::string scene = prm.get("Scene");
+      p.scene = scene == "vertical chute"  ? DemScene::vertical_chute
+                : scene == "rotating drum" ? DemScene::rotating_drum
+                                           : DemScene::inclined_chute;
       prm.enter_subsection("Mixture");
       const auto diameters = dealii::Utilities::string_to_double(
         dealii::Utilities::split_string_list(prm.get("Diameters")));
@@ -195,7 +264,7 @@ namespace grainflow
       p.contact.restitution      = prm.get_double("Restitution");
       p.contact.friction         = prm.get_double("Friction");
       p.contact.wall_restitution = p.contact.restitution;
-      p.contact.wall_friction    = p.contact.friction;
+      p.contact.wall_friction    = prm.get_double("Wall friction");
       require_input(p.contact.restitution > 0.,
                     "DEM/Contact/Restitution",
                     "e must be positive (e = 0 needs infinite damping)");
@@ -209,19 +278,63 @@ namespace grainflow
       p.layered = prm.get("Initial arrangement") == "layered";
       p.gravity = prm.get_double("Gravity");
       prm.leave_subsection();
-      require_input(p.depth > 0.,
-                    "DEM/Chute/Depth",
-                    "the bed must have a positive depth");
       double largest = 0.;
       for (const auto &s : p.species)
         largest = std::max(largest, s.diameter * (1. + p.polydispersity));
+      if (p.scene == DemScene::inclined_chute)
+        require_input(p.depth > 0.,
+                      "DEM/Chute/Depth",
+                      "the bed must have a positive depth");
+      prm.enter_subsection("Vertical chute");
+      p.gap                  = prm.get_double("Gap");
+      p.mean_solids_fraction = prm.get_double("Mean solids fraction");
+      prm.leave_subsection();
+      if (p.scene == DemScene::vertical_chute)
+      {
+        require_input(p.gap > 6. * largest,
+                      "DEM/Vertical chute/Gap",
+                      "the walls must be more than 6 grain diameters apart");
+        require_input(p.mean_solids_fraction > 0.,
+                      "DEM/Vertical chute/Mean solids fraction",
+                      "<f> must be positive");
+      }
+      prm.enter_subsection("Drum");
+      p.drum.radius           = prm.get_double("Radius");
+      p.drum.thickness        = prm.get_double("Thickness");
+      p.drum.fill_fraction    = prm.get_double("Fill fraction");
+      p.drum.angular_velocity = prm.get_double("Rotation rate") * 2. * pi / 60.;
+      p.drum.grid_cells       = prm.get_integer("Grid cells");
+      p.drum.surface_bins     = prm.get_integer("Surface bins");
+      prm.leave_subsection();
+      if (p.scene == DemScene::rotating_drum)
+      {
+        require_input(p.drum.fill_fraction > 0. && p.drum.fill_fraction < 1.,
+                      "DEM/Drum/Fill fraction",
+                      "the fill fraction must lie in (0, 1)");
+        require_input(p.drum.radius > 5. * largest,
+                      "DEM/Drum/Radius",
+                      "the drum must be more than 10 grain diameters across");
+        require_input(p.drum.thickness > 3. * largest,
+                      "DEM/Drum/Thickness",
+                      "the periodic thickness must exceed 3 grain diameters");
+        // Froude number omega^2 R / g: at 1 the bed centrifuges
+        const double froude = p.drum.angular_velocity * p.drum.angular_velocity
+                              * p.drum.radius / p.gravity;
+        require_input(froude < 1.,
+                      "DEM/Drum/Rotation rate",
+                      "omega^2 R / g = " + std::to_string(froude)
+                        + ": at 1 or more the grains centrifuge");
+      }
       // the periodic search meets a pair through one image only
-      require_input(p.length > 3. * largest,
-                    "DEM/Chute/Length",
-                    "the periodic length must exceed 3 grain diameters");
-      require_input(p.width > 3. * largest,
-                    "DEM/Chute/Width",
-                    "the periodic width must exceed 3 grain diameters");
+      if (p.scene != DemScene::rotating_drum)
+      {
+        require_input(p.length > 3. * largest,
+                      "DEM/Chute/Length",
+                      "the periodic length must exceed 3 grain diameters");
+        require_input(p.width > 3. * largest,
+                      "DEM/Chute/Width",
+                      "the periodic width must exceed 3 grain diameters");
+      }
       prm.enter_subsection("Time stepping");
       p.time_step_fraction = prm.get_double("Time step");
       p.end_time           = prm.get_double("End time");
@@ -261,159 +374,18 @@ namespace grainflow
 
 
 
-    DemSystem
-    build_periodic_chute(const DemParameters &p)
+    std::string
+    scene_name(const DemScene scene)
     {
-      std::vector<Species> species;
-      double               smallest = p.species[0].diameter;
-      for (const auto &s : p.species)
+      switch (scene)
       {
-        species.push_back(
-          {s.material, 0.5 * s.diameter * (1. - p.polydispersity)});
-        smallest = std::min(smallest, s.diameter);
+        case DemScene::vertical_chute:
+          return "vertical chute";
+        case DemScene::rotating_drum:
+          return "rotating drum";
+        default:
+          return "inclined chute";
       }
-      // the frozen base grains are a species of their own
-      species.push_back({p.base_material, 0.5 * smallest});
-      PeriodicBox box;
-      box.upper       = {p.length, p.width, 0.};
-      box.periodic[0] = true;
-      box.periodic[1] = true;
-      DemSystem                              system(species,
-                       p.base_material,
-                       p.contact,
-                       {},
-                       {p.gravity * std::sin(p.angle),
-                                                     0.,
-                                                     -p.gravity * std::cos(p.angle)},
-                       box);
-      Particles                             &grains = system.particles();
-      std::mt19937                           random(p.seed);
-      std::uniform_real_distribution<double> unit(0., 1.);
-
-      // base: one layer of frozen grains of the smallest diameter, jittered
-      // vertically by a quarter diameter (rough, seed 003)
-      const unsigned int nx
-        = std::max(1, static_cast<int>(p.length / smallest)),
-        ny = std::max(1, static_cast<int>(p.width / smallest));
-      for (unsigned int i = 0; i < nx; ++i)
-        for (unsigned int j = 0; j < ny; ++j)
-          grains.add(species.size() - 1,
-                     0.5 * smallest,
-                     p.base_material.density,
-                     {(i + 0.5) * p.length / nx,
-                      (j + 0.5) * p.width / ny,
-                      0.25 * smallest * unit(random)},
-                     Vector3(),
-                     true);
-
-      // mobile grains: the volume 0.6 depth L W shared by fraction, placed
-      // at random in a column of twice the depth, rejecting overlaps
-      const double              column = 2.5 * p.depth;
-      const double              floor  = smallest;
-      std::vector<double>       radii;
-      std::vector<unsigned int> kinds;
-      for (unsigned int s = 0; s < p.species.size(); ++s)
-      {
-        const double target
-          = 0.6 * p.depth * p.length * p.width * p.species[s].volume_fraction;
-        double volume = 0.;
-        while (volume < target)
-        {
-          const double r = 0.5 * p.species[s].diameter
-                           * (1. + p.polydispersity * (2. * unit(random) - 1.));
-          radii.push_back(r);
-          kinds.push_back(s);
-          volume += 4. / 3. * pi * r * r * r;
-        }
-      }
-      // largest first: they are the hardest to place
-      std::vector<unsigned int> order(radii.size());
-      for (unsigned int k = 0; k < order.size(); ++k)
-        order[k] = k;
-      std::sort(order.begin(),
-                order.end(),
-                [&](unsigned int a, unsigned int b)
-                {
-                  return radii[a] > radii[b];
-                });
-      // rejection sampling against the grains already placed, found through
-      // a grid of buckets one largest diameter wide (periodic in x and y),
-      // so that the insertion costs O(N)
-      const double bucket = 2. * radii[order.front()];
-      const int    bx     = std::max(1, static_cast<int>(p.length / bucket)),
-                by        = std::max(1, static_cast<int>(p.width / bucket)),
-                bz        = static_cast<int>(column / bucket) + 2;
-      std::vector<std::vector<unsigned int>> buckets(
-        static_cast<std::size_t>(bx) * by * bz);
-      const auto bucket_of = [&](const Vector3 &x, int &i, int &j, int &k)
-      {
-        i = std::min(bx - 1, static_cast<int>(x.x / p.length * bx));
-        j = std::min(by - 1, static_cast<int>(x.y / p.width * by));
-        k = std::min(bz - 1, static_cast<int>(x.z / bucket));
-      };
-      const auto flat = [&](const int i, const int j, const int k)
-      {
-        return (static_cast<std::size_t>(k) * by + ((j + by) % by)) * bx
-               + ((i + bx) % bx);
-      };
-      const auto overlaps = [&](const Vector3 &x, const double r)
-      {
-        int i, j, k;
-        bucket_of(x, i, j, k);
-        for (int dk = -1; dk <= 1; ++dk)
-        {
-          if (k + dk < 0 || k + dk >= bz)
-            continue;
-          for (int dj = -1; dj <= 1; ++dj)
-            for (int di = -1; di <= 1; ++di)
-              for (const unsigned int m : buckets[flat(i + di, j + dj, k + dk)])
-              {
-                const double  reach = r + grains.radius[m];
-                const Vector3 gap   = box.nearest_image(x - grains.position[m]);
-                if (dot(gap, gap) < reach * reach)
-                  return true;
-              }
-        }
-        return false;
-      };
-      // the band of the column each species is placed in
-      std::vector<double> band_bottom(p.species.size(), floor),
-        band_top(p.species.size(), floor + column);
-      if (p.layered)
-      {
-        double below = 0.;
-        for (unsigned int s = 0; s < p.species.size(); ++s)
-        {
-          band_bottom[s] = floor + column * below;
-          below += p.species[s].volume_fraction;
-          band_top[s] = floor + column * below;
-        }
-      }
-      for (const unsigned int k : order)
-      {
-        const double r = radii[k], bottom = band_bottom[kinds[k]],
-                     top = band_top[kinds[k]];
-        bool placed      = false;
-        for (unsigned int attempt = 0; attempt < 100000 && !placed; ++attempt)
-        {
-          const Vector3 x{unit(random) * p.length,
-                          unit(random) * p.width,
-                          bottom + r + unit(random) * (top - bottom - 2. * r)};
-          if (overlaps(x, r))
-            continue;
-          int i, j, l;
-          bucket_of(x, i, j, l);
-          buckets[flat(i, j, l)].push_back(grains.size());
-          grains.add(kinds[k], r, p.species[kinds[k]].material.density, x);
-          placed = true;
-        }
-        if (!placed)
-          throw InputError("DEM/Chute/Depth",
-                           "cannot place the grains without overlap in the "
-                           "insertion column: make the chute longer or wider");
-      }
-      system.set_threads(p.threads);
-      return system;
     }
   } // namespace dem
 } // namespace grainflow

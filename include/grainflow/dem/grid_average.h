@@ -1,0 +1,109 @@
+#ifndef grainflow_dem_grid_average_h
+#define grainflow_dem_grid_average_h
+
+#include <grainflow/dem/particles.h>
+
+#include <ostream>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    /// Square cells in the x-z plane, nx by nz of side `size` from (x0, z0),
+    /// each a column through the periodic `depth` along y (the thin drum)
+    struct Grid2D
+    {
+      double       x0, z0, size;
+      unsigned int nx, nz;
+      double       depth;
+
+      double
+      cell_volume() const
+      {
+        return size * size * depth;
+      }
+    };
+
+    /**
+     * The volume of a sphere (centre c, radius r) in the column x0 <= x <=
+     * x1, z0 <= z <= z1 (all y): exact along z (sphere_volume_between); the
+     * share across x integrated over the z range by 8-point Gauss-Legendre
+     * in the polar angle (z = c_z + r sin t, the integrand then smooth), each
+     * disc section's strip x0..x1 in closed form. The shares of a row of
+     * cells that covers the sphere's x extent add up to the exact slab
+     * volume.
+     */
+    double
+    sphere_volume_in_column(const Vector3 &c,
+                            const double   r,
+                            const double   x0,
+                            const double   x1,
+                            const double   z0,
+                            const double   z1);
+
+    /// Time-averaged fields on the grid, per cell (index i + nx k)
+    struct GridProfiles
+    {
+      Grid2D              grid;
+      std::vector<double> solids_fraction;
+      /// volume-weighted mean velocity (x, z components)
+      std::vector<double> velocity_x, velocity_z;
+      /// (<|u|^2> - |<u>|^2) / 3 about the cell's time-mean velocity
+      /// (Reynolds decomposition, seed 001 section IV)
+      std::vector<double> temperature;
+      /// per species: f_s, phi_s = f_s / f, velocity
+      std::vector<std::vector<double>> species_fraction, concentration,
+        species_velocity_x, species_velocity_z;
+      unsigned int n_samples = 0;
+
+      /// x, z, f, u_x, u_z, T, then f_s, phi_s, u_x_s, u_z_s per species
+      std::vector<std::pair<std::string, std::vector<double>>>
+      columns() const;
+      /// the column names, comma-separated
+      std::string
+      csv_header() const;
+      /// one CSV line per cell, each started by `prefix`
+      void
+      write_csv_rows(std::ostream &out, const std::string &prefix = "") const;
+    };
+
+    /**
+     * Sums over samples of the mobile grains' volume in each cell they reach
+     * (sphere_volume_in_column), their volume-weighted velocity and squared
+     * speed, per species: the 2D coarse graining of the drum (issue 5, seed
+     * 003 section 3: each grain counted by its part in the bin).
+     */
+    class GridAverage
+    {
+    public:
+      GridAverage(const Grid2D &grid, const unsigned int n_species);
+
+      void
+      add_sample(const Particles &grains);
+      void
+      add(const GridAverage &other);
+      void
+      clear();
+      unsigned int
+      n_samples() const
+      {
+        return samples;
+      }
+      GridProfiles
+      profiles() const;
+
+    private:
+      Grid2D       grid;
+      unsigned int n_species;
+      unsigned int samples = 0;
+      /// [species][cell]
+      std::vector<std::vector<double>> volume, volume_ux, volume_uz,
+        volume_speed2;
+    };
+  } // namespace dem
+} // namespace grainflow
+
+#endif

@@ -1,0 +1,258 @@
+#include <grainflow/dem/coarse_graining.h>
+#include <grainflow/dem/grid_average.h>
+#include <grainflow/io/csv_table.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <iomanip>
+
+namespace grainflow
+{
+  namespace dem
+  {
+    namespace
+    {
+      /// the area of the disc of radius rho about 0 with x <= t
+      double
+      disc_area_below(const double rho, const double t)
+      {
+        if (t <= -rho)
+          return 0.;
+        if (t >= rho)
+          return pi * rho * rho;
+        return t * std::sqrt(rho * rho - t * t) + rho * rho * std::asin(t / rho)
+               + 0.5 * pi * rho * rho;
+      }
+
+      /// 8-point Gauss-Legendre on [-1, 1]
+      constexpr std::array<double, 8> gauss_points  = {-0.9602898564975363,
+                                                       -0.7966664774136267,
+                                                       -0.5255324099163290,
+                                                       -0.1834346424956498,
+                                                       0.1834346424956498,
+                                                       0.5255324099163290,
+                                                       0.7966664774136267,
+                                                       0.9602898564975363};
+      constexpr std::array<double, 8> gauss_weights = {0.1012285362903763,
+                                                       0.2223810344533745,
+                                                       0.3137066959418806,
+                                                       0.3626837833783620,
+                                                       0.3626837833783620,
+                                                       0.3137066959418806,
+                                                       0.2223810344533745,
+                                                       0.1012285362903763};
+    } // namespace
+
+
+
+    double
+    sphere_volume_in_column(const Vector3 &c,
+                            const double   r,
+                            const double   x0,
+                            const double   x1,
+                            const double   z0,
+                            const double   z1)
+    {
+      const double slab = sphere_volume_between(c.z, r, z0, z1);
+      if (slab == 0. || x1 <= c.x - r || x0 >= c.x + r)
+        return 0.;
+      if (x0 <= c.x - r && x1 >= c.x + r)
+        return slab;
+      // the polar angles of the z range, and the quadrature over them of
+      // the strip's share and of the whole disc section
+      const double a = std::asin(std::clamp((z0 - c.z) / r, -1., 1.)),
+                   b = std::asin(std::clamp((z1 - c.z) / r, -1., 1.));
+      double strip = 0., whole = 0.;
+      for (unsigned int q = 0; q < gauss_points.size(); ++q)
+      {
+        const double t   = 0.5 * (a + b) + 0.5 * (b - a) * gauss_points[q];
+        const double rho = r * std::cos(t), weight = gauss_weights[q] * rho;
+        strip += weight
+                 * (disc_area_below(rho, x1 - c.x)
+                    - disc_area_below(rho, x0 - c.x));
+        whole += weight * pi * rho * rho;
+      }
+      return whole > 0. ? slab * strip / whole : 0.;
+    }
+
+
+
+    GridAverage::GridAverage(const Grid2D &grid, const unsigned int n_species)
+        : grid(grid)
+        , n_species(n_species)
+    {
+      clear();
+    }
+
+
+
+    void
+    GridAverage::clear()
+    {
+      samples = 0;
+      const std::vector<double> zero(grid.nx * grid.nz, 0.);
+      volume.assign(n_species, zero);
+      volume_ux     = volume;
+      volume_uz     = volume;
+      volume_speed2 = volume;
+    }
+
+
+
+    void
+    GridAverage::add_sample(const Particles &grains)
+    {
+      ++samples;
+      const auto cell_range = [&](const double       lo,
+                                  const double       hi,
+                                  const double       origin,
+                                  const unsigned int n,
+                                  int               &first,
+                                  int               &last)
+      {
+        first
+          = std::max(0,
+                     static_cast<int>(std::floor((lo - origin) / grid.size)));
+        last
+          = std::min(static_cast<int>(n) - 1,
+                     static_cast<int>(std::floor((hi - origin) / grid.size)));
+      };
+      for (unsigned int g = 0; g < grains.size(); ++g)
+      {
+        if (grains.frozen[g])
+          continue;
+        const Vector3     &x = grains.position[g], &u = grains.velocity[g];
+        const double       r = grains.radius[g];
+        const unsigned int s = grains.species[g];
+        int                i0, i1, k0, k1;
+        cell_range(x.x - r, x.x + r, grid.x0, grid.nx, i0, i1);
+        cell_range(x.z - r, x.z + r, grid.z0, grid.nz, k0, k1);
+        for (int k = k0; k <= k1; ++k)
+          for (int i = i0; i <= i1; ++i)
+          {
+            const double v
+              = sphere_volume_in_column(x,
+                                        r,
+                                        grid.x0 + i * grid.size,
+                                        grid.x0 + (i + 1) * grid.size,
+                                        grid.z0 + k * grid.size,
+                                        grid.z0 + (k + 1) * grid.size);
+            const unsigned int cell = i + grid.nx * k;
+            volume[s][cell] += v;
+            volume_ux[s][cell] += v * u.x;
+            volume_uz[s][cell] += v * u.z;
+            volume_speed2[s][cell] += v * dot(u, u);
+          }
+      }
+    }
+
+
+
+    void
+    GridAverage::add(const GridAverage &other)
+    {
+      samples += other.samples;
+      for (unsigned int s = 0; s < n_species; ++s)
+        for (unsigned int c = 0; c < volume[s].size(); ++c)
+        {
+          volume[s][c] += other.volume[s][c];
+          volume_ux[s][c] += other.volume_ux[s][c];
+          volume_uz[s][c] += other.volume_uz[s][c];
+          volume_speed2[s][c] += other.volume_speed2[s][c];
+        }
+    }
+
+
+
+    GridProfiles
+    GridAverage::profiles() const
+    {
+      GridProfiles p;
+      p.grid                   = grid;
+      p.n_samples              = samples;
+      const unsigned int n     = grid.nx * grid.nz;
+      const double       norm  = samples * grid.cell_volume();
+      const auto         ratio = [](const double a, const double b)
+      {
+        return b > 0. ? a / b : 0.;
+      };
+      p.species_fraction.assign(n_species, std::vector<double>(n));
+      p.concentration      = p.species_fraction;
+      p.species_velocity_x = p.species_fraction;
+      p.species_velocity_z = p.species_fraction;
+      for (unsigned int c = 0; c < n; ++c)
+      {
+        double v = 0., vx = 0., vz = 0., v2 = 0.;
+        for (unsigned int s = 0; s < n_species; ++s)
+        {
+          v += volume[s][c];
+          vx += volume_ux[s][c];
+          vz += volume_uz[s][c];
+          v2 += volume_speed2[s][c];
+          p.species_fraction[s][c]   = ratio(volume[s][c], norm);
+          p.species_velocity_x[s][c] = ratio(volume_ux[s][c], volume[s][c]);
+          p.species_velocity_z[s][c] = ratio(volume_uz[s][c], volume[s][c]);
+        }
+        for (unsigned int s = 0; s < n_species; ++s)
+          p.concentration[s][c] = ratio(volume[s][c], v);
+        const double ux = ratio(vx, v), uz = ratio(vz, v);
+        p.solids_fraction.push_back(ratio(v, norm));
+        p.velocity_x.push_back(ux);
+        p.velocity_z.push_back(uz);
+        // the mean velocity's y component is zero by symmetry of the thin
+        // periodic drum
+        p.temperature.push_back(
+          v > 0. ? std::max(0., (v2 / v - ux * ux - uz * uz) / 3.) : 0.);
+      }
+      return p;
+    }
+
+
+
+    std::vector<std::pair<std::string, std::vector<double>>>
+    GridProfiles::columns() const
+    {
+      std::vector<double> x, z;
+      for (unsigned int k = 0; k < grid.nz; ++k)
+        for (unsigned int i = 0; i < grid.nx; ++i)
+        {
+          x.push_back(grid.x0 + (i + 0.5) * grid.size);
+          z.push_back(grid.z0 + (k + 0.5) * grid.size);
+        }
+      std::vector<std::pair<std::string, std::vector<double>>> out{
+        {"x", x},
+        {"z", z},
+        {"f", solids_fraction},
+        {"u_x", velocity_x},
+        {"u_z", velocity_z},
+        {"T", temperature}};
+      for (unsigned int s = 0; s < species_fraction.size(); ++s)
+      {
+        const std::string suffix = "_" + std::to_string(s);
+        out.emplace_back("f" + suffix, species_fraction[s]);
+        out.emplace_back("phi" + suffix, concentration[s]);
+        out.emplace_back("u_x" + suffix, species_velocity_x[s]);
+        out.emplace_back("u_z" + suffix, species_velocity_z[s]);
+      }
+      return out;
+    }
+
+
+
+    std::string
+    GridProfiles::csv_header() const
+    {
+      return io::csv_header(columns());
+    }
+
+
+
+    void
+    GridProfiles::write_csv_rows(std::ostream      &out,
+                                 const std::string &prefix) const
+    {
+      io::write_csv_rows(out, columns(), prefix);
+    }
+  } // namespace dem
+} // namespace grainflow
