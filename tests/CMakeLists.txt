@@ -107,6 +107,9 @@ foreach(_case M1 M2 M3 M4 M6 CellList PartialStress MeanSquareDisplacement Threa
   add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
   set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
 endforeach()
+add_test(NAME dem_drum_pattern COMMAND dem_tests
+  --gtest_filter=DrumPattern.*)
+set_tests_properties(dem_drum_pattern PROPERTIES LABELS regression)
 add_test(NAME dem_M5 COMMAND dem_tests --gtest_filter=M5.*)
 set_tests_properties(dem_M5 PROPERTIES LABELS slow)
 

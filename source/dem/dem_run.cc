@@ -1,10 +1,9 @@
 #include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/dem_run.h>
+#include <grainflow/dem/hdf5_output.h>
 #include <grainflow/dem/scenes.h>
 #include <grainflow/io/atomic_file.h>
 
-#include <deal.II/base/hdf5.h>
-#include <deal.II/lac/full_matrix.h>
 
 #include <algorithm>
 #include <chrono>
@@ -19,65 +18,6 @@ namespace grainflow
 {
   namespace dem
   {
-    namespace
-    {
-      /**
-       * dem_profiles.h5: group "profiles" (the averaged columns), group
-       * "windows" ("t", and each column as a windows x slabs matrix),
-       * "segregation" (t, S), "msd" (lag, msd); written to a temporary
-       * file and renamed when complete.
-       */
-      void
-      write_hdf5(const DemRunSummary &summary, const std::string &path)
-      {
-        {
-          dealii::HDF5::File file(io::temporary_name(path),
-                                  dealii::HDF5::File::FileAccessMode::create);
-          auto               profiles = file.create_group("profiles");
-          profiles.set_attribute("samples", summary.profiles.n_samples);
-          for (const auto &[name, column] : summary.profiles.columns())
-            profiles.write_dataset(name, column);
-          auto                windows = file.create_group("windows");
-          std::vector<double> t;
-          const auto          names = summary.profiles.columns();
-          std::vector<dealii::FullMatrix<double>> matrices(
-            names.size(),
-            dealii::FullMatrix<double>(summary.windows.size(),
-                                       summary.profiles.height.size()));
-          for (unsigned int w = 0; w < summary.windows.size(); ++w)
-          {
-            t.push_back(summary.windows[w].first);
-            const auto columns = summary.windows[w].second.columns();
-            for (unsigned int c = 0; c < columns.size(); ++c)
-              for (unsigned int k = 0; k < columns[c].second.size(); ++k)
-                matrices[c](w, k) = columns[c].second[k];
-          }
-          windows.write_dataset("t", t);
-          if (!summary.windows.empty())
-            for (unsigned int c = 0; c < names.size(); ++c)
-              windows.write_dataset(names[c].first, matrices[c]);
-          auto                segregation = file.create_group("segregation");
-          std::vector<double> ts, S;
-          for (const auto &[time, s] : summary.segregation)
-          {
-            ts.push_back(time);
-            S.push_back(s);
-          }
-          segregation.write_dataset("t", ts);
-          segregation.write_dataset("S", S);
-          auto                msd = file.create_group("msd");
-          std::vector<double> lag, value;
-          for (const auto &row : summary.msd)
-          {
-            lag.push_back(row[0]);
-            value.push_back(row[1]);
-          }
-          msd.write_dataset("lag", lag);
-          msd.write_dataset("msd", value);
-        }
-        io::commit_temporary(path);
-      }
-    } // namespace
 
 
 
@@ -147,8 +87,6 @@ namespace grainflow
       // from the averaging start, to the steady average
       SlabAverage sample(slabs, n_species, p.contact_split), steady = sample,
                                                              window = sample;
-      // profiles are sampled every millisecond
-      const double sample_interval = 1e-3;
       // the slabs of the dense bed, for S(t)
       const double           dense_bed = 0.45;
       MeanSquareDisplacement msd(2,
@@ -237,6 +175,12 @@ namespace grainflow
         steady.add(sample);
         msd.add_sample(grains, time);
       }
+      // the last window, cut short by the end time by less than a tenth
+      // (the samples fall every 1 ms less a part of a step)
+      if (!drum && p.window > 0.
+          && window.n_samples() >= 0.9 * p.window / sample_interval)
+        summary.windows.emplace_back(0.5 * (window_start + time),
+                                     window.profiles());
       summary.loop_seconds = std::chrono::duration<double>(
                                std::chrono::steady_clock::now() - loop_start)
                                .count();
@@ -348,7 +292,21 @@ namespace grainflow
           }
         });
       if (p.write_hdf5)
-        write_hdf5(summary, p.directory + "/dem_profiles.h5");
+      {
+        std::vector<std::pair<double, io::NamedColumns>> windows;
+        for (const auto &[t, w] : summary.windows)
+          windows.emplace_back(t, w.columns());
+        std::vector<std::pair<double, double>> msd;
+        for (const auto &row : summary.msd)
+          msd.emplace_back(row[0], row[1]);
+        write_profiles_hdf5(p.directory + "/dem_profiles.h5",
+                            summary.profiles.columns(),
+                            summary.profiles.n_samples,
+                            windows,
+                            {{"segregation",
+                              io::pair_columns(summary.segregation, "t", "S")},
+                             {"msd", io::pair_columns(msd, "lag", "msd")}});
+      }
       io::write_atomically(p.directory + "/dem_segregation.csv",
                            [&](std::ostream &out)
                            {

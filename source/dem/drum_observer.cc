@@ -1,4 +1,5 @@
 #include <grainflow/dem/drum_observer.h>
+#include <grainflow/dem/hdf5_output.h>
 #include <grainflow/io/atomic_file.h>
 
 #include <cmath>
@@ -129,6 +130,15 @@ namespace grainflow
     DrumObserver::finish()
     {
       grid = steady.profiles();
+      // the last window, cut short by the end time by less than a tenth
+      // (the samples fall every 1 ms less a part of a step)
+      if (p.window > 0.
+          && window.n_samples() >= 0.9 * p.window / sample_interval)
+      {
+        const double end = series.back().time;
+        windows.emplace_back(0.5 * (window_start + end), window.profiles());
+        window_angle.push_back(angle_count > 0 ? angle_sum / angle_count : 0.);
+      }
       // S(t) over the dense cells of the strip of width D/7 across the
       // surface through the axis (seed 003: the central 1/7 of the drum)
       const double dense = 0.45, half_width = p.drum.radius / 7.;
@@ -170,6 +180,29 @@ namespace grainflow
     void
     DrumObserver::write(const std::string &directory) const
     {
+      if (p.write_hdf5)
+      {
+        std::vector<std::pair<double, io::NamedColumns>> grid_windows;
+        for (const auto &[t, w] : windows)
+          grid_windows.emplace_back(t, w.columns());
+        io::NamedColumns state{{"t", {}}, {"angle", {}}};
+        for (unsigned int s = 0; s < p.species.size(); ++s)
+          state.emplace_back("r_" + std::to_string(s), std::vector<double>());
+        for (const DrumState &d : series)
+        {
+          state[0].second.push_back(d.time);
+          state[1].second.push_back(d.angle);
+          for (unsigned int s = 0; s < d.radial_distance.size(); ++s)
+            state[2 + s].second.push_back(d.radial_distance[s]);
+        }
+        write_profiles_hdf5(directory + "/dem_profiles.h5",
+                            grid.columns(),
+                            grid.n_samples,
+                            grid_windows,
+                            {{"segregation",
+                              io::pair_columns(segregation, "t", "S")},
+                             {"drum", state}});
+      }
       io::write_atomically(
         directory + "/dem_grid.csv",
         [&](std::ostream &out)

@@ -79,6 +79,22 @@ namespace grainflow
 
 
 
+    NamedColumns
+    pair_columns(const std::vector<std::pair<double, double>> &pairs,
+                 const std::string                            &first,
+                 const std::string                            &second)
+    {
+      NamedColumns columns{{first, {}}, {second, {}}};
+      for (const auto &[a, b] : pairs)
+      {
+        columns[0].second.push_back(a);
+        columns[1].second.push_back(b);
+      }
+      return columns;
+    }
+
+
+
     std::string
     csv_header(const NamedColumns &columns)
     {

@@ -33,11 +33,10 @@ TEST(DemToClosures, ThreeChutesCalibrateTheContinuum)
       = "dem_to_closures/chute_" + std::to_string(int(angle));
     runs.push_back(std::string(GRAINFLOW_TEST_OUTPUT) + "/" + name);
     dem::run_dem(grainflow::testing::small_dem_chute("1.5",
-                                                                "0.75",
-                                                                name,
-                                                                std::to_string(
-                                                                  angle)),
-                            false);
+                                                     "0.75",
+                                                     name,
+                                                     std::to_string(angle)),
+                 false);
   }
 
   dealii::ParameterHandler prm;

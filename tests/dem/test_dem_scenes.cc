@@ -7,6 +7,8 @@
 
 #include "../common/dem_case.h"
 
+#include <deal.II/base/hdf5.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -198,4 +200,61 @@ TEST(Drum, SolidBodyRotationUnderAFlowingLayer)
   EXPECT_GT(deep.size(), 10u);
   // the layer runs downhill, against the bed below, faster than the wall
   EXPECT_GT(surface_speed, omega * R);
+
+  // dem_profiles.h5 holds the same grid
+  dealii::HDF5::File file(std::string(GRAINFLOW_TEST_OUTPUT)
+                            + "/dem_rotating_drum/dem_profiles.h5",
+                          dealii::HDF5::File::FileAccessMode::open);
+  const auto         f
+    = file.open_group("profiles").open_dataset("f").read<std::vector<double>>();
+  ASSERT_EQ(f.size(), g.solids_fraction.size());
+  for (unsigned int c = 0; c < f.size(); ++c)
+    EXPECT_EQ(f[c], g.solids_fraction[c]);
+  const auto angles
+    = file.open_group("drum").open_dataset("angle").read<std::vector<double>>();
+  EXPECT_EQ(angles.size(), s.drum_series.size());
+}
+
+
+
+TEST(DrumPattern, LargeGrainsGoToThePeriphery)
+{
+  // the drum above turned for one revolution (3.75 s at 16 rpm): the large
+  // grains (species 0) move out from the axis relative to the small ones
+  // (seed 003 figure 3: the radial pattern)
+  const DemParameters p
+    = grainflow::testing::dem_case("dem_rotating_drum.prm",
+                                   {{"Drum", "Radius", "0.02"},
+                                    {"Drum", "Thickness", "0.01"},
+                                    {"Drum", "Grid cells", "20"},
+                                    {"Time stepping", "End time", "4"},
+                                    {"Time stepping", "Averaging start", "3.5"},
+                                    {"Output", "Window", "0.5"},
+                                    {"Output", "HDF5", "false"}},
+                                   "dem_drum_pattern");
+  const DemRunSummary s = run_dem(p, false);
+  // (r_large - r_small) / R averaged over a time span
+  const auto radial = [&](const double from, const double to)
+  {
+    double sum = 0., n = 0.;
+    for (const DrumState &state : s.drum_series)
+      if (state.time >= from && state.time < to)
+      {
+        sum += (state.radial_distance[0] - state.radial_distance[1])
+               / p.drum.radius;
+        n += 1.;
+      }
+    return sum / n;
+  };
+  const double early = radial(0.3, 0.8), late = radial(3.5, 4.);
+  std::cout << "drum pattern: (r_large - r_small)/R " << early
+            << " (0.3-0.8 s) -> " << late << " (3.5-4 s); S(t) "
+            << s.segregation.front().second << " -> "
+            << s.segregation.back().second << std::endl;
+  EXPECT_GT(late - early, 0.1);
+  EXPECT_GT(late, 0.05);
+  // S(t) of the central strip is only reported: in this small drum it
+  // holds a few hundred grains and moves by +-0.05 from window to window
+  // (0.15 to 0.24 between 3.25 and 3.75 s of an 8 s run)
+  EXPECT_EQ(s.segregation.size(), 8u); // 0.5 s windows to 4 s
 }

@@ -13,6 +13,10 @@ namespace grainflow
 {
   namespace dem
   {
+    /// `grainflow dem` samples its profiles and series every millisecond
+    /// (of simulated time, to within a step)
+    inline constexpr double sample_interval = 1e-3;
+
     /// One species of the DEM mixture (PHYSICS.md section 4)
     struct SpeciesParameters
     {

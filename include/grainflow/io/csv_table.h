@@ -43,6 +43,12 @@ namespace grainflow
     using NamedColumns
       = std::vector<std::pair<std::string, std::vector<double>>>;
 
+    /// (a, b) pairs as the two columns `first` and `second`
+    NamedColumns
+    pair_columns(const std::vector<std::pair<double, double>> &pairs,
+                 const std::string                            &first,
+                 const std::string                            &second);
+
     /// the column names, comma-separated
     std::string
     csv_header(const NamedColumns &columns);
