@@ -338,7 +338,9 @@ TEST(M3, RotatingCylinderDragsAGrain)
                    {0., 0., -9.81});
   system.particles().add(0, radius, glass.density, {0., 0., -R + radius});
   const double dt = 0.1 * system.rayleigh_time();
-  for (double t = 0.; t < 0.1; t += dt)
+  // sliding ends after 7 ms (the contact point gains (1 + 5/2) mu g per
+  // second); by 30 ms the rise up the wall has slowed the grain by 0.3 %
+  for (double t = 0.; t < 0.03; t += dt)
     system.step(dt);
   const auto   &p       = system.particles();
   const Vector3 contact = p.position[0] + Vector3{0., 0., -radius};
@@ -348,6 +350,10 @@ TEST(M3, RotatingCylinderDragsAGrain)
   const Vector3 slip = p.velocity[0]
                        + cross(p.angular_velocity[0], contact - p.position[0])
                        - wall;
+  std::cout << "M3: on the rotating drum the contact slips at "
+            << norm(slip) / (omega * R) << " of the wall speed, the centre at "
+            << p.velocity[0].x / wall.x << " of it (2/7 = " << 2. / 7. << ")"
+            << std::endl;
   EXPECT_LT(norm(slip), 0.01 * omega * R);
   EXPECT_NEAR(p.velocity[0].x, 2. / 7. * wall.x, 0.01 * omega * R);
 }
