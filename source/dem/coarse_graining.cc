@@ -126,7 +126,7 @@ namespace grainflow
 
 
 
-    std::vector<std::pair<std::string, std::vector<double>>>
+    io::NamedColumns
     SlabProfiles::columns() const
     {
       // the flow is along x, the slabs across `axis`
@@ -233,23 +233,6 @@ namespace grainflow
             });
       }
       return out;
-    }
-
-
-
-    std::string
-    SlabProfiles::csv_header() const
-    {
-      return io::csv_header(columns());
-    }
-
-
-
-    void
-    SlabProfiles::write_csv_rows(std::ostream      &out,
-                                 const std::string &prefix) const
-    {
-      io::write_csv_rows(out, columns(), prefix);
     }
 
 

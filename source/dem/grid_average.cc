@@ -210,7 +210,7 @@ namespace grainflow
 
 
 
-    std::vector<std::pair<std::string, std::vector<double>>>
+    io::NamedColumns
     GridProfiles::columns() const
     {
       std::vector<double> x, z;
@@ -236,23 +236,6 @@ namespace grainflow
         out.emplace_back("u_z" + suffix, species_velocity_z[s]);
       }
       return out;
-    }
-
-
-
-    std::string
-    GridProfiles::csv_header() const
-    {
-      return io::csv_header(columns());
-    }
-
-
-
-    void
-    GridProfiles::write_csv_rows(std::ostream      &out,
-                                 const std::string &prefix) const
-    {
-      io::write_csv_rows(out, columns(), prefix);
     }
   } // namespace dem
 } // namespace grainflow

@@ -157,63 +157,78 @@ namespace grainflow
         }
       }
 
-      PeriodicBox
-      chute_box(const DemParameters &p)
+
+
+      /**
+       * A chute periodic along x and y: rough walls at the planes z = z0
+       * of `walls` (z0, side: jittered towards +z or -z), the grains of
+       * volume `volume` inserted between z = lower and upper.
+       */
+      DemSystem
+      build_chute(const DemParameters                          &p,
+                  const Vector3                                &gravity,
+                  const std::vector<std::pair<double, double>> &walls,
+                  const double                                  volume,
+                  const double                                  lower,
+                  const double                                  upper)
       {
-        PeriodicBox box;
+        const double smallest = smallest_diameter(p);
+        PeriodicBox  box;
         box.upper       = {p.length, p.width, 0.};
         box.periodic[0] = true;
         box.periodic[1] = true;
-        return box;
+        DemSystem    system(scene_species(p, smallest),
+                         p.base_material,
+                         p.contact,
+                         {},
+                         gravity,
+                         box);
+        std::mt19937 random(p.seed);
+        for (const auto &[z0, side] : walls)
+          add_rough_wall(system.particles(),
+                         p.species.size(),
+                         smallest,
+                         p,
+                         z0,
+                         side,
+                         random);
+        const GrainDraw draw
+          = draw_mixture(p.species, p.polydispersity, volume, random);
+        std::vector<double> band_lower, band_upper;
+        species_bands(p, lower, upper, band_lower, band_upper);
+        insert_mixture(
+          system,
+          p,
+          draw,
+          {0., 0., lower},
+          {p.length, p.width, upper},
+          band_lower,
+          band_upper,
+          (upper - lower) * p.length * p.width,
+          [](const Vector3 &, double)
+          {
+            return true;
+          },
+          random);
+        return system;
       }
-
-      const auto anywhere = [](const Vector3 &, double)
-      {
-        return true;
-      };
 
 
 
       DemSystem
       build_inclined_chute(const DemParameters &p)
       {
-        const double smallest = smallest_diameter(p);
-        DemSystem    system(scene_species(p, smallest),
-                         p.base_material,
-                         p.contact,
-                         {},
-                         {p.gravity * std::sin(p.angle),
-                             0.,
-                             -p.gravity * std::cos(p.angle)},
-                         chute_box(p));
-        std::mt19937 random(p.seed);
-        add_rough_wall(system.particles(),
-                       p.species.size(),
-                       smallest,
-                       p,
-                       0.,
-                       1.,
-                       random);
         // the volume 0.6 depth L W, placed in a column of 2.5 times the
         // depth above the base (it settles under gravity)
-        const GrainDraw     draw  = draw_mixture(p.species,
-                                            p.polydispersity,
-                                            0.6 * p.depth * p.length * p.width,
-                                            random);
-        const double        floor = smallest, column = 2.5 * p.depth;
-        std::vector<double> band_lower, band_upper;
-        species_bands(p, floor, floor + column, band_lower, band_upper);
-        insert_mixture(system,
-                       p,
-                       draw,
-                       {0., 0., floor},
-                       {p.length, p.width, floor + column},
-                       band_lower,
-                       band_upper,
-                       column * p.length * p.width,
-                       anywhere,
-                       random);
-        return system;
+        const double smallest = smallest_diameter(p);
+        return build_chute(p,
+                           {p.gravity * std::sin(p.angle),
+                            0.,
+                            -p.gravity * std::cos(p.angle)},
+                           {{0., 1.}},
+                           0.6 * p.depth * p.length * p.width,
+                           smallest,
+                           smallest + 2.5 * p.depth);
       }
 
 
@@ -221,45 +236,17 @@ namespace grainflow
       DemSystem
       build_vertical_chute(const DemParameters &p)
       {
-        const double smallest = smallest_diameter(p);
-        DemSystem    system(scene_species(p, smallest),
-                         p.base_material,
-                         p.contact,
-                         {},
-                         {p.gravity, 0., 0.},
-                         chute_box(p));
-        std::mt19937 random(p.seed);
-        for (const double side : {1., -1.})
-          add_rough_wall(system.particles(),
-                         p.species.size(),
-                         smallest,
-                         p,
-                         side > 0. ? 0. : p.gap,
-                         side,
-                         random);
         // <f> over the clear gap, between the mean tops of the walls'
-        // grains (0.625 d from their lattice planes)
-        const GrainDraw draw
-          = draw_mixture(p.species,
-                         p.polydispersity,
-                         p.mean_solids_fraction * (p.gap - 1.25 * smallest)
-                           * p.length * p.width,
-                         random);
-        // clear of the walls' grains, whose tops reach 0.75 d at most
-        const double lower = 0.75 * smallest, upper = p.gap - 0.75 * smallest;
-        std::vector<double> band_lower, band_upper;
-        species_bands(p, lower, upper, band_lower, band_upper);
-        insert_mixture(system,
-                       p,
-                       draw,
-                       {0., 0., lower},
-                       {p.length, p.width, upper},
-                       band_lower,
-                       band_upper,
-                       (upper - lower) * p.length * p.width,
-                       anywhere,
-                       random);
-        return system;
+        // grains (0.625 d from their lattice planes); the grains clear of
+        // the walls' grains, whose tops reach 0.75 d at most
+        const double d = smallest_diameter(p);
+        return build_chute(p,
+                           {p.gravity, 0., 0.},
+                           {{0., 1.}, {p.gap, -1.}},
+                           p.mean_solids_fraction * (p.gap - 1.25 * d)
+                             * p.length * p.width,
+                           0.75 * d,
+                           p.gap - 0.75 * d);
       }
 
 

@@ -79,6 +79,23 @@ namespace grainflow
 
 
 
+    std::string
+    ColumnTable::csv_header() const
+    {
+      return io::csv_header(columns());
+    }
+
+
+
+    void
+    ColumnTable::write_csv_rows(std::ostream      &out,
+                                const std::string &prefix) const
+    {
+      io::write_csv_rows(out, columns(), prefix);
+    }
+
+
+
     NamedColumns
     pair_columns(const std::vector<std::pair<double, double>> &pairs,
                  const std::string                            &first,

@@ -2,6 +2,7 @@
 #define grainflow_dem_coarse_graining_h
 
 #include <grainflow/dem/dem_system.h>
+#include <grainflow/io/csv_table.h>
 
 #include <array>
 #include <ostream>
@@ -103,7 +104,7 @@ namespace grainflow
     };
 
     /// Slab profiles of the mixture and of each mobile species
-    struct SlabProfiles
+    struct SlabProfiles : public io::ColumnTable
     {
       unsigned int         axis;
       std::vector<double>  height; ///< slab centres
@@ -123,16 +124,10 @@ namespace grainflow
         return contact_stress[k][3 * a + b] + kinetic_stress[k][3 * a + b];
       }
 
-      /// the named columns of the output files, one value per slab:
+      /// the named columns of the output files, one value per row: the
       /// mixture first, then each species s with names suffixed _s
-      std::vector<std::pair<std::string, std::vector<double>>>
-      columns() const;
-      /// the column names, comma-separated
-      std::string
-      csv_header() const;
-      /// one CSV line per slab, each started by `prefix` (e.g. "t,")
-      void
-      write_csv_rows(std::ostream &out, const std::string &prefix = "") const;
+      io::NamedColumns
+      columns() const override;
     };
 
     /**

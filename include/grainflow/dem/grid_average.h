@@ -3,6 +3,8 @@
 
 #include <grainflow/dem/particles.h>
 
+#include <grainflow/io/csv_table.h>
+
 #include <ostream>
 #include <string>
 #include <utility>
@@ -45,7 +47,7 @@ namespace grainflow
                             const double   z1);
 
     /// Time-averaged fields on the grid, per cell (index i + nx k)
-    struct GridProfiles
+    struct GridProfiles : public io::ColumnTable
     {
       Grid2D              grid;
       std::vector<double> solids_fraction;
@@ -59,15 +61,10 @@ namespace grainflow
         species_velocity_x, species_velocity_z;
       unsigned int n_samples = 0;
 
-      /// x, z, f, u_x, u_z, T, then f_s, phi_s, u_x_s, u_z_s per species
-      std::vector<std::pair<std::string, std::vector<double>>>
-      columns() const;
-      /// the column names, comma-separated
-      std::string
-      csv_header() const;
-      /// one CSV line per cell, each started by `prefix`
-      void
-      write_csv_rows(std::ostream &out, const std::string &prefix = "") const;
+      /// one value per cell: x, z, f, u_x, u_z, T, then f_s, phi_s, u_x_s,
+      /// u_z_s per species s
+      io::NamedColumns
+      columns() const override;
     };
 
     /**

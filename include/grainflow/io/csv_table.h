@@ -49,6 +49,22 @@ namespace grainflow
                  const std::string                            &first,
                  const std::string                            &second);
 
+    /// A table that names its columns (the coarse-grained profiles),
+    /// written as CSV
+    class ColumnTable
+    {
+    public:
+      virtual ~ColumnTable() = default;
+      virtual NamedColumns
+      columns() const = 0;
+      /// the column names, comma-separated
+      std::string
+      csv_header() const;
+      /// one CSV line per row, each started by `prefix` (e.g. "t,")
+      void
+      write_csv_rows(std::ostream &out, const std::string &prefix = "") const;
+    };
+
     /// the column names, comma-separated
     std::string
     csv_header(const NamedColumns &columns);
