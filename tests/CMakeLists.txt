@@ -123,11 +123,19 @@ add_test(NAME calibration_dem_to_closures
 set_tests_properties(calibration_dem_to_closures PROPERTIES LABELS regression)
 
 # Rotating drum D1-D3 (VALIDATION.md).
-grainflow_gtest(drum_tests drum/test_drum_kinematic.cc common/run_case.cc)
+grainflow_gtest(drum_tests drum/test_drum_kinematic.cc
+  drum/test_free_surface_mesh.cc common/run_case.cc)
 foreach(_case D2 D3)
   add_test(NAME drum_${_case} COMMAND drum_tests --gtest_filter=${_case}.*)
   set_tests_properties(drum_${_case} PROPERTIES LABELS regression)
 endforeach()
+add_test(NAME drum_FreeSurfaceMesh
+  COMMAND drum_tests --gtest_filter=FreeSurfaceMesh.*)
+set_tests_properties(drum_FreeSurfaceMesh PROPERTIES LABELS unit)
+add_test(NAME mpi_free_surface_mesh
+  COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
+    $<TARGET_FILE:drum_tests> --gtest_filter=FreeSurfaceMesh.*)
+set_tests_properties(mpi_free_surface_mesh PROPERTIES LABELS mpi PROCESSORS 2)
 
 # Benchmark drivers (not tests): run by scripts/benchmark_*.py.
 add_executable(transport_work_precision

@@ -1,0 +1,83 @@
+#ifndef grainflow_flow_free_surface_mesh_h
+#define grainflow_flow_free_surface_mesh_h
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/types.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+
+#include <utility>
+
+namespace grainflow
+{
+  namespace flow
+  {
+    /**
+     * The moving mesh of a drum's granular region under its free surface
+     * (ALE; issue 4): the surface moves with the material, the mesh inside
+     * follows by a harmonic extension.
+     *
+     * One step of length dt with the velocity u at the start of the step:
+     *  - a surface vertex moves along the surface's vertex normal n by
+     *    dt (u . n): the kinematic condition (the tangential motion of a
+     *    surface point is free in ALE, and leaving it out keeps the surface
+     *    vertices evenly spaced);
+     *  - a contact point (surface meets wall) slides along the wall by the
+     *    arc whose displacement normal to the surface is dt (u . n);
+     *  - the wall vertices between the two contact points are redistributed
+     *    along the arc by the affine map of their polar angle that carries
+     *    the old contact angles to the new ones, so they stay on the circle
+     *    and keep their spacing;
+     *  - the interior vertices move by the harmonic extension of these
+     *    boundary displacements (Q1 per component, -div grad = 0, CG with
+     *    AMG), which keeps the cells valid for moderate steps.
+     * The triangulation's vertices are moved in place (the interior
+     * manifold is made flat, the wall keeps its polar manifold), so every
+     * solver on it sees the moved mesh.
+     */
+    class FreeSurfaceMesh
+    {
+    public:
+      FreeSurfaceMesh(dealii::parallel::distributed::Triangulation<2> &tria,
+                      const dealii::types::boundary_id                 surface,
+                      const dealii::types::boundary_id                 wall,
+                      const dealii::Point<2>                          &centre,
+                      const double                                     radius);
+
+      /// one explicit step of the kinematic condition with velocity u;
+      /// returns the largest vertex displacement
+      double
+      advance(const dealii::Function<2> &velocity, const double time_step);
+
+      /// the area of the mesh (MappingQ2: the wall's curvature counts)
+      double
+      area() const;
+
+      /// the angle of the least-squares line through the surface vertices
+      /// to the x axis [rad], and the largest distance of a surface vertex
+      /// from that line
+      std::pair<double, double>
+      surface_line() const;
+
+    private:
+      /// the polar angle of x about the centre, from the bottom of the drum
+      /// (0) towards +x: x = centre + R (sin psi, -cos psi)
+      double
+      polar_angle(const dealii::Point<2> &x) const;
+      dealii::Point<2>
+      on_wall(const double psi) const;
+
+      dealii::parallel::distributed::Triangulation<2> &triangulation;
+      const dealii::types::boundary_id                 surface, wall;
+      const dealii::Point<2>                           centre;
+      const double                                     radius;
+      /// the vertex displacement of a step, Q1 per component
+      const dealii::FESystem<2> fe;
+      dealii::DoFHandler<2>     dofs;
+    };
+  } // namespace flow
+} // namespace grainflow
+
+#endif
