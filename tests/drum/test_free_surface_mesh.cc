@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 using namespace grainflow;
@@ -86,31 +87,41 @@ namespace
         smallest = std::min(smallest, cell->measure());
     return dealii::Utilities::MPI::min(smallest, tria.get_communicator());
   }
+  /// the drum's mesh and its free-surface motion
+  class FreeSurfaceMesh : public ::testing::Test
+  {
+  protected:
+    FreeSurfaceMesh()
+        : tria(MPI_COMM_WORLD)
+    {
+      make_drum(tria, names);
+      mesh = std::make_unique<flow::FreeSurfaceMesh>(tria,
+                                                     names.at("surface"),
+                                                     names.at("wall"),
+                                                     dealii::Point<2>(),
+                                                     R);
+    }
+    dealii::parallel::distributed::Triangulation<2> tria;
+    geometry::BoundaryNames                         names;
+    std::unique_ptr<flow::FreeSurfaceMesh>          mesh;
+  };
 } // namespace
 
 
 
-TEST(FreeSurfaceMesh, SolidBodyRotationTiltsTheSurfaceAndKeepsTheArea)
+TEST_F(FreeSurfaceMesh, SolidBodyRotationTiltsTheSurfaceAndKeepsTheArea)
 {
   // the bed turned rigidly by 30 degrees (the drum's dynamic angle) in 50
   // steps: the surface must turn by as much and stay straight, the area
   // stay pi R^2 / 2
-  dealii::parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
-  geometry::BoundaryNames                         names;
-  make_drum(tria, names);
-  flow::FreeSurfaceMesh mesh(tria,
-                             names.at("surface"),
-                             names.at("wall"),
-                             dealii::Point<2>(),
-                             R);
-  const double          area0 = mesh.area(), cell0 = smallest_cell(tria);
-  const double          omega = 1., turn = 30. * M_PI / 180.;
-  const unsigned int    steps = 50;
-  const Velocity        rotation(omega, dealii::Tensor<1, 2>());
+  const double       area0 = mesh->area(), cell0 = smallest_cell(tria);
+  const double       omega = 1., turn = 30. * M_PI / 180.;
+  const unsigned int steps = 50;
+  const Velocity     rotation(omega, dealii::Tensor<1, 2>());
   for (unsigned int k = 0; k < steps; ++k)
-    mesh.advance(rotation, turn / omega / steps);
-  const auto [angle, worst] = mesh.surface_line();
-  const double area         = mesh.area();
+    mesh->advance(rotation, turn / omega / steps);
+  const auto [angle, worst] = mesh->surface_line();
+  const double area         = mesh->area();
   std::cout << "free surface: " << tria.n_global_active_cells()
             << " cells; after 30 deg of rigid rotation the surface at "
             << angle * 180. / M_PI << " deg, straight to " << worst / R
@@ -126,21 +137,13 @@ TEST(FreeSurfaceMesh, SolidBodyRotationTiltsTheSurfaceAndKeepsTheArea)
 
 
 
-TEST(FreeSurfaceMesh, FlowAlongTheSurfaceMovesNothing)
+TEST_F(FreeSurfaceMesh, FlowAlongTheSurfaceMovesNothing)
 {
   // a uniform flow along the level surface: u . n = 0 there and at the
   // contact points, so no vertex moves
-  dealii::parallel::distributed::Triangulation<2> tria(MPI_COMM_WORLD);
-  geometry::BoundaryNames                         names;
-  make_drum(tria, names);
-  flow::FreeSurfaceMesh mesh(tria,
-                             names.at("surface"),
-                             names.at("wall"),
-                             dealii::Point<2>(),
-                             R);
-  const Velocity        along(0., dealii::Tensor<1, 2>({0.1, 0.}));
-  double                largest = 0.;
+  const Velocity along(0., dealii::Tensor<1, 2>({0.1, 0.}));
+  double         largest = 0.;
   for (unsigned int k = 0; k < 5; ++k)
-    largest = std::max(largest, mesh.advance(along, 0.01));
+    largest = std::max(largest, mesh->advance(along, 0.01));
   EXPECT_LT(largest, 1e-14 * R);
 }
