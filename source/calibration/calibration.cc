@@ -147,10 +147,11 @@ namespace grainflow
                       "cannot read " + file
                         + " (is it the output directory of a `grainflow "
                           "dem` run?)");
+        Run run{directory, {}};
         try
         {
           prm.parse_input(file);
-          return {directory, dem::DemParameters::parse_parameters(prm)};
+          run.parameters = dem::DemParameters::parse_parameters(prm);
         }
         catch (const dealii::ExceptionBase &e)
         {
@@ -163,6 +164,13 @@ namespace grainflow
           throw InputError(runs_entry,
                            file + ": entry '" + e.entry + "': " + e.what());
         }
+        // the fits read the balance of an inclined chute (mu = tan theta)
+        require_input(run.parameters.scene == dem::DemScene::inclined_chute,
+                      runs_entry,
+                      directory + " is a "
+                        + dem::scene_name(run.parameters.scene)
+                        + " run: the fits read inclined chutes");
+        return run;
       }
 
       /// One profile across the slabs with what the fits need, in the
