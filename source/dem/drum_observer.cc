@@ -72,6 +72,7 @@ namespace grainflow
         : p(parameters)
         , steady(drum_grid(parameters), parameters.species.size())
         , window(steady)
+        , sample(steady)
     {
     }
 
@@ -104,7 +105,7 @@ namespace grainflow
         ++angle_count;
       }
 
-      GridAverage sample(drum_grid(p), p.species.size());
+      sample.clear();
       sample.add_sample(grains);
       if (p.window > 0.)
       {

@@ -121,6 +121,8 @@ namespace grainflow
                                random))
             throw InputError(p.scene == DemScene::rotating_drum
                                ? "DEM/Drum/Fill fraction"
+                             : p.scene == DemScene::vertical_chute
+                               ? "DEM/Vertical chute/Mean solids fraction"
                                : "DEM/Chute/Depth",
                              "cannot place the grains without overlap: "
                              "make the system larger");

@@ -70,9 +70,10 @@ namespace grainflow
 
     private:
       DemParameters p;
-      GridAverage   steady, window;
-      double        window_start = 0., angle_sum = 0.;
-      unsigned int  angle_count = 0;
+      /// the current sample, reused (cleared) every sample
+      GridAverage  steady, window, sample;
+      double       window_start = 0., angle_sum = 0.;
+      unsigned int angle_count = 0;
     };
   } // namespace dem
 } // namespace grainflow
