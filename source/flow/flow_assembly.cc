@@ -4,6 +4,9 @@
 
 #include <grainflow/flow/flow_solver.h>
 
+#include <algorithm>
+#include <memory>
+
 namespace grainflow
 {
   namespace flow
@@ -16,8 +19,10 @@ namespace grainflow
         AssemblyScratch(const dealii::Mapping<dim>        &mapping,
                         const dealii::FiniteElement<dim>  &fe,
                         const dealii::Quadrature<dim>     &quadrature,
-                        const dealii::Quadrature<dim - 1> &face_quadrature)
-            : fe_values(mapping,
+                        const dealii::Quadrature<dim - 1> &face_quadrature,
+                        const dealii::FiniteElement<dim>  *mesh_fe)
+            : mesh_fe(mesh_fe)
+            , fe_values(mapping,
                         fe,
                         quadrature,
                         dealii::update_values | dealii::update_gradients
@@ -31,10 +36,12 @@ namespace grainflow
                             | dealii::update_JxW_values)
         {
           resize(quadrature.size(), fe.n_dofs_per_cell());
+          make_mesh_values(mapping, quadrature);
         }
 
         AssemblyScratch(const AssemblyScratch &other)
-            : fe_values(other.fe_values.get_mapping(),
+            : mesh_fe(other.mesh_fe)
+            , fe_values(other.fe_values.get_mapping(),
                         other.fe_values.get_fe(),
                         other.fe_values.get_quadrature(),
                         other.fe_values.get_update_flags())
@@ -45,6 +52,21 @@ namespace grainflow
         {
           resize(other.fe_values.get_quadrature().size(),
                  other.fe_values.get_fe().n_dofs_per_cell());
+          make_mesh_values(other.fe_values.get_mapping(),
+                           other.fe_values.get_quadrature());
+        }
+
+        /// values of the ALE mesh velocity, if the mesh moves
+        void
+        make_mesh_values(const dealii::Mapping<dim>    &mapping,
+                         const dealii::Quadrature<dim> &quadrature)
+        {
+          if (mesh_fe)
+            mesh_values
+              = std::make_unique<dealii::FEValues<dim>>(mapping,
+                                                        *mesh_fe,
+                                                        quadrature,
+                                                        dealii::update_values);
         }
 
         void
@@ -52,6 +74,7 @@ namespace grainflow
         {
           velocity_gradient.resize(n_q);
           velocity.resize(n_q);
+          mesh_velocity.resize(n_q);
           old_velocity.resize(n_q);
           older_velocity.resize(n_q);
           pressure.resize(n_q);
@@ -64,12 +87,14 @@ namespace grainflow
           phi_p.resize(n_dofs);
         }
 
-        dealii::FEValues<dim>     fe_values;
-        dealii::FEFaceValues<dim> face_values;
+        const dealii::FiniteElement<dim>      *mesh_fe;
+        dealii::FEValues<dim>                  fe_values;
+        dealii::FEFaceValues<dim>              face_values;
+        std::unique_ptr<dealii::FEValues<dim>> mesh_values;
 
         std::vector<dealii::Tensor<2, dim>> velocity_gradient;
-        std::vector<dealii::Tensor<1, dim>> velocity, old_velocity,
-          older_velocity;
+        std::vector<dealii::Tensor<1, dim>> velocity, mesh_velocity,
+          old_velocity, older_velocity, face_velocity;
         std::vector<double>                          pressure;
         std::vector<double>                          diameter, density;
         std::vector<dealii::Tensor<1, dim>>          phi_u;
@@ -154,6 +179,19 @@ namespace grainflow
                                        quadrature,
                                        scratch.diameter,
                                        scratch.density);
+        // ALE: convection relative to the moving mesh
+        if (mesh_velocity != nullptr)
+        {
+          const typename DoFHandler<dim>::active_cell_iterator
+            mesh_cell(&triangulation, cell->level(), cell->index(), mesh_dofs);
+          scratch.mesh_values->reinit(mesh_cell);
+          (*scratch.mesh_values)[velocities]
+            .get_function_values(*mesh_velocity, scratch.mesh_velocity);
+        }
+        else
+          std::fill(scratch.mesh_velocity.begin(),
+                    scratch.mesh_velocity.end(),
+                    Tensor<1, dim>());
 
         for (unsigned int q = 0; q < n_q; ++q)
         {
@@ -183,7 +221,8 @@ namespace grainflow
           Tensor<1, dim> acceleration;
           if (inertia)
           {
-            acceleration = scratch.velocity_gradient[q] * scratch.velocity[q];
+            acceleration = scratch.velocity_gradient[q]
+                           * (scratch.velocity[q] - scratch.mesh_velocity[q]);
             if (unsteady)
               acceleration += a0 * scratch.velocity[q]
                               + a1 * scratch.old_velocity[q]
@@ -231,7 +270,8 @@ namespace grainflow
             Tensor<1, dim> inertia_j;
             if (inertia)
             {
-              inertia_j = scratch.grad_phi_u[j] * scratch.velocity[q];
+              inertia_j = scratch.grad_phi_u[j]
+                          * (scratch.velocity[q] - scratch.mesh_velocity[q]);
               if (newton)
                 inertia_j += scratch.velocity_gradient[q] * scratch.phi_u[j];
               if (unsteady)
@@ -256,6 +296,47 @@ namespace grainflow
             }
           }
         }
+
+        // free-surface stabilisation (Kaus et al. 2010): the weight on the
+        // surface where it will be after theta dt, -theta dt (rho_b g . n)
+        // (u . n) (v . n), a restoring spring for a sloshing surface
+        const double theta_dt
+          = parameters.free_surface_stabilisation * current_time_step;
+        if (unsteady && theta_dt > 0.)
+          for (const auto f : cell->face_indices())
+            if (cell->at_boundary(f)
+                && std::find(conditions.free_surface.begin(),
+                             conditions.free_surface.end(),
+                             cell->face(f)->boundary_id())
+                     != conditions.free_surface.end())
+            {
+              double mean_density = 0.;
+              for (const double rho : scratch.density)
+                mean_density += rho / scratch.density.size();
+              auto &face = scratch.face_values;
+              face.reinit(cell, f);
+              scratch.face_velocity.resize(face.n_quadrature_points);
+              face[velocities].get_function_values(ghosted_solution,
+                                                   scratch.face_velocity);
+              for (unsigned int q = 0; q < face.n_quadrature_points; ++q)
+              {
+                const Tensor<1, dim> &n = face.normal_vector(q);
+                const double          weight_n
+                  = scene.body_force(face.quadrature_point(q),
+                                     mixture.solids_fraction * mean_density)
+                    * n;
+                const double spring = -theta_dt * weight_n * face.JxW(q);
+                for (unsigned int i = 0; i < n_dofs; ++i)
+                {
+                  const double vi = face[velocities].value(i, q) * n;
+                  copy.rhs(i) -= spring * (scratch.face_velocity[q] * n) * vi;
+                  if (assemble_matrix)
+                    for (unsigned int j = 0; j < n_dofs; ++j)
+                      copy.matrix(i, j)
+                        += spring * (face[velocities].value(j, q) * n) * vi;
+                }
+              }
+            }
 
         // prescribed tractions (confining pressure, manufactured stress)
         for (const auto f : cell->face_indices())
@@ -308,14 +389,19 @@ namespace grainflow
                                                       load_vector);
       };
 
-      MeshWorker::mesh_loop(
-        dofs.begin_active(),
-        dofs.end(),
-        cell_worker,
-        copier,
-        AssemblyScratch<dim>(mapping_q, fe, quadrature, face_quadrature),
-        AssemblyCopy(),
-        MeshWorker::assemble_own_cells);
+      MeshWorker::mesh_loop(dofs.begin_active(),
+                            dofs.end(),
+                            cell_worker,
+                            copier,
+                            AssemblyScratch<dim>(mapping_q,
+                                                 fe,
+                                                 quadrature,
+                                                 face_quadrature,
+                                                 mesh_dofs
+                                                   ? &mesh_dofs->get_fe()
+                                                   : nullptr),
+                            AssemblyCopy(),
+                            MeshWorker::assemble_own_cells);
 
       if (assemble_matrix)
       {

@@ -80,6 +80,15 @@ namespace grainflow
                         Patterns::Bool(),
                         "Include rho_b (du/dt + u.grad u) in the momentum "
                         "equation (R8).");
+      prm.declare_entry("Free surface stabilisation",
+                        "1",
+                        Patterns::Double(0., 1.),
+                        "theta of the free-surface stabilisation of a "
+                        "moving surface (Kaus, Muhlhaus & May 2010): the "
+                        "weight on the surface is taken where it will be "
+                        "after theta dt, which removes the surface's "
+                        "sloshing instability from the time-step limit; "
+                        "0 turns it off.");
       prm.leave_subsection();
     }
 
@@ -109,6 +118,8 @@ namespace grainflow
       p.continuation             = prm.get_bool("Regularisation continuation");
       p.continuation_factor      = prm.get_double("Continuation factor");
       p.inertia                  = prm.get_bool("Inertia");
+      p.free_surface_stabilisation
+        = prm.get_double("Free surface stabilisation");
       prm.leave_subsection();
       require_input(p.nonlinear_tolerance > 0.,
                     "Flow solver/Nonlinear tolerance",

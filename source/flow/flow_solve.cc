@@ -297,6 +297,7 @@ namespace grainflow
       require_input(parameters.inertia,
                     "Flow solver/Inertia",
                     "transient flow needs inertia");
+      current_time_step = time_step;
       // variable-step BDF2 (BDF1 on the first step)
       if (n_time_steps == 0)
       {

@@ -254,6 +254,17 @@ namespace grainflow
 
 
 
+    template <int dim>
+    void
+    FlowSolver<dim>::set_mesh_velocity(const dealii::DoFHandler<dim> &dofs_w,
+                                       const LA::MPI::Vector         &w)
+    {
+      mesh_dofs     = &dofs_w;
+      mesh_velocity = &w;
+    }
+
+
+
     template class FlowSolver<2>;
   } // namespace flow
 } // namespace grainflow

@@ -88,6 +88,54 @@ namespace grainflow
     FreeSurfaceMesh::advance(const dealii::Function<2> &velocity,
                              const double               dt)
     {
+      std::vector<dealii::Tensor<1, 2>> u(triangulation.n_vertices());
+      dealii::Vector<double>            value(2);
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (!cell->is_artificial())
+          for (const unsigned int v : cell->vertex_indices())
+          {
+            velocity.vector_value(cell->vertex(v), value);
+            u[cell->vertex_index(v)]
+              = dealii::Tensor<1, 2>({value[0], value[1]});
+          }
+      return advance(u, dt);
+    }
+
+
+
+    double
+    FreeSurfaceMesh::advance(const dealii::DoFHandler<2> &flow_dofs,
+                             const LA::MPI::BlockVector  &solution,
+                             const double                 dt)
+    {
+      // the velocity DoFs sitting at each vertex (Lagrange elements: the
+      // value there)
+      const auto                       &flow_fe = flow_dofs.get_fe();
+      std::vector<dealii::Tensor<1, 2>> u(triangulation.n_vertices());
+      for (const auto &cell : flow_dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+          for (const unsigned int v : cell->vertex_indices())
+            for (unsigned int i = 0; i < flow_fe.n_dofs_per_vertex(); ++i)
+            {
+              const unsigned int component
+                = flow_fe
+                    .system_to_component_index(v * flow_fe.n_dofs_per_vertex()
+                                               + i)
+                    .first;
+              if (component < 2)
+                u[cell->vertex_index(v)][component]
+                  = solution(cell->vertex_dof_index(v, i));
+            }
+      return advance(u, dt);
+    }
+
+
+
+    double
+    FreeSurfaceMesh::advance(
+      const std::vector<dealii::Tensor<1, 2>> &vertex_velocity,
+      const double                             dt)
+    {
       const MPI_Comm     comm = triangulation.get_communicator();
       const unsigned int n    = triangulation.n_vertices();
       // the roles of the vertices this rank sees, and the surface normals
@@ -132,10 +180,8 @@ namespace grainflow
         {
           const dealii::Tensor<1, 2> ns  = normal[k] / normal[k].norm();
           const double               psi = polar_angle(position[k]);
-          dealii::Vector<double>     u(2);
-          velocity.vector_value(position[k], u);
           const dealii::Tensor<1, 2> t({std::cos(psi), std::sin(psi)});
-          const double               un = u[0] * ns[0] + u[1] * ns[1];
+          const double               un = vertex_velocity[k] * ns;
           contact_old[k]                = psi;
           contact_new[k]                = psi + dt * un / (radius * (t * ns));
           left_old                      = std::min(left_old, psi);
@@ -176,9 +222,7 @@ namespace grainflow
           else if (on_surface[k])
           {
             const dealii::Tensor<1, 2> ns = normal[k] / normal[k].norm();
-            dealii::Vector<double>     u(2);
-            velocity.vector_value(position[k], u);
-            delta = dt * (u[0] * ns[0] + u[1] * ns[1]) * ns;
+            delta                         = dt * (vertex_velocity[k] * ns) * ns;
           }
           else
           {
@@ -256,6 +300,9 @@ namespace grainflow
       constraints.distribute(displacement);
       LA::MPI::Vector ghosted(owned, relevant, comm);
       ghosted = displacement;
+      displacement /= dt;
+      velocity_of_mesh.reinit(owned, relevant, comm);
+      velocity_of_mesh = displacement;
 
       // move every vertex this rank sees, once
       std::vector<bool> moved(n, false), owned_moved(n, false);

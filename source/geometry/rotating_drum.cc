@@ -246,9 +246,12 @@ namespace grainflow
         flow_boundary_conditions(const BoundaryNames &names) const override
         {
           // the wall moves with the drum, u = Omega e_z x x (no slip); the
-          // surface is traction free (no entry)
+          // surface is traction free (no entry), and in the full mode it
+          // moves with the material
           FlowBoundaryConditions<2> conditions;
-          const double              Omega = geometry.rotation_rate;
+          if (flow_model == "full")
+            conditions.free_surface.push_back(names.at("surface"));
+          const double Omega = geometry.rotation_rate;
           conditions.velocity.push_back(
             {names.at("wall"),
              std::make_shared<dealii::FunctionFromFunctionObjects<2>>(
@@ -308,6 +311,17 @@ namespace grainflow
           return dealii::Point<2>();
         }
 
+        std::optional<FreeSurfaceGeometry<2>>
+        free_surface(const BoundaryNames &names) const override
+        {
+          if (flow_model != "full")
+            return std::nullopt;
+          return FreeSurfaceGeometry<2>{names.at("surface"),
+                                        names.at("wall"),
+                                        dealii::Point<2>(),
+                                        geometry.radius};
+        }
+
         std::string
         description() const override
         {
@@ -322,6 +336,9 @@ namespace grainflow
               << DrumLayerStreamFunction(geometry, layer_thickness)
                    .surface_speed()
               << " m/s (no flow solve)";
+          else
+            s << ", full flow: mu(I) with inertia under a free surface that "
+                 "moves with the grains (ALE)";
           return s.str();
         }
 
@@ -411,10 +428,14 @@ namespace grainflow
         prm.declare_entry(
           "Flow model",
           "kinematic",
-          Patterns::Selection("kinematic"),
+          Patterns::Selection("kinematic|full"),
           "kinematic: no flow solve; a prescribed flowing layer over "
           "solid-body rotation (Khakhar et al. 1997), for fast segregation "
-          "pattern studies.");
+          "pattern studies. full: the transient mu(I) flow with inertia "
+          "(needs Flow solver/Inertia and a transient run), the free "
+          "surface moving with the grains (ALE, FreeSurfaceMesh) from the "
+          "flat start at the surface angle; flow only so far (no "
+          "segregation transport on the moving mesh).");
         prm.declare_entry("Flowing layer thickness",
                           "0.02",
                           Patterns::Double(0.),

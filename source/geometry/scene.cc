@@ -54,6 +54,15 @@ namespace grainflow
 
 
     template <int dim>
+    std::optional<FreeSurfaceGeometry<dim>>
+    Scene<dim>::free_surface(const BoundaryNames &) const
+    {
+      return std::nullopt;
+    }
+
+
+
+    template <int dim>
     std::vector<LineProfile<dim>>
     Scene<dim>::profiles() const
     {

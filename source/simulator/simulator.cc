@@ -139,6 +139,22 @@ namespace grainflow
                                                                      *viscosity,
                                                                      gravity});
       boundary_names = the_scene->create_mesh(triangulation, refinement_level);
+      if (const auto surface = the_scene->free_surface(boundary_names))
+      {
+        require_input(!time_stepping.steady,
+                      "Time stepping/Steady",
+                      "a free surface that moves with the grains needs a "
+                      "transient run");
+        require_input(flow_parameters.inertia,
+                      "Flow solver/Inertia",
+                      "the transient flow under a moving free surface needs "
+                      "inertia");
+        free_surface = std::make_unique<flow::FreeSurfaceMesh>(triangulation,
+                                                               surface->surface,
+                                                               surface->wall,
+                                                               surface->centre,
+                                                               surface->radius);
+      }
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       composition
         = std::make_unique<rheology::UniformComposition<dim>>(mixture);
@@ -151,6 +167,11 @@ namespace grainflow
                     "the scene prescribes the flow (kinematic mode), so "
                     "there is nothing to compute without segregation: "
                     "choose a closure");
+      require_input(!transported || !free_surface,
+                    "Segregation/Closure",
+                    "segregation transport on a mesh that moves with a free "
+                    "surface is not available yet (issue 4): use the "
+                    "kinematic drum, or Closure = none for the flow alone");
       if (transported)
       {
         require_input(mixture.species.size() == 2,
@@ -302,6 +323,16 @@ namespace grainflow
         {
           const double this_dt = std::min(dt, time_stepping.end_time - time);
           LA::MPI::BlockVector previous(flow->solution());
+          // ALE: the surface and the mesh move with the last velocity, the
+          // flow is then solved on the moved mesh
+          if (free_surface)
+          {
+            free_surface->advance(flow->dof_handler(),
+                                  flow->solution(),
+                                  this_dt);
+            flow->set_mesh_velocity(free_surface->dof_handler(),
+                                    free_surface->mesh_velocity());
+          }
           summary.solves.push_back(flow->solve_time_step(this_dt));
           ++summary.n_flow_solves;
           time += this_dt;
@@ -319,7 +350,21 @@ namespace grainflow
                 << summary.solves.back().total_linear_iterations()
                 << " linear iterations, change " << std::scientific
                 << std::setprecision(2) << change << std::defaultfloat
-                << ", ETA " << std::setprecision(3) << eta << " s" << std::endl;
+                << ", ETA " << std::setprecision(3) << eta << " s";
+          if (free_surface)
+          {
+            const auto [angle, straightness] = free_surface->surface_line();
+            summary.free_surface.push_back({time,
+                                            free_surface->area(),
+                                            angle * 180. / numbers::PI,
+                                            straightness});
+            pcout << "; surface at " << summary.free_surface.back().angle
+                  << " deg, area drift "
+                  << summary.free_surface.back().area
+                         / summary.free_surface.front().area
+                       - 1.;
+          }
+          pcout << std::endl;
           if (step % output_parameters.interval == 0)
             output.write_fields(*flow, time, step);
           if (change < time_stepping.steady_state_tolerance)

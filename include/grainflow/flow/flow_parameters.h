@@ -47,6 +47,10 @@ namespace grainflow
       /// rho_b (du/dt + u.grad u) in (R8)
       bool inertia;
 
+      /// theta of the free-surface stabilisation (Kaus et al. 2010): the
+      /// surface traction taken at the surface moved by theta dt u
+      double free_surface_stabilisation;
+
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       static FlowSolverParameters

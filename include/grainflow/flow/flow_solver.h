@@ -103,6 +103,17 @@ namespace grainflow
       NonlinearSolveStatistics
       solve_time_step(const double time_step);
 
+      /**
+       * ALE: the mesh moves with velocity w, components 0..dim-1 of the
+       * ghosted field `mesh_velocity` on `mesh_dofs` (same triangulation);
+       * the inertia then convects with u - w (the BDF terms on the nodal
+       * values are the time derivative following the mesh). Both must
+       * outlive the solver's use of them.
+       */
+      void
+      set_mesh_velocity(const dealii::DoFHandler<dim> &mesh_dofs,
+                        const LA::MPI::Vector         &mesh_velocity);
+
       FlowErrors
       compute_errors(const dealii::Function<dim> &exact) const;
 
@@ -211,9 +222,14 @@ namespace grainflow
       const rheology::MixtureViscosity           *active_viscosity;
       std::unique_ptr<rheology::MixtureViscosity> continuation_viscosity;
       /// max gdot over the quadrature points at the last assembly
-      double       max_shear_rate     = 0.;
-      double       previous_time_step = 0.;
-      unsigned int n_time_steps       = 0;
+      /// the ALE mesh velocity, if the mesh moves
+      const dealii::DoFHandler<dim> *mesh_dofs          = nullptr;
+      const LA::MPI::Vector         *mesh_velocity      = nullptr;
+      double                         max_shear_rate     = 0.;
+      double                         previous_time_step = 0.;
+      /// the step being solved (for the free-surface stabilisation)
+      double       current_time_step = 0.;
+      unsigned int n_time_steps      = 0;
     };
   } // namespace flow
 } // namespace grainflow

@@ -8,6 +8,8 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 
+#include <grainflow/core/linear_algebra.h>
+
 #include <utility>
 
 namespace grainflow
@@ -50,6 +52,26 @@ namespace grainflow
       /// returns the largest vertex displacement
       double
       advance(const dealii::Function<2> &velocity, const double time_step);
+      /// the same with the velocity of a finite-element field: components
+      /// 0 and 1 of `solution` (ghosted) on `flow_dofs`, at the vertices
+      double
+      advance(const dealii::DoFHandler<2> &flow_dofs,
+              const LA::MPI::BlockVector  &solution,
+              const double                 time_step);
+
+      /// the Q1 field of the mesh's displacements and its last step's
+      /// displacement divided by the step: the mesh velocity w of the ALE
+      /// convective term (u - w) . grad u (ghosted)
+      const dealii::DoFHandler<2> &
+      dof_handler() const
+      {
+        return dofs;
+      }
+      const LA::MPI::Vector &
+      mesh_velocity() const
+      {
+        return velocity_of_mesh;
+      }
 
       /// the area of the mesh (MappingQ2: the wall's curvature counts)
       double
@@ -62,6 +84,11 @@ namespace grainflow
       surface_line() const;
 
     private:
+      /// the step with u at each vertex this rank sees (by vertex index)
+      double
+      advance(const std::vector<dealii::Tensor<1, 2>> &vertex_velocity,
+              const double                             time_step);
+
       /// the polar angle of x about the centre, from the bottom of the drum
       /// (0) towards +x: x = centre + R (sin psi, -cos psi)
       double
@@ -76,6 +103,7 @@ namespace grainflow
       /// the vertex displacement of a step, Q1 per component
       const dealii::FESystem<2> fe;
       dealii::DoFHandler<2>     dofs;
+      LA::MPI::Vector           velocity_of_mesh;
     };
   } // namespace flow
 } // namespace grainflow

@@ -56,6 +56,9 @@ namespace grainflow
       std::vector<Velocity>     velocity;
       std::vector<Traction>     traction;
       std::vector<PeriodicPair> periodic;
+      /// traction-free boundaries that move with the material (ALE): the
+      /// flow solver stabilises them (Kaus et al. 2010)
+      std::vector<dealii::types::boundary_id> free_surface;
     };
 
     /**

@@ -45,6 +45,18 @@ namespace grainflow
       std::shared_ptr<const dealii::Function<dim>> pressure;
     };
 
+    /**
+     * A free surface that moves with the material (ALE), meeting a circular
+     * wall of the given centre and radius at its two ends (the drum).
+     */
+    template <int dim>
+    struct FreeSurfaceGeometry
+    {
+      dealii::types::boundary_id surface, wall;
+      dealii::Point<dim>         centre;
+      double                     radius;
+    };
+
     /// What a scene may read when it is built.
     struct SceneContext
     {
@@ -103,6 +115,11 @@ namespace grainflow
       /// species are reported; none by default.
       virtual std::optional<dealii::Point<dim>>
       rotation_centre() const;
+
+      /// The free surface whose mesh moves with the flow (ALE); none by
+      /// default: the mesh is fixed.
+      virtual std::optional<FreeSurfaceGeometry<dim>>
+      free_surface(const BoundaryNames &names) const;
 
       /// Lines along which profiles are written.
       virtual std::vector<LineProfile<dim>>

@@ -7,6 +7,7 @@
 #include <deal.II/distributed/tria.h>
 
 #include <grainflow/flow/flow_solver.h>
+#include <grainflow/flow/free_surface_mesh.h>
 #include <grainflow/geometry/scene.h>
 #include <grainflow/io/flow_output.h>
 #include <grainflow/rheology/mixture.h>
@@ -72,6 +73,16 @@ namespace grainflow
       std::vector<double> initial_velocity_profile, final_velocity_profile;
       /// centres of mass along y of species 0 and 1 at the end
       std::pair<double, double> final_centres;
+      /// a free surface's state after each flow step (ALE runs)
+      struct FreeSurfaceSample
+      {
+        double time;
+        double area;  ///< of the granular region [m^2]
+        double angle; ///< of the least-squares surface line [deg]
+        /// the largest distance of a surface vertex from that line [m]
+        double straightness;
+      };
+      std::vector<FreeSurfaceSample> free_surface;
     };
 
     /**
@@ -123,6 +134,8 @@ namespace grainflow
       geometry::BoundaryNames                           boundary_names;
       std::unique_ptr<rheology::CompositionField<dim>>  composition;
       std::unique_ptr<flow::FlowSolver<dim>>            flow;
+      /// the moving mesh of a free surface (ALE), if the scene has one
+      std::unique_ptr<flow::FreeSurfaceMesh> free_surface;
       /// null when Segregation/Closure = none: no transport
       std::unique_ptr<transport::SegregationModel<dim>> segregation;
       std::unique_ptr<dealii::Function<dim>>            initial_concentration;
