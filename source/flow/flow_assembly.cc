@@ -125,7 +125,10 @@ namespace grainflow
       dealii::TimerOutput::Scope t(timer, "flow: assembly");
       using namespace dealii;
 
-      if (assemble_matrix)
+      const bool direct = parameters.linear_solver == LinearSolver::direct;
+      if (assemble_matrix && direct)
+        direct_matrix = 0.;
+      else if (assemble_matrix)
       {
         system_matrix         = 0.;
         preconditioner_matrix = 0.;
@@ -369,7 +372,13 @@ namespace grainflow
       {
         local_max_shear_rate
           = std::max(local_max_shear_rate, copy.max_shear_rate);
-        if (assemble_matrix)
+        if (assemble_matrix && direct)
+          // the update constraints are homogeneous: matrix and rhs may be
+          // distributed apart
+          update_constraints.distribute_local_to_global(copy.matrix,
+                                                        copy.dof_indices,
+                                                        direct_matrix);
+        if (assemble_matrix && !direct)
         {
           update_constraints.distribute_local_to_global(copy.matrix,
                                                         copy.rhs,
@@ -403,7 +412,9 @@ namespace grainflow
                             AssemblyCopy(),
                             MeshWorker::assemble_own_cells);
 
-      if (assemble_matrix)
+      if (assemble_matrix && direct)
+        direct_matrix.compress(VectorOperation::add);
+      else if (assemble_matrix)
       {
         system_matrix.compress(VectorOperation::add);
         preconditioner_matrix.compress(VectorOperation::add);

@@ -39,6 +39,17 @@ namespace grainflow
                         "true",
                         Patterns::Bool(),
                         "Backtracking line search on the residual norm.");
+      prm.declare_entry(
+        "Linear solver",
+        "iterative",
+        Patterns::Selection("iterative|direct"),
+        "iterative: FGMRES preconditioned by AMG on the velocity block and "
+        "the 1/eta-weighted pressure mass matrix for the Schur complement, "
+        "which scales to large meshes but needs the viscosity to vary "
+        "smoothly; direct: a sparse LU factorisation of the whole system "
+        "(MUMPS, distributed over the ranks), independent of the viscosity "
+        "contrast, for 2D problems whose capped plugs, free surface and "
+        "rho/dt defeat the Schur approximation (the full rotating drum).");
       prm.declare_entry("Linear solver tolerance",
                         "1e-6",
                         Patterns::Double(0., 1.),
@@ -111,6 +122,9 @@ namespace grainflow
         = prm.get_integer("Maximum nonlinear iterations");
       p.newton_switch_tolerance  = prm.get_double("Newton switch tolerance");
       p.line_search              = prm.get_bool("Line search");
+      p.linear_solver            = prm.get("Linear solver") == "direct"
+                                     ? LinearSolver::direct
+                                     : LinearSolver::iterative;
       p.linear_tolerance         = prm.get_double("Linear solver tolerance");
       p.max_linear_iterations    = prm.get_integer("Maximum linear iterations");
       p.velocity_block_tolerance = prm.get_double("Velocity block tolerance");

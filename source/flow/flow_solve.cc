@@ -4,6 +4,9 @@
 #endif
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
+#ifndef GRAINFLOW_USE_PETSC
+#  include <deal.II/lac/trilinos_solver.h>
+#endif
 #include <deal.II/numerics/vector_tools.h>
 
 #include <grainflow/core/input_error.h>
@@ -91,6 +94,11 @@ namespace grainflow
     {
       dealii::TimerOutput::Scope t(timer, "flow: linear solve");
       using namespace dealii;
+      if (parameters.linear_solver == LinearSolver::direct)
+      {
+        solve_direct();
+        return 1;
+      }
 
       LA::MPI::PreconditionAMG velocity_preconditioner;
       {
@@ -138,6 +146,33 @@ namespace grainflow
       }
       update_constraints.distribute(update);
       return control.last_step();
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::solve_direct()
+    {
+#ifndef GRAINFLOW_USE_PETSC
+      using namespace dealii;
+      // the block vectors in one vector of the same global numbering
+      const IndexSet &owned = dofs.locally_owned_dofs();
+      LA::MPI::Vector rhs(owned, mpi_communicator), x(owned, mpi_communicator);
+      for (const auto i : owned)
+        rhs(i) = system_rhs(i);
+      rhs.compress(VectorOperation::insert);
+
+      SolverControl                            control(1, 0.);
+      TrilinosWrappers::SolverDirect::AdditionalData data(false,
+                                                          "Amesos_Mumps");
+      TrilinosWrappers::SolverDirect           solver(control, data);
+      solver.solve(direct_matrix, x, rhs);
+      for (const auto i : owned)
+        update(i) = x(i);
+      update.compress(VectorOperation::insert);
+      update_constraints.distribute(update);
+#endif
     }
 
 

@@ -1,3 +1,4 @@
+#include <deal.II/base/function.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -6,6 +7,7 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <grainflow/core/input_error.h>
 #include <grainflow/flow/flow_solver.h>
 
 namespace grainflow
@@ -96,6 +98,34 @@ namespace grainflow
       solution_constraints.distribute(current_solution);
       ghosted_solution = current_solution;
       n_time_steps     = 0;
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::set_initial_velocity(const dealii::Function<dim> &u0)
+    {
+      using namespace dealii;
+      AssertDimension(u0.n_components, dim);
+      std::vector<std::function<double(const Point<dim> &)>> components;
+      for (unsigned int c = 0; c < dim; ++c)
+        components.emplace_back(
+          [&u0, c](const Point<dim> &x)
+          {
+            return u0.value(x, c);
+          });
+      components.emplace_back(
+        [](const Point<dim> &)
+        {
+          return 0.;
+        });
+      VectorTools::interpolate(mapping_q,
+                               dofs,
+                               FunctionFromFunctionObjects<dim>(components),
+                               current_solution);
+      solution_constraints.distribute(current_solution);
+      ghosted_solution = current_solution;
     }
 
 
@@ -194,11 +224,38 @@ namespace grainflow
       };
       // system: full velocity coupling (the Newton term couples components),
       // velocity-pressure, no pressure-pressure
-      make_matrix(system_matrix,
-                  [](unsigned int c, unsigned int d)
-                  {
-                    return !(c == dim && d == dim);
-                  });
+      const auto system_coupling = [](unsigned int c, unsigned int d)
+      {
+        return !(c == dim && d == dim);
+      };
+      if (parameters.linear_solver == LinearSolver::direct)
+      {
+#ifdef GRAINFLOW_USE_PETSC
+        // PETSc wants each rank's rows contiguous, which the block
+        // numbering of (u, p) is not
+        require_input(false,
+                      "Flow solver/Linear solver",
+                      "the direct solver needs the Trilinos build");
+#endif
+        Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
+        for (unsigned int c = 0; c < dim + 1; ++c)
+          for (unsigned int d = 0; d < dim + 1; ++d)
+            coupling[c][d] =
+              system_coupling(c, d) ? DoFTools::always : DoFTools::none;
+        DynamicSparsityPattern dsp(relevant);
+        DoFTools::make_sparsity_pattern(
+          dofs, coupling, dsp, update_constraints, false);
+        SparsityTools::distribute_sparsity_pattern(dsp,
+                                                   dofs.locally_owned_dofs(),
+                                                   mpi_communicator,
+                                                   relevant);
+        direct_matrix.reinit(dofs.locally_owned_dofs(),
+                             dofs.locally_owned_dofs(),
+                             dsp,
+                             mpi_communicator);
+        return;
+      }
+      make_matrix(system_matrix, system_coupling);
       // preconditioner: the weighted pressure mass matrix only
       make_matrix(preconditioner_matrix,
                   [](unsigned int c, unsigned int d)

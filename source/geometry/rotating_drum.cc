@@ -251,21 +251,19 @@ namespace grainflow
           FlowBoundaryConditions<2> conditions;
           if (flow_model == "full")
             conditions.free_surface.push_back(names.at("surface"));
-          const double Omega = geometry.rotation_rate;
           conditions.velocity.push_back(
-            {names.at("wall"),
-             std::make_shared<dealii::FunctionFromFunctionObjects<2>>(
-               std::vector<std::function<double(const dealii::Point<2> &)>>{
-                 [Omega](const dealii::Point<2> &p)
-                 {
-                   return -Omega * p[1];
-                 },
-                 [Omega](const dealii::Point<2> &p)
-                 {
-                   return Omega * p[0];
-                 }}),
-             {true, true}});
+            {names.at("wall"), solid_body_rotation(), {true, true}});
           return conditions;
+        }
+
+        std::shared_ptr<const dealii::Function<2>>
+        initial_velocity() const override
+        {
+          // the full flow starts from the drum's solid-body rotation: only
+          // the layer under the surface, not the whole bed, has to set off
+          // (an impulsive start of the wall from rest is a Stokes problem
+          // with a slip discontinuity that Newton's method does not survive)
+          return flow_model == "full" ? solid_body_rotation() : nullptr;
         }
 
         dealii::Tensor<1, 2>
@@ -320,6 +318,23 @@ namespace grainflow
                                         names.at("wall"),
                                         dealii::Point<2>(),
                                         geometry.radius};
+        }
+
+        /// u = Omega e_z x x
+        std::shared_ptr<const dealii::Function<2>>
+        solid_body_rotation() const
+        {
+          const double Omega = geometry.rotation_rate;
+          return std::make_shared<dealii::FunctionFromFunctionObjects<2>>(
+            std::vector<std::function<double(const dealii::Point<2> &)>>{
+              [Omega](const dealii::Point<2> &p)
+              {
+                return -Omega * p[1];
+              },
+              [Omega](const dealii::Point<2> &p)
+              {
+                return Omega * p[0];
+              }});
         }
 
         std::string

@@ -27,6 +27,15 @@ namespace grainflow
 
 
     template <int dim>
+    std::shared_ptr<const dealii::Function<dim>>
+    Scene<dim>::initial_velocity() const
+    {
+      return nullptr;
+    }
+
+
+
+    template <int dim>
     std::optional<PrescribedFlow<dim>>
     Scene<dim>::prescribed_flow() const
     {

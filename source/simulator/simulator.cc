@@ -286,6 +286,8 @@ namespace grainflow
                                                        pcout,
                                                        *timer);
         flow->setup();
+        if (const auto u0 = the_scene->initial_velocity())
+          flow->set_initial_velocity(*u0);
         summary.n_dofs = flow->n_dofs();
         pcout << "  rheology: " << viscosity->description() << '\n'
               << "  flow: Taylor-Hood Q" << flow_parameters.pressure_degree + 1

@@ -15,6 +15,15 @@ namespace grainflow
       picard_then_newton
     };
 
+    /// How the linearised saddle-point system is solved.
+    enum class LinearSolver
+    {
+      /// FGMRES with the block Schur preconditioner (AMG, M_p(1/eta))
+      iterative,
+      /// a sparse LU factorisation of the whole system (MUMPS)
+      direct
+    };
+
     /**
      * Subsection "Flow solver": discretisation and solver settings of
      * FlowSolver.
@@ -31,6 +40,7 @@ namespace grainflow
       double newton_switch_tolerance;
       bool   line_search;
 
+      LinearSolver linear_solver;
       double       linear_tolerance;
       unsigned int max_linear_iterations;
       /// 0: one AMG V-cycle for the velocity block; > 0: inner GMRES to

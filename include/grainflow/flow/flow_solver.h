@@ -92,6 +92,11 @@ namespace grainflow
       void
       setup();
 
+      /// Start from the velocity u0 (dim components; the Dirichlet values
+      /// win on their boundaries), p = 0.
+      void
+      set_initial_velocity(const dealii::Function<dim> &u0);
+
       /// Solve the steady problem (with inertia if enabled).
       NonlinearSolveStatistics
       solve_steady();
@@ -160,8 +165,12 @@ namespace grainflow
       void
       assemble(const Linearisation linearisation, const bool assemble_matrix);
 
+      /// system_matrix update = system_rhs to `tolerance`; returns the
+      /// iterations (1 for the direct solver)
       unsigned int
       solve_linear_system(const double tolerance);
+      void
+      solve_direct();
 
       /// Replace the iterate by a constant-viscosity Stokes solution.
       void
@@ -200,8 +209,11 @@ namespace grainflow
       /// homogeneous constraints of the updates
       dealii::AffineConstraints<double> update_constraints;
 
+      /// the iterative solver's operator and Schur approximation
       LA::MPI::BlockSparseMatrix system_matrix;
       LA::MPI::BlockSparseMatrix preconditioner_matrix;
+      /// the direct solver's operator: the whole system in one matrix
+      LA::MPI::SparseMatrix direct_matrix;
       LA::MPI::BlockVector       system_rhs;
       /// body force and tractions alone, to scale residuals
       LA::MPI::BlockVector load_vector;

@@ -101,6 +101,11 @@ namespace grainflow
       virtual std::shared_ptr<const dealii::Function<dim>>
       exact_flow_solution() const;
 
+      /// The velocity a transient flow starts from (dim components), or
+      /// nullptr (the default): rest.
+      virtual std::shared_ptr<const dealii::Function<dim>>
+      initial_velocity() const;
+
       /// The prescribed flow of a kinematic mode; none (the default): the
       /// flow is solved.
       virtual std::optional<PrescribedFlow<dim>>
