@@ -333,6 +333,9 @@ namespace grainflow
                     "Flow solver/Inertia",
                     "transient flow needs inertia");
       current_time_step = time_step;
+      // what a failed step goes back to
+      const LA::MPI::BlockVector start(current_solution), start_old(old_solution),
+        start_older(older_solution);
       // variable-step BDF2 (BDF1 on the first step)
       if (n_time_steps == 0)
       {
@@ -359,10 +362,22 @@ namespace grainflow
       old_solution = ghosted_solution;
 
       NonlinearSolveStatistics stats;
-      // each step starts from the previous one, close to its solution:
-      // Newton unless pure Picard was asked for (Picard stalls at the onset
-      // of flow from rest, where the grains are a stiff plug)
-      solve_nonlinear(parameters.nonlinear_tolerance, false, stats);
+      // each step starts from the previous one, mostly within the Newton
+      // switch tolerance of its solution; where it is not (a surface that
+      // has to yield, as in the drum's first steps), Newton's steps from
+      // the capped plug viscosity stall and Picard's converge
+      try
+      {
+        solve_nonlinear(parameters.nonlinear_tolerance, true, stats);
+      }
+      catch (const NumericalFailure &)
+      {
+        current_solution = start;
+        ghosted_solution = current_solution;
+        old_solution     = start_old;
+        older_solution   = start_older;
+        throw;
+      }
       previous_time_step = time_step;
       ++n_time_steps;
       return stats;

@@ -25,6 +25,32 @@ namespace grainflow
 
 
 
+    namespace
+    {
+      /// a velocity function (dim components) as one of (u, p) with p = 0,
+      /// for interpolation on the Taylor-Hood system
+      template <int dim>
+      class VelocityAndZeroPressure : public dealii::Function<dim>
+      {
+      public:
+        VelocityAndZeroPressure(const dealii::Function<dim> &u)
+            : dealii::Function<dim>(dim + 1)
+            , u(u)
+        {
+        }
+        double
+        value(const dealii::Point<dim> &p, const unsigned int c) const override
+        {
+          return c < dim ? u.value(p, c) : 0.;
+        }
+
+      private:
+        const dealii::Function<dim> &u;
+      };
+    } // namespace
+
+
+
     template <int dim>
     FlowSolver<dim>::FlowSolver(
       const FlowSolverParameters                              &parameters,
@@ -108,22 +134,21 @@ namespace grainflow
     {
       using namespace dealii;
       AssertDimension(u0.n_components, dim);
-      std::vector<std::function<double(const Point<dim> &)>> components;
-      for (unsigned int c = 0; c < dim; ++c)
-        components.emplace_back(
-          [&u0, c](const Point<dim> &x)
-          {
-            return u0.value(x, c);
-          });
-      components.emplace_back(
-        [](const Point<dim> &)
-        {
-          return 0.;
-        });
       VectorTools::interpolate(mapping_q,
                                dofs,
-                               FunctionFromFunctionObjects<dim>(components),
+                               VelocityAndZeroPressure<dim>(u0),
                                current_solution);
+      solution_constraints.distribute(current_solution);
+      ghosted_solution = current_solution;
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::mesh_moved()
+    {
+      setup_constraints();
       solution_constraints.distribute(current_solution);
       ghosted_solution = current_solution;
     }
@@ -158,27 +183,10 @@ namespace grainflow
         // the velocity function has dim components; extend it by a
         // pressure component for interpolation on the FESystem
         const Functions::ZeroFunction<dim> zero(dim + 1);
-        class Extended : public Function<dim>
-        {
-        public:
-          Extended(const Function<dim> &u)
-              : Function<dim>(dim + 1)
-              , u(u)
-          {
-          }
-          double
-          value(const Point<dim> &p, const unsigned int c) const override
-          {
-            return c < dim ? u.value(p, c) : 0.;
-          }
-
-        private:
-          const Function<dim> &u;
-        };
         VectorTools::interpolate_boundary_values(mapping_q,
                                                  dofs,
                                                  bc.boundary,
-                                                 Extended(*bc.velocity),
+                                                 VelocityAndZeroPressure<dim>(*bc.velocity),
                                                  solution_constraints,
                                                  ComponentMask(mask));
         VectorTools::interpolate_boundary_values(mapping_q,

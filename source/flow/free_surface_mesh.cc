@@ -22,24 +22,6 @@ namespace grainflow
 {
   namespace flow
   {
-    namespace
-    {
-      /// the outward unit normal of a straight boundary face of `cell`
-      template <typename Cell>
-      dealii::Tensor<1, 2>
-      outward_normal(const Cell &cell, const unsigned int f)
-      {
-        const auto           face = cell->face(f);
-        dealii::Tensor<1, 2> t    = face->vertex(1) - face->vertex(0);
-        dealii::Tensor<1, 2> n({t[1], -t[0]});
-        if ((face->center() - cell->center()) * n < 0.)
-          n = -n;
-        return n / n.norm();
-      }
-    } // namespace
-
-
-
     FreeSurfaceMesh::FreeSurfaceMesh(
       dealii::parallel::distributed::Triangulation<2> &tria,
       const dealii::types::boundary_id                 surface,
@@ -52,6 +34,7 @@ namespace grainflow
         , centre(centre)
         , radius(radius)
         , fe(dealii::FE_Q<2>(1), 2)
+        , face_quadrature(3)
         , dofs(tria)
     {
       // the cells and every face but the wall's become flat: a manifold
@@ -88,17 +71,20 @@ namespace grainflow
     FreeSurfaceMesh::advance(const dealii::Function<2> &velocity,
                              const double               dt)
     {
-      std::vector<dealii::Tensor<1, 2>> u(triangulation.n_vertices());
-      dealii::Vector<double>            value(2);
-      for (const auto &cell : triangulation.active_cell_iterators())
-        if (!cell->is_artificial())
-          for (const unsigned int v : cell->vertex_indices())
+      dealii::Vector<double> value(2);
+      return advance(
+        [&](const dealii::Triangulation<2>::active_cell_iterator &,
+            const unsigned int,
+            const std::vector<dealii::Point<2>> &points,
+            std::vector<dealii::Tensor<1, 2>>   &u)
+        {
+          for (unsigned int q = 0; q < points.size(); ++q)
           {
-            velocity.vector_value(cell->vertex(v), value);
-            u[cell->vertex_index(v)]
-              = dealii::Tensor<1, 2>({value[0], value[1]});
+            velocity.vector_value(points[q], value);
+            u[q] = dealii::Tensor<1, 2>({value[0], value[1]});
           }
-      return advance(u, dt);
+        },
+        dt);
     }
 
 
@@ -108,41 +94,56 @@ namespace grainflow
                              const LA::MPI::BlockVector  &solution,
                              const double                 dt)
     {
-      // the velocity DoFs sitting at each vertex (Lagrange elements: the
-      // value there)
-      const auto                       &flow_fe = flow_dofs.get_fe();
-      std::vector<dealii::Tensor<1, 2>> u(triangulation.n_vertices());
-      for (const auto &cell : flow_dofs.active_cell_iterators())
-        if (!cell->is_artificial())
-          for (const unsigned int v : cell->vertex_indices())
-            for (unsigned int i = 0; i < flow_fe.n_dofs_per_vertex(); ++i)
-            {
-              const unsigned int component
-                = flow_fe
-                    .system_to_component_index(v * flow_fe.n_dofs_per_vertex()
-                                               + i)
-                    .first;
-              if (component < 2)
-                u[cell->vertex_index(v)][component]
-                  = solution(cell->vertex_dof_index(v, i));
-            }
-      return advance(u, dt);
+      // the flow's own velocity at the face's quadrature points (the
+      // reference points of a face do not depend on the mapping)
+      dealii::FEFaceValues<2> face_values(flow_dofs.get_fe(),
+                                          face_quadrature,
+                                          dealii::update_values);
+      const dealii::FEValuesExtractors::Vector velocities(0);
+      return advance(
+        [&](const dealii::Triangulation<2>::active_cell_iterator &cell,
+            const unsigned int                                    f,
+            const std::vector<dealii::Point<2>> &,
+            std::vector<dealii::Tensor<1, 2>> &u)
+        {
+          face_values.reinit(
+            dealii::DoFHandler<2>::active_cell_iterator(&triangulation,
+                                                        cell->level(),
+                                                        cell->index(),
+                                                        &flow_dofs),
+            f);
+          face_values[velocities].get_function_values(solution, u);
+        },
+        dt);
     }
 
 
 
     double
-    FreeSurfaceMesh::advance(
-      const std::vector<dealii::Tensor<1, 2>> &vertex_velocity,
-      const double                             dt)
+    FreeSurfaceMesh::advance(const SurfaceVelocity &surface_velocity,
+                             const double           dt)
     {
       const MPI_Comm     comm = triangulation.get_communicator();
       const unsigned int n    = triangulation.n_vertices();
-      // the roles of the vertices this rank sees, and the surface normals
+      // the roles of the vertices this rank sees, the surface normals, and
+      // per surface vertex k the flux integral F_k = int (u . n) phi_k and
+      // W_k = int phi_k over the surface faces (phi_k the hat function)
       std::vector<char>                 on_surface(n, 0), on_wall_(n, 0);
       std::vector<dealii::Tensor<1, 2>> normal(n);
       std::vector<dealii::Point<2>>     position(n);
-      for (const auto &cell : triangulation.active_cell_iterators())
+      std::vector<double>               flux(n, 0.), weight(n, 0.);
+      // the other vertex of a vertex's surface face (a contact point has one)
+      std::vector<unsigned int> neighbour(
+        n, dealii::numbers::invalid_unsigned_int);
+      dealii::FEFaceValues<2>           face_values(fe,
+                                          face_quadrature,
+                                          dealii::update_quadrature_points
+                                            | dealii::update_normal_vectors
+                                            | dealii::update_JxW_values);
+      std::vector<dealii::Tensor<1, 2>> u(face_quadrature.size());
+      // the faces this rank owns: their fluxes, lengths (for the balance)
+      double owned_flux = 0., owned_length = 0.;
+      for (const auto &cell : dofs.active_cell_iterators())
       {
         if (cell->is_artificial())
           continue;
@@ -154,20 +155,72 @@ namespace grainflow
           if (!face->at_boundary())
             continue;
           for (const unsigned int v : face->vertex_indices())
+            if (face->boundary_id() == wall)
+              on_wall_[face->vertex_index(v)] = 1;
+          if (face->boundary_id() != surface)
+            continue;
+          face_values.reinit(cell, f);
+          surface_velocity(cell, f, face_values.get_quadrature_points(), u);
+          const dealii::Point<2> a = face->vertex(0), b = face->vertex(1);
+          for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+          {
+            const double s = (face_values.quadrature_point(q) - a) * (b - a)
+                             / (b - a).norm_square();
+            const double un = u[q] * face_values.normal_vector(q);
+            const double JxW = face_values.JxW(q);
+            flux[face->vertex_index(0)] += un * (1. - s) * JxW;
+            flux[face->vertex_index(1)] += un * s * JxW;
+            if (cell->is_locally_owned())
+              owned_flux += un * JxW;
+          }
+          if (cell->is_locally_owned())
+            owned_length += face->measure();
+          for (const unsigned int v : face->vertex_indices())
           {
             const unsigned int k = face->vertex_index(v);
-            if (face->boundary_id() == wall)
-              on_wall_[k] = 1;
-            if (face->boundary_id() == surface)
-            {
-              on_surface[k] = 1;
-              // each face once per vertex: weighted by its length
-              normal[k] += face->measure() * outward_normal(cell, f);
-            }
+            on_surface[k]        = 1;
+            neighbour[k]         = face->vertex_index(1 - v);
+            weight[k] += 0.5 * face->measure();
+            normal[k] += face->measure() * face_values.normal_vector(0);
           }
         }
       }
       // a surface face is seen from one cell only, so each face adds once
+
+      // the normal displacement of each surface vertex: the lumped L2
+      // projection of dt (u . n) onto the piecewise linears along the
+      // surface, so the area swept, sum_k W_k delta_k, is dt int u . n (the
+      // flux of the flow's own velocity, zero for a divergence-free u)
+      std::vector<double> delta(n, 0.);
+      for (unsigned int k = 0; k < n; ++k)
+        if (on_surface[k])
+        {
+          normal[k] /= normal[k].norm();
+          delta[k] = dt * flux[k] / weight[k];
+        }
+      // the contact point is where the surface meets the wall, not a
+      // material point: at a no-slip wall the grains next to it turn with
+      // the drum, which would drag it round; it moves with the surface
+      // vertex next to it, and what the corner's flux was is spread over the
+      // whole surface, which keeps the swept area
+      std::vector<double> owned_swept(1, 0.);
+      for (unsigned int k = 0; k < n; ++k)
+        if (on_surface[k] && on_wall_[k])
+          delta[k] = delta[neighbour[k]];
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary()
+                && cell->face(f)->boundary_id() == surface)
+              owned_swept[0] += 0.5 * cell->face(f)->measure()
+                                * (delta[cell->face(f)->vertex_index(0)]
+                                   + delta[cell->face(f)->vertex_index(1)]);
+      const double shift = (dt * dealii::Utilities::MPI::sum(owned_flux, comm)
+                            - dealii::Utilities::MPI::sum(owned_swept[0], comm))
+                           / dealii::Utilities::MPI::sum(owned_length, comm);
+      for (unsigned int k = 0; k < n; ++k)
+        if (on_surface[k])
+          delta[k] += shift;
 
       // contact points: their old and new polar angles; the left one has
       // the smaller angle
@@ -178,14 +231,12 @@ namespace grainflow
       for (unsigned int k = 0; k < n; ++k)
         if (on_surface[k] && on_wall_[k])
         {
-          const dealii::Tensor<1, 2> ns  = normal[k] / normal[k].norm();
           const double               psi = polar_angle(position[k]);
           const dealii::Tensor<1, 2> t({std::cos(psi), std::sin(psi)});
-          const double               un = vertex_velocity[k] * ns;
-          contact_old[k]                = psi;
-          contact_new[k]                = psi + dt * un / (radius * (t * ns));
-          left_old                      = std::min(left_old, psi);
-          right_old                     = std::max(right_old, psi);
+          contact_old[k] = psi;
+          contact_new[k] = psi + delta[k] / (radius * (t * normal[k]));
+          left_old       = std::min(left_old, psi);
+          right_old      = std::max(right_old, psi);
         }
       left_old        = dealii::Utilities::MPI::min(left_old, comm);
       right_old       = dealii::Utilities::MPI::max(right_old, comm);
@@ -216,21 +267,18 @@ namespace grainflow
           if (done[k] || !(on_surface[k] || on_wall_[k]))
             continue;
           done[k] = 1;
-          dealii::Tensor<1, 2> delta;
+          dealii::Tensor<1, 2> displacement_k;
           if (on_surface[k] && on_wall_[k])
-            delta = on_wall(contact_new[k]) - position[k];
+            displacement_k = on_wall(contact_new[k]) - position[k];
           else if (on_surface[k])
-          {
-            const dealii::Tensor<1, 2> ns = normal[k] / normal[k].norm();
-            delta                         = dt * (vertex_velocity[k] * ns) * ns;
-          }
+            displacement_k = delta[k] * normal[k];
           else
           {
             const double psi = polar_angle(position[k]);
-            delta            = on_wall(left_new
-                            + (psi - left_old) * (right_new - left_new)
-                                / (right_old - left_old))
-                    - position[k];
+            displacement_k   = on_wall(left_new
+                                     + (psi - left_old) * (right_new - left_new)
+                                         / (right_old - left_old))
+                             - position[k];
           }
           for (unsigned int c = 0; c < 2; ++c)
           {
@@ -238,7 +286,7 @@ namespace grainflow
             if (constraints.is_constrained(dof))
               continue;
             constraints.add_line(dof);
-            constraints.set_inhomogeneity(dof, delta[c]);
+            constraints.set_inhomogeneity(dof, displacement_k[c]);
           }
         }
       }
@@ -298,15 +346,33 @@ namespace grainflow
         cg.solve(matrix, displacement, rhs, amg);
       }
       constraints.distribute(displacement);
-      LA::MPI::Vector ghosted(owned, relevant, comm);
-      ghosted = displacement;
+      last_displacement.reinit(owned, relevant, comm);
+      last_displacement = displacement;
       displacement /= dt;
       velocity_of_mesh.reinit(owned, relevant, comm);
       velocity_of_mesh = displacement;
+      return move_vertices(1.);
+    }
 
-      // move every vertex this rank sees, once
-      std::vector<bool> moved(n, false), owned_moved(n, false);
-      double            largest = 0.;
+
+
+    void
+    FreeSurfaceMesh::undo_last_step()
+    {
+      move_vertices(-1.);
+      last_displacement = 0.;
+      velocity_of_mesh  = 0.;
+    }
+
+
+
+    double
+    FreeSurfaceMesh::move_vertices(const double factor)
+    {
+      // every vertex this rank sees, once
+      const unsigned int n = triangulation.n_vertices();
+      std::vector<bool>  moved(n, false), owned_moved(n, false);
+      double             largest = 0.;
       for (const auto &cell : dofs.active_cell_iterators())
       {
         if (cell->is_artificial())
@@ -320,14 +386,15 @@ namespace grainflow
             continue;
           moved[k] = true;
           const dealii::Tensor<1, 2> delta(
-            {ghosted(cell->vertex_dof_index(v, 0)),
-             ghosted(cell->vertex_dof_index(v, 1))});
+            {factor * last_displacement(cell->vertex_dof_index(v, 0)),
+             factor * last_displacement(cell->vertex_dof_index(v, 1))});
           cell->vertex(v) += delta;
           largest = std::max(largest, delta.norm());
         }
       }
       triangulation.communicate_locally_moved_vertices(owned_moved);
-      return dealii::Utilities::MPI::max(largest, comm);
+      return dealii::Utilities::MPI::max(largest,
+                                         triangulation.get_communicator());
     }
 
 

@@ -33,6 +33,15 @@ namespace grainflow
                         "1e-3",
                         Patterns::Double(0.),
                         "Time step of BDF2, in s.");
+      prm.declare_entry("Maximum step halvings",
+                        "6",
+                        Patterns::Integer(0),
+                        "A step whose nonlinear solve fails is rejected "
+                        "(the flow and a moving mesh go back to the start "
+                        "of the step) and retried with half the step, at "
+                        "most this many times in a row; after four accepted "
+                        "steps the step doubles again, up to the time "
+                        "step. 0: a failed step ends the run.");
       prm.declare_entry("Steady-state tolerance",
                         "0",
                         Patterns::Double(0.),
@@ -51,6 +60,7 @@ namespace grainflow
       p.steady                 = prm.get_bool("Steady");
       p.end_time               = prm.get_double("End time");
       p.time_step              = prm.get_double("Time step");
+      p.max_step_halvings      = prm.get_integer("Maximum step halvings");
       p.steady_state_tolerance = prm.get_double("Steady-state tolerance");
       prm.leave_subsection();
       require_input(p.steady || p.time_step > 0.,
@@ -321,29 +331,65 @@ namespace grainflow
         double       time = 0.;
         unsigned int step = 0;
         const double dt   = time_stepping.time_step;
+        double       step_size  = dt;
+        unsigned int halvings   = 0, accepted_since_halving = 0;
         while (time < time_stepping.end_time * (1. - 1e-12))
         {
-          const double this_dt = std::min(dt, time_stepping.end_time - time);
+          const double this_dt
+            = std::min(step_size, time_stepping.end_time - time);
           LA::MPI::BlockVector previous(flow->solution());
-          // ALE: the surface and the mesh move with the last velocity, the
-          // flow is then solved on the moved mesh
-          if (free_surface)
+          try
           {
-            free_surface->advance(flow->dof_handler(),
-                                  flow->solution(),
-                                  this_dt);
-            flow->set_mesh_velocity(free_surface->dof_handler(),
-                                    free_surface->mesh_velocity());
+            // ALE: the surface and the mesh move with the last velocity,
+            // the flow is then solved on the moved mesh
+            if (free_surface)
+            {
+              free_surface->advance(flow->dof_handler(),
+                                    flow->solution(),
+                                    this_dt);
+              flow->mesh_moved();
+              flow->set_mesh_velocity(free_surface->dof_handler(),
+                                      free_surface->mesh_velocity());
+            }
+            summary.solves.push_back(flow->solve_time_step(this_dt));
           }
-          summary.solves.push_back(flow->solve_time_step(this_dt));
+          catch (const NumericalFailure &failure)
+          {
+            // the flow solver has gone back to the start of the step; the
+            // mesh follows, and the step is retried with half the size
+            if (free_surface)
+            {
+              free_surface->undo_last_step();
+              flow->mesh_moved();
+            }
+            if (halvings >= time_stepping.max_step_halvings)
+              throw;
+            ++halvings;
+            ++summary.rejected_steps;
+            step_size              = 0.5 * this_dt;
+            accepted_since_halving = 0;
+            pcout << "  step rejected at t = " << time << " s ("
+                  << failure.what() << "); retrying with dt = " << step_size
+                  << " s" << std::endl;
+            continue;
+          }
+          halvings = 0;
+          if (step_size < dt && ++accepted_since_halving == 4)
+          {
+            step_size              = std::min(2. * step_size, dt);
+            accepted_since_halving = 0;
+          }
           ++summary.n_flow_solves;
           time += this_dt;
           ++step;
 
+          // the change per time step of the requested size, whatever the
+          // step taken
           previous.block(0) -= flow->solution().block(0);
           const double change
             = previous.block(0).linfty_norm()
-              / std::max(flow->solution().block(0).linfty_norm(), 1e-300);
+              / std::max(flow->solution().block(0).linfty_norm(), 1e-300) * dt
+              / this_dt;
           const double elapsed = wall_clock.wall_time();
           const double eta = elapsed / time * (time_stepping.end_time - time);
           pcout << "  step " << step << ", t = " << time

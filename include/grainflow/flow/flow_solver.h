@@ -92,6 +92,12 @@ namespace grainflow
       void
       setup();
 
+      /// The vertices have moved (ALE): the Dirichlet values are taken at
+      /// the new support points (a wall velocity that depends on position
+      /// stays tangent to the moved wall) and the iterate takes them.
+      void
+      mesh_moved();
+
       /// Start from the velocity u0 (dim components; the Dirichlet values
       /// win on their boundaries), p = 0.
       void
@@ -103,7 +109,9 @@ namespace grainflow
 
       /**
        * Advance the transient problem by one step of size `time_step` with
-       * BDF2 (BDF1 on the first step); needs inertia.
+       * BDF2 (BDF1 on the first step); needs inertia. If the nonlinear
+       * solve fails (NumericalFailure), the solver is left as it was before
+       * the call, so the step can be retried.
        */
       NonlinearSolveStatistics
       solve_time_step(const double time_step);

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
+#include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/types.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
@@ -10,7 +11,9 @@
 
 #include <grainflow/core/linear_algebra.h>
 
+#include <functional>
 #include <utility>
+#include <vector>
 
 namespace grainflow
 {
@@ -22,12 +25,20 @@ namespace grainflow
      * follows by a harmonic extension.
      *
      * One step of length dt with the velocity u at the start of the step:
-     *  - a surface vertex moves along the surface's vertex normal n by
-     *    dt (u . n): the kinematic condition (the tangential motion of a
-     *    surface point is free in ALE, and leaving it out keeps the surface
-     *    vertices evenly spaced);
+     *  - a surface vertex k moves along the surface's vertex normal n_k by
+     *    delta_k = dt int (u . n) phi_k / int phi_k over its surface faces
+     *    (phi_k its hat function, Gauss quadrature of the velocity): the
+     *    kinematic condition, as the lumped L2 projection of dt (u . n) on
+     *    the piecewise linears, so the area swept, sum_k delta_k int phi_k,
+     *    is dt times the flux of u through the surface (zero for the flow's
+     *    divergence-free velocity); the tangential motion of a surface point
+     *    is free in ALE, and leaving it out keeps the vertices evenly spaced;
      *  - a contact point (surface meets wall) slides along the wall by the
-     *    arc whose displacement normal to the surface is dt (u . n);
+     *    arc whose displacement normal to the surface is that of the
+     *    surface vertex next to it (the contact point is not a material
+     *    point: at a no-slip wall the grains there turn with the drum), and
+     *    the flux share this takes from the corner is spread evenly over the
+     *    surface, so the swept area stays dt times the flux;
      *  - the wall vertices between the two contact points are redistributed
      *    along the arc by the affine map of their polar angle that carries
      *    the old contact angles to the new ones, so they stay on the circle
@@ -59,6 +70,11 @@ namespace grainflow
               const LA::MPI::BlockVector  &solution,
               const double                 time_step);
 
+      /// move the vertices back to where they were before the last advance
+      /// (a rejected time step); the mesh velocity becomes zero
+      void
+      undo_last_step();
+
       /// the Q1 field of the mesh's displacements and its last step's
       /// displacement divided by the step: the mesh velocity w of the ALE
       /// convective term (u - w) . grad u (ghosted)
@@ -84,10 +100,22 @@ namespace grainflow
       surface_line() const;
 
     private:
-      /// the step with u at each vertex this rank sees (by vertex index)
+      /// u at the quadrature points `points` of face f of a cell (any cell
+      /// this rank sees)
+      using SurfaceVelocity = std::function<void(
+        const dealii::Triangulation<2>::active_cell_iterator &cell,
+        const unsigned int                                    f,
+        const std::vector<dealii::Point<2>>                  &points,
+        std::vector<dealii::Tensor<1, 2>>                    &u)>;
+
+      /// the step with the velocity on the surface faces
       double
-      advance(const std::vector<dealii::Tensor<1, 2>> &vertex_velocity,
-              const double                             time_step);
+      advance(const SurfaceVelocity &surface_velocity, const double time_step);
+
+      /// move every vertex by factor times last_displacement; returns the
+      /// largest move
+      double
+      move_vertices(const double factor);
 
       /// the polar angle of x about the centre, from the bottom of the drum
       /// (0) towards +x: x = centre + R (sin psi, -cos psi)
@@ -102,8 +130,12 @@ namespace grainflow
       const double                                     radius;
       /// the vertex displacement of a step, Q1 per component
       const dealii::FESystem<2> fe;
-      dealii::DoFHandler<2>     dofs;
-      LA::MPI::Vector           velocity_of_mesh;
+      /// Gauss points on a surface face: the fluxes int (u . n) phi_k
+      const dealii::QGauss<1> face_quadrature;
+      dealii::DoFHandler<2>   dofs;
+      /// the last step's vertex displacements and their rate (ghosted)
+      LA::MPI::Vector last_displacement;
+      LA::MPI::Vector velocity_of_mesh;
     };
   } // namespace flow
 } // namespace grainflow

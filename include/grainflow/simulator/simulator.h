@@ -31,6 +31,9 @@ namespace grainflow
       bool   steady;
       double end_time;
       double time_step;
+      /// a step whose nonlinear solve fails is retried with half the step,
+      /// at most this many times in a row
+      unsigned int max_step_halvings;
       /// stop early when max|u_new - u_old| / max|u| per step drops below
       double steady_state_tolerance;
 
@@ -51,6 +54,8 @@ namespace grainflow
       unsigned int                                n_cells = 0;
       std::optional<flow::FlowErrors>             errors;
       unsigned int                                n_flow_solves = 0;
+      /// transient steps rejected (nonlinear failure) and retried halved
+      unsigned int rejected_steps = 0;
       unsigned int                                n_time_steps  = 0;
       std::vector<flow::NonlinearSolveStatistics> solves;
       double                                      wall_time = 0.;
