@@ -421,7 +421,7 @@ namespace grainflow
 
 
 
-    std::pair<double, double>
+    SurfaceLine
     FreeSurfaceMesh::surface_line() const
     {
       // each owned surface face adds its two vertices with weight 1/2, so
@@ -452,12 +452,19 @@ namespace grainflow
       }
       const double mx = sx / w, my = sy / w;
       const double slope = (sxy / w - mx * my) / (sxx / w - mx * mx);
-      double       worst = 0.;
+      const double angle = std::atan(slope);
+      double       worst = 0., lowest = 0., highest = 0.;
       for (unsigned int k = 0; k + 1 < all.size(); k += 2)
+      {
         worst = std::max(worst,
                          std::abs(all[k + 1] - my - slope * (all[k] - mx))
                            / std::sqrt(1. + slope * slope));
-      return {std::atan(slope), worst};
+        const double along = (all[k] - mx) * std::cos(angle)
+                             + (all[k + 1] - my) * std::sin(angle);
+        lowest  = std::min(lowest, along);
+        highest = std::max(highest, along);
+      }
+      return {angle, worst, dealii::Point<2>(mx, my), 0.5 * (highest - lowest)};
     }
   } // namespace flow
 } // namespace grainflow

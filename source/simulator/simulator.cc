@@ -149,7 +149,8 @@ namespace grainflow
                                                                      *viscosity,
                                                                      gravity});
       boundary_names = the_scene->create_mesh(triangulation, refinement_level);
-      if (const auto surface = the_scene->free_surface(boundary_names))
+      free_surface_geometry = the_scene->free_surface(boundary_names);
+      if (const auto &surface = free_surface_geometry)
       {
         require_input(!time_stepping.steady,
                       "Time stepping/Steady",
@@ -328,6 +329,11 @@ namespace grainflow
       else
       {
         output.write_fields(*flow, 0., 0);
+        if (free_surface)
+        {
+          sample_free_surface(summary, 0., wall_clock.wall_time());
+          pcout << std::endl;
+        }
         double       time = 0.;
         unsigned int step = 0;
         const double dt   = time_stepping.time_step;
@@ -400,21 +406,14 @@ namespace grainflow
                 << std::setprecision(2) << change << std::defaultfloat
                 << ", ETA " << std::setprecision(3) << eta << " s";
           if (free_surface)
-          {
-            const auto [angle, straightness] = free_surface->surface_line();
-            summary.free_surface.push_back({time,
-                                            free_surface->area(),
-                                            angle * 180. / numbers::PI,
-                                            straightness});
-            pcout << "; surface at " << summary.free_surface.back().angle
-                  << " deg, area drift "
-                  << summary.free_surface.back().area
-                         / summary.free_surface.front().area
-                       - 1.;
-          }
+            sample_free_surface(summary, time, wall_clock.wall_time());
           pcout << std::endl;
           if (step % output_parameters.interval == 0)
+          {
             output.write_fields(*flow, time, step);
+            if (free_surface)
+              write_free_surface_output(summary, false);
+          }
           if (change < time_stepping.steady_state_tolerance)
           {
             pcout << "  steady state reached" << std::endl;
@@ -424,6 +423,15 @@ namespace grainflow
         summary.n_time_steps = step;
         if (step % output_parameters.interval != 0)
           output.write_fields(*flow, time, step);
+        if (free_surface)
+        {
+          summary.final_surface_profile
+            = flow::surface_flow_profile(*flow,
+                                         free_surface->surface_line(),
+                                         free_surface_geometry->centre,
+                                         free_surface_geometry->radius);
+          write_free_surface_output(summary, true);
+        }
         output.write_profiles(*flow, *the_scene, step);
       }
 

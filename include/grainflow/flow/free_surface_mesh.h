@@ -19,6 +19,19 @@ namespace grainflow
 {
   namespace flow
   {
+    /// A straight fit to a free surface.
+    struct SurfaceLine
+    {
+      /// to the x axis [rad]
+      double angle;
+      /// the largest distance of a surface vertex from the line [m]
+      double straightness;
+      /// the mean of the surface vertices
+      dealii::Point<2> centre;
+      /// half the extent of the vertices along the line [m]
+      double half_length;
+    };
+
     /**
      * The moving mesh of a drum's granular region under its free surface
      * (ALE; issue 4): the surface moves with the material, the mesh inside
@@ -93,10 +106,8 @@ namespace grainflow
       double
       area() const;
 
-      /// the angle of the least-squares line through the surface vertices
-      /// to the x axis [rad], and the largest distance of a surface vertex
-      /// from that line
-      std::pair<double, double>
+      /// the least-squares line through the surface vertices
+      SurfaceLine
       surface_line() const;
 
     private:

@@ -8,6 +8,7 @@
 
 #include <grainflow/flow/flow_solver.h>
 #include <grainflow/flow/free_surface_mesh.h>
+#include <grainflow/flow/surface_flow_profile.h>
 #include <grainflow/geometry/scene.h>
 #include <grainflow/io/flow_output.h>
 #include <grainflow/rheology/mixture.h>
@@ -86,8 +87,17 @@ namespace grainflow
         double angle; ///< of the least-squares surface line [deg]
         /// the largest distance of a surface vertex from that line [m]
         double straightness;
+        /// the flowing layer's depth at the middle of the surface [m]
+        double layer_thickness;
+        /// the largest downhill speed at the surface [m/s]
+        double peak_surface_speed;
+        /// wall time since the start of the run [s]
+        double wall_time;
       };
+      /// from t = 0 on
       std::vector<FreeSurfaceSample> free_surface;
+      /// the surface's flow at the end
+      flow::SurfaceFlowProfile final_surface_profile;
     };
 
     /**
@@ -116,6 +126,16 @@ namespace grainflow
       /// the time loop of a run with segregation transport
       void
       run_segregation(RunSummary &summary, io::FlowOutput<dim> &output);
+      /// the free surface now: a sample into `summary` and the log
+      void
+      sample_free_surface(RunSummary  &summary,
+                          const double time,
+                          const double wall_time) const;
+      /// drum_flow.csv (the samples so far) and surface_profile.csv (the
+      /// final profile, if `final`)
+      void
+      write_free_surface_output(const RunSummary &summary,
+                                const bool        final) const;
       /// true if phi changes the flow (two-way coupling and species that
       /// differ in d or rho_p)
       bool
@@ -141,6 +161,7 @@ namespace grainflow
       std::unique_ptr<flow::FlowSolver<dim>>            flow;
       /// the moving mesh of a free surface (ALE), if the scene has one
       std::unique_ptr<flow::FreeSurfaceMesh> free_surface;
+      std::optional<geometry::FreeSurfaceGeometry<dim>> free_surface_geometry;
       /// null when Segregation/Closure = none: no transport
       std::unique_ptr<transport::SegregationModel<dim>> segregation;
       std::unique_ptr<dealii::Function<dim>>            initial_concentration;

@@ -1,0 +1,100 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/numbers.h>
+
+#include <grainflow/io/atomic_file.h>
+#include <grainflow/simulator/simulator.h>
+
+#include <iomanip>
+
+namespace grainflow
+{
+  namespace simulator
+  {
+    template <int dim>
+    void
+    Simulator<dim>::sample_free_surface(RunSummary  &summary,
+                                        const double time,
+                                        const double wall_time) const
+    {
+      // the D1 diagnostics (VALIDATION.md): angle, layer depth and surface
+      // speed from the fitted line, the area of the granular region
+      const flow::SurfaceLine line = free_surface->surface_line();
+      const flow::SurfaceFlowProfile profile
+        = flow::surface_flow_profile(*flow,
+                                     line,
+                                     free_surface_geometry->centre,
+                                     free_surface_geometry->radius,
+                                     9);
+      summary.free_surface.push_back({time,
+                                      free_surface->area(),
+                                      line.angle * 180. / dealii::numbers::PI,
+                                      line.straightness,
+                                      profile.middle_layer_thickness(),
+                                      profile.peak_surface_speed(),
+                                      wall_time});
+      const auto &now = summary.free_surface.back();
+      pcout << "; surface at " << now.angle << " deg, layer "
+            << now.layer_thickness * 1e3 << " mm, surface speed "
+            << now.peak_surface_speed << " m/s, area drift "
+            << now.area / summary.free_surface.front().area - 1.;
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::write_free_surface_output(const RunSummary &summary,
+                                              const bool        final) const
+    {
+      if (dealii::Utilities::MPI::this_mpi_process(communicator) != 0)
+        return;
+      const auto &samples = summary.free_surface;
+      io::write_atomically(
+        output_parameters.directory + "/drum_flow.csv",
+        [&](std::ostream &out)
+        {
+          out << "# the free surface after each step: the angle of the "
+                 "least-squares line [deg], its straightness [m], the area "
+                 "of the granular region [m^2] and its drift from t = 0, the "
+                 "flowing layer's depth at the middle [m] (where u . t "
+                 "changes sign), the peak downhill surface speed [m/s], wall "
+                 "time [s]\n"
+              << "t,angle,straightness,area,area_drift,layer_thickness,"
+                 "peak_surface_speed,wall_time\n"
+              << std::setprecision(10);
+          for (const auto &s : samples)
+            out << s.time << ',' << s.angle << ',' << s.straightness << ','
+                << s.area << ',' << s.area / samples.front().area - 1. << ','
+                << s.layer_thickness << ',' << s.peak_surface_speed << ','
+                << s.wall_time << '\n';
+        });
+      if (!final)
+        return;
+      const auto &profile = summary.final_surface_profile;
+      io::write_atomically(
+        output_parameters.directory + "/surface_profile.csv",
+        [&](std::ostream &out)
+        {
+          out << "# the flow under the free surface at the end: along the "
+                 "fitted line from its middle (uphill positive) [m], the "
+                 "downhill speed just under the surface [m/s], the depth of "
+                 "the flowing layer [m]\n"
+              << "along,surface_speed,layer_thickness\n"
+              << std::setprecision(10);
+          for (std::size_t k = 0; k < profile.along.size(); ++k)
+            out << profile.along[k] << ',' << profile.surface_speed[k] << ','
+                << profile.layer_thickness[k] << '\n';
+        });
+    }
+
+
+
+    template void
+    Simulator<2>::sample_free_surface(RunSummary &,
+                                      const double,
+                                      const double) const;
+    template void
+    Simulator<2>::write_free_surface_output(const RunSummary &,
+                                            const bool) const;
+  } // namespace simulator
+} // namespace grainflow
