@@ -100,6 +100,16 @@ namespace grainflow
                         "after theta dt, which removes the surface's "
                         "sloshing instability from the time-step limit; "
                         "0 turns it off.");
+      prm.declare_entry("Free surface upwinding",
+                        "1",
+                        Patterns::Double(0., 1.),
+                        "Fraction of first-order upwinding of a moving "
+                        "surface's advection along itself: a diffusion of "
+                        "its shape with kappa = |u . t| L / 2 per surface "
+                        "face of length L. Without it (0) the surface's "
+                        "central discretisation lets the flowing layer grow "
+                        "grid-scale waves on it; 1 damps them at the price "
+                        "of a first-order error in the surface's shape.");
       prm.leave_subsection();
     }
 
@@ -134,6 +144,7 @@ namespace grainflow
       p.inertia                  = prm.get_bool("Inertia");
       p.free_surface_stabilisation
         = prm.get_double("Free surface stabilisation");
+      p.free_surface_upwinding = prm.get_double("Free surface upwinding");
       prm.leave_subsection();
       require_input(p.nonlinear_tolerance > 0.,
                     "Flow solver/Nonlinear tolerance",

@@ -27,12 +27,14 @@ namespace grainflow
       const dealii::types::boundary_id                 surface,
       const dealii::types::boundary_id                 wall,
       const dealii::Point<2>                          &centre,
-      const double                                     radius)
+      const double                                     radius,
+      const double                                     upwinding)
         : triangulation(tria)
         , surface(surface)
         , wall(wall)
         , centre(centre)
         , radius(radius)
+        , upwinding(upwinding)
         , fe(dealii::FE_Q<2>(1), 2)
         , face_quadrature(3)
         , dofs(tria)
@@ -132,6 +134,14 @@ namespace grainflow
       std::vector<dealii::Tensor<1, 2>> normal(n);
       std::vector<dealii::Point<2>>     position(n);
       std::vector<double>               flux(n, 0.), weight(n, 0.);
+      // the surface faces this rank sees: their vertices and the upwind
+      // kappa = alpha |int u . t| / 2 = alpha |mean u . t| L / 2
+      struct SurfaceFace
+      {
+        unsigned int a, b;
+        double       kappa;
+      };
+      std::vector<SurfaceFace> faces;
       // the other vertex of a vertex's surface face (a contact point has one)
       std::vector<unsigned int> neighbour(
         n, dealii::numbers::invalid_unsigned_int);
@@ -162,8 +172,10 @@ namespace grainflow
           face_values.reinit(cell, f);
           surface_velocity(cell, f, face_values.get_quadrature_points(), u);
           const dealii::Point<2> a = face->vertex(0), b = face->vertex(1);
+          double                 along = 0.; // int u . t
           for (unsigned int q = 0; q < face_quadrature.size(); ++q)
           {
+            along += u[q] * (b - a) / (b - a).norm() * face_values.JxW(q);
             const double s = (face_values.quadrature_point(q) - a) * (b - a)
                              / (b - a).norm_square();
             const double un = u[q] * face_values.normal_vector(q);
@@ -175,6 +187,9 @@ namespace grainflow
           }
           if (cell->is_locally_owned())
             owned_length += face->measure();
+          faces.push_back({face->vertex_index(0),
+                           face->vertex_index(1),
+                           upwinding * 0.5 * std::abs(along)});
           for (const unsigned int v : face->vertex_indices())
           {
             const unsigned int k = face->vertex_index(v);
@@ -187,6 +202,14 @@ namespace grainflow
       }
       // a surface face is seen from one cell only, so each face adds once
 
+      // The kinematic condition is an advection of the surface along
+      // itself; the projection below is its central (Galerkin) form, which
+      // does not damp grid-scale waves, and the flowing layer grows them.
+      // First-order upwinding of it is a diffusion of the surface's shape
+      // with kappa = |u . t| L / 2 per face (alpha = `upwinding` of it): vertex a moves along n_a by
+      // dt kappa (x_b - x_a) . n_a / (L W_a), towards the line through its
+      // neighbours (nothing on a straight surface).
+
       // the normal displacement of each surface vertex: the lumped L2
       // projection of dt (u . n) onto the piecewise linears along the
       // surface, so the area swept, sum_k W_k delta_k, is dt int u . n (the
@@ -198,6 +221,13 @@ namespace grainflow
           normal[k] /= normal[k].norm();
           delta[k] = dt * flux[k] / weight[k];
         }
+      for (const auto &face : faces)
+      {
+        const dealii::Tensor<1, 2> ab = position[face.b] - position[face.a];
+        const double               rate = dt * face.kappa / ab.norm_square();
+        delta[face.a] += rate * (ab * normal[face.a]) * ab.norm() / weight[face.a];
+        delta[face.b] -= rate * (ab * normal[face.b]) * ab.norm() / weight[face.b];
+      }
       // the contact point is where the surface meets the wall, not a
       // material point: at a no-slip wall the grains next to it turn with
       // the drum, which would drag it round; it moves with the surface

@@ -164,7 +164,9 @@ namespace grainflow
                                                                surface->surface,
                                                                surface->wall,
                                                                surface->centre,
-                                                               surface->radius);
+                                                               surface->radius,
+                                                               flow_parameters
+                                                                 .free_surface_upwinding);
       }
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       composition

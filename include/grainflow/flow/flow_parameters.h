@@ -60,6 +60,9 @@ namespace grainflow
       /// theta of the free-surface stabilisation (Kaus et al. 2010): the
       /// surface traction taken at the surface moved by theta dt u
       double free_surface_stabilisation;
+      /// the fraction of first-order upwinding of the free surface's
+      /// advection along itself (FreeSurfaceMesh)
+      double free_surface_upwinding;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);

@@ -46,6 +46,10 @@ namespace grainflow
      *    is dt times the flux of u through the surface (zero for the flow's
      *    divergence-free velocity); the tangential motion of a surface point
      *    is free in ALE, and leaving it out keeps the vertices evenly spaced;
+     *  - the surface's advection along itself is upwinded (first order,
+     *    `upwinding` times kappa = |u . t| L / 2 of diffusion of its shape
+     *    per face of length L), which damps the grid-scale waves the central
+     *    form lets a fast surface layer grow;
      *  - a contact point (surface meets wall) slides along the wall by the
      *    arc whose displacement normal to the surface is that of the
      *    surface vertex next to it (the contact point is not a material
@@ -70,7 +74,8 @@ namespace grainflow
                       const dealii::types::boundary_id                 surface,
                       const dealii::types::boundary_id                 wall,
                       const dealii::Point<2>                          &centre,
-                      const double                                     radius);
+                      const double                                     radius,
+                      const double upwinding = 1.);
 
       /// one explicit step of the kinematic condition with velocity u;
       /// returns the largest vertex displacement
@@ -139,6 +144,8 @@ namespace grainflow
       const dealii::types::boundary_id                 surface, wall;
       const dealii::Point<2>                           centre;
       const double                                     radius;
+      /// the fraction of first-order upwinding of the surface's advection
+      const double upwinding;
       /// the vertex displacement of a step, Q1 per component
       const dealii::FESystem<2> fe;
       /// Gauss points on a surface face: the fluxes int (u . n) phi_k
