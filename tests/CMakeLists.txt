@@ -41,6 +41,10 @@ add_test(NAME mpi_transport
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
     $<TARGET_FILE:flow_mpi_tests> --gtest_filter=TransportParallel*)
 set_tests_properties(mpi_transport PROPERTIES LABELS mpi PROCESSORS 2)
+add_test(NAME mpi_drum_flow
+  COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
+    $<TARGET_FILE:flow_mpi_tests> --gtest_filter=DrumFlowParallel*)
+set_tests_properties(mpi_drum_flow PROPERTIES LABELS mpi PROCESSORS 2)
 
 # Bad input: exit status 2, a message naming file/line/entry, nothing written.
 file(GLOB _bad_inputs ${CMAKE_SOURCE_DIR}/tests/bad_input/*.prm)
@@ -124,11 +128,13 @@ set_tests_properties(calibration_dem_to_closures PROPERTIES LABELS regression)
 
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc
-  drum/test_free_surface_mesh.cc common/run_case.cc)
-foreach(_case D2 D3)
+  drum/test_free_surface_mesh.cc drum/test_drum_flow.cc common/run_case.cc)
+foreach(_case D1 D2 D3)
   add_test(NAME drum_${_case} COMMAND drum_tests --gtest_filter=${_case}.*)
   set_tests_properties(drum_${_case} PROPERTIES LABELS regression)
 endforeach()
+add_test(NAME drum_D1_slow COMMAND drum_tests --gtest_filter=D1Slow.*)
+set_tests_properties(drum_D1_slow PROPERTIES LABELS slow)
 add_test(NAME drum_FreeSurfaceMesh
   COMMAND drum_tests --gtest_filter=FreeSurfaceMesh.*)
 set_tests_properties(drum_FreeSurfaceMesh PROPERTIES LABELS unit)

@@ -117,3 +117,44 @@ TEST(TransportParallel, KinematicDrumOnTwoRanksEqualsOneRank)
   EXPECT_NEAR(a.radial_moments.first, b.radial_moments.first, 1e-12);
   EXPECT_NEAR(a.radial_moments.second, b.radial_moments.second, 1e-12);
 }
+
+
+
+TEST(DrumFlowParallel, FullDrumOnTwoRanksEqualsOneRank)
+{
+  // D1 in the full mode: the distributed direct solver, the free surface
+  // moved from the velocity of both ranks' cells, the contact points and
+  // the harmonic extension across the partition
+  ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
+    << "run this test with mpirun -np 2";
+  const std::string prm = "prm/drum_flow.prm";
+  const std::string overrides
+    = set_entry("Scene/Rotating drum/Cells along radius", "3")
+      + set_entry("Time stepping/End time", "0.2");
+  auto        parallel = make_case(prm, overrides, MPI_COMM_WORLD);
+  auto        serial   = make_case(prm, overrides, MPI_COMM_SELF);
+  const auto  p        = parallel->run();
+  const auto  s        = serial->run();
+  const auto &a = p.free_surface.back(), &b = s.free_surface.back();
+  std::vector<dealii::Point<2>> points;
+  for (unsigned int i = 0; i < 20; ++i)
+    points.emplace_back(-0.015 + 0.0015 * i, -0.025 + 0.001 * i);
+  const auto pv    = parallel->flow_solver().point_values(points);
+  const auto sv    = serial->flow_solver().point_values(points);
+  double     max_u = 0., max_du = 0.;
+  for (unsigned int i = 0; i < points.size(); ++i)
+  {
+    max_u  = std::max(max_u, sv[i].velocity.norm());
+    max_du = std::max(max_du, (pv[i].velocity - sv[i].velocity).norm());
+  }
+  std::cout << "full drum on 2 ranks / 1 rank: steps " << p.n_time_steps
+            << " / " << s.n_time_steps << ", angle " << a.angle << " / "
+            << b.angle << " deg, area " << a.area << " / " << b.area
+            << " m^2, max |u_2 - u_1| / max |u| = " << max_du / max_u
+            << std::endl;
+  EXPECT_EQ(p.n_time_steps, s.n_time_steps);
+  EXPECT_NEAR(a.angle, b.angle, 1e-6);
+  EXPECT_NEAR(a.area, b.area, 1e-10 * b.area);
+  EXPECT_NEAR(a.peak_surface_speed, b.peak_surface_speed, 1e-6);
+  EXPECT_LT(max_du / max_u, 1e-5);
+}

@@ -1,0 +1,124 @@
+// The rotating drum in the full mode (VALIDATION.md D1): the transient mu(I)
+// flow with inertia under a free surface that moves with the grains (ALE),
+// run from solid-body rotation to its steady state. The numbers are held to
+// the physics (an angle between the static and the fully mobilised friction
+// angles) and to our DEM of seed 003's drum (doc/dem.md: 26.5 deg, surface
+// speed 0.144 m/s, layer 12-14 mm deep at the middle).
+#include "common/run_case.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+using grainflow::testing::make_case;
+using grainflow::testing::set_entry;
+
+namespace
+{
+  /// D1 on the generated mesh of `cells` cells along the radius refined
+  /// `level` times, to the steady state (or `end_time`)
+  grainflow::simulator::RunSummary
+  run_d1(const std::string &name,
+         const unsigned int cells,
+         const unsigned int level,
+         const std::string &end_time  = "4",
+         const std::string &overrides = "")
+  {
+    const auto s = make_case("prm/drum_flow.prm",
+                             set_entry("Scene/Rotating drum/Cells along radius",
+                                       std::to_string(cells))
+                               + set_entry("Scene/Refinement level",
+                                           std::to_string(level))
+                               + set_entry("Time stepping/End time", end_time)
+                               + overrides)
+                     ->run();
+    const auto &last = s.free_surface.back();
+    std::cout << name << ": " << s.n_cells << " cells, " << s.n_time_steps
+              << " steps (" << s.rejected_steps << " rejected) to t = "
+              << last.time << " s in " << s.wall_time
+              << " s wall; angle " << last.angle << " deg, layer "
+              << last.layer_thickness * 1e3 << " mm, peak surface speed "
+              << last.peak_surface_speed << " m/s, straight to "
+              << last.straightness * 1e3 << " mm, area drift "
+              << last.area / s.free_surface.front().area - 1. << std::endl;
+    return s;
+  }
+
+  constexpr double degrees = 180. / M_PI;
+} // namespace
+
+
+
+TEST(D1, FullFlowSettlesToASteadyLayer)
+{
+  const auto  s    = run_d1("D1 full", 3, 0);
+  const auto &last = s.free_surface.back();
+  // settled (the run stops at the steady-state tolerance) well before 4 s
+  EXPECT_LT(last.time, 3.);
+  // a flowing layer between the static and the fully mobilised friction
+  // angles, atan(mu_s) = 20.9 and atan(mu_2) = 32.8 deg, and within 2 deg
+  // of the DEM's 26.5 deg
+  EXPECT_GT(last.angle, std::atan(0.3819) * degrees);
+  EXPECT_LT(last.angle, std::atan(0.6435) * degrees);
+  EXPECT_NEAR(last.angle, 26.5, 2.);
+  // the DEM's surface speed (0.144 m/s) within 25 %, its layer depth
+  // (12-14 mm) within 25 %
+  EXPECT_NEAR(last.peak_surface_speed, 0.144, 0.25 * 0.144);
+  EXPECT_NEAR(last.layer_thickness, 0.013, 0.25 * 0.013);
+  // the granular area is kept by the surface's motion
+  EXPECT_LT(std::abs(last.area / s.free_surface.front().area - 1.), 1e-4);
+  // the surface profile: downhill everywhere on its central 80 %, fastest
+  // near the middle
+  const auto &profile = s.final_surface_profile;
+  ASSERT_EQ(profile.along.size(), 17u);
+  for (const double u : profile.surface_speed)
+    EXPECT_GT(u, 0.);
+  EXPECT_GT(profile.middle_layer_thickness(), profile.layer_thickness.front());
+  EXPECT_GT(profile.middle_layer_thickness(), profile.layer_thickness.back());
+}
+
+
+
+// The steady state moves the mesh no more: over 10 revolutions (37.5 s)
+// the granular area stays within 0.1 % (VALIDATION.md D1).
+TEST(D1Slow, AreaOverTenRevolutions)
+{
+  const auto s = run_d1("D1 ten revolutions",
+                        3,
+                        0,
+                        "37.5",
+                        set_entry("Time stepping/Steady-state tolerance", "0"));
+  double worst = 0.;
+  for (const auto &sample : s.free_surface)
+    worst = std::max(worst,
+                     std::abs(sample.area / s.free_surface.front().area - 1.));
+  std::cout << "D1 ten revolutions: worst area drift " << worst << std::endl;
+  EXPECT_NEAR(s.free_surface.back().time, 37.5, 1e-9);
+  EXPECT_LT(worst, 1e-3);
+}
+
+
+
+// Mesh convergence: angle, peak surface speed and layer depth change less
+// at each refinement of the 3-cells-per-radius mesh (VALIDATION.md D1).
+TEST(D1Slow, MeshConvergence)
+{
+  std::vector<grainflow::simulator::RunSummary::FreeSurfaceSample> levels;
+  for (unsigned int level = 0; level < 3; ++level)
+    levels.push_back(
+      run_d1("D1 level " + std::to_string(level), 3, level).free_surface.back());
+  const auto change = [&](const auto member, const unsigned int k)
+  {
+    return std::abs(levels[k + 1].*member - levels[k].*member);
+  };
+  using Sample = grainflow::simulator::RunSummary::FreeSurfaceSample;
+  for (const auto member : {&Sample::angle,
+                            &Sample::peak_surface_speed,
+                            &Sample::layer_thickness})
+  {
+    std::cout << "D1 mesh convergence: changes " << change(member, 0) << ", "
+              << change(member, 1) << std::endl;
+    EXPECT_LT(change(member, 1), change(member, 0));
+  }
+}
