@@ -97,7 +97,8 @@ namespace grainflow
                              const double                 dt)
     {
       // the flow's own velocity at the face's quadrature points (the
-      // reference points of a face do not depend on the mapping)
+      // reference points of a face do not depend on the mapping; the end
+      // points are the vertices)
       dealii::FEFaceValues<2> face_values(flow_dofs.get_fe(),
                                           face_quadrature,
                                           dealii::update_values);
@@ -127,13 +128,13 @@ namespace grainflow
     {
       const MPI_Comm     comm = triangulation.get_communicator();
       const unsigned int n    = triangulation.n_vertices();
-      // the roles of the vertices this rank sees, the surface normals, and
-      // per surface vertex k the flux integral F_k = int (u . n) phi_k and
-      // W_k = int phi_k over the surface faces (phi_k the hat function)
+      // the roles of the vertices this rank sees, the surface normals, the
+      // velocity at each surface vertex and W_k = int phi_k over the surface
+      // faces (phi_k the hat function)
       std::vector<char>                 on_surface(n, 0), on_wall_(n, 0);
-      std::vector<dealii::Tensor<1, 2>> normal(n);
+      std::vector<dealii::Tensor<1, 2>> normal(n), vertex_velocity(n);
       std::vector<dealii::Point<2>>     position(n);
-      std::vector<double>               flux(n, 0.), weight(n, 0.);
+      std::vector<double>               weight(n, 0.);
       // the surface faces this rank sees: their vertices and the upwind
       // kappa = alpha |int u . t| / 2 = alpha |mean u . t| L / 2
       struct SurfaceFace
@@ -142,9 +143,10 @@ namespace grainflow
         double       kappa;
       };
       std::vector<SurfaceFace> faces;
-      // the other vertex of a vertex's surface face (a contact point has one)
-      std::vector<unsigned int> neighbour(
-        n, dealii::numbers::invalid_unsigned_int);
+      // the other vertices of a vertex's surface faces (a contact point has
+      // one), and whether a contact point's face is this rank's own
+      std::vector<std::vector<unsigned int>> neighbours(n);
+      std::vector<char>                      contact_face_owned(n, 0);
       dealii::FEFaceValues<2>           face_values(fe,
                                           face_quadrature,
                                           dealii::update_quadrature_points
@@ -175,15 +177,15 @@ namespace grainflow
           double                 along = 0.; // int u . t
           for (unsigned int q = 0; q < face_quadrature.size(); ++q)
           {
-            along += u[q] * (b - a) / (b - a).norm() * face_values.JxW(q);
-            const double s = (face_values.quadrature_point(q) - a) * (b - a)
-                             / (b - a).norm_square();
-            const double un = u[q] * face_values.normal_vector(q);
             const double JxW = face_values.JxW(q);
-            flux[face->vertex_index(0)] += un * (1. - s) * JxW;
-            flux[face->vertex_index(1)] += un * s * JxW;
+            along += u[q] * (b - a) / (b - a).norm() * JxW;
             if (cell->is_locally_owned())
-              owned_flux += un * JxW;
+              owned_flux += u[q] * face_values.normal_vector(q) * JxW;
+            // the end points of the Gauss-Lobatto rule are the vertices
+            for (const unsigned int v : face->vertex_indices())
+              if ((face_values.quadrature_point(q) - face->vertex(v)).norm()
+                  < 1e-10 * face->measure())
+                vertex_velocity[face->vertex_index(v)] = u[q];
           }
           if (cell->is_locally_owned())
             owned_length += face->measure();
@@ -194,7 +196,9 @@ namespace grainflow
           {
             const unsigned int k = face->vertex_index(v);
             on_surface[k]        = 1;
-            neighbour[k]         = face->vertex_index(1 - v);
+            neighbours[k].push_back(face->vertex_index(1 - v));
+            if (cell->is_locally_owned())
+              contact_face_owned[k] = 1;
             weight[k] += 0.5 * face->measure();
             normal[k] += face->measure() * face_values.normal_vector(0);
           }
@@ -202,24 +206,25 @@ namespace grainflow
       }
       // a surface face is seen from one cell only, so each face adds once
 
-      // The kinematic condition is an advection of the surface along
-      // itself; the projection below is its central (Galerkin) form, which
-      // does not damp grid-scale waves, and the flowing layer grows them.
-      // First-order upwinding of it is a diffusion of the surface's shape
-      // with kappa = |u . t| L / 2 per face (alpha = `upwinding` of it): vertex a moves along n_a by
+      // The normal displacement of each surface vertex, dt (u . n) there,
+      // plus two corrections. (1) The kinematic condition is an advection
+      // of the surface along itself; moving the vertices with their own
+      // velocity is its central form, which does not damp grid-scale waves,
+      // and the flowing layer grows them. First-order upwinding of it is a
+      // diffusion of the surface's shape with kappa = |u . t| L / 2 per
+      // face (`upwinding` of it): vertex a moves along n_a by
       // dt kappa (x_b - x_a) . n_a / (L W_a), towards the line through its
-      // neighbours (nothing on a straight surface).
-
-      // the normal displacement of each surface vertex: the lumped L2
-      // projection of dt (u . n) onto the piecewise linears along the
-      // surface, so the area swept, sum_k W_k delta_k, is dt int u . n (the
-      // flux of the flow's own velocity, zero for a divergence-free u)
+      // neighbours (nothing on a straight surface). (2) A uniform shift,
+      // below, makes the area swept, sum_k W_k delta_k, dt times the flux of
+      // u through the surface (zero for the flow's divergence-free
+      // velocity): the vertex values alone miss the flux of a Q2 field
+      // between them at second order.
       std::vector<double> delta(n, 0.);
       for (unsigned int k = 0; k < n; ++k)
         if (on_surface[k])
         {
           normal[k] /= normal[k].norm();
-          delta[k] = dt * flux[k] / weight[k];
+          delta[k] = dt * (vertex_velocity[k] * normal[k]);
         }
       for (const auto &face : faces)
       {
@@ -230,13 +235,26 @@ namespace grainflow
       }
       // the contact point is where the surface meets the wall, not a
       // material point: at a no-slip wall the grains next to it turn with
-      // the drum, which would drag it round; it moves with the surface
-      // vertex next to it, and what the corner's flux was is spread over the
-      // whole surface, which keeps the swept area
-      std::vector<double> owned_swept(1, 0.);
+      // the drum, which would drag it round; its normal displacement is
+      // extrapolated linearly from the two surface vertices next to it
+      // (exact for a rigid rotation), and the flux the corner's own share
+      // would have carried is spread over the whole surface by the shift
+      // below, which keeps the swept area. The rank that owns the contact's
+      // face sees both vertices (the second is on a ghost cell at worst).
       for (unsigned int k = 0; k < n; ++k)
-        if (on_surface[k] && on_wall_[k])
-          delta[k] = delta[neighbour[k]];
+        if (on_surface[k] && on_wall_[k] && contact_face_owned[k])
+        {
+          const unsigned int j = neighbours[k][0];
+          unsigned int       jj = j;
+          for (const unsigned int m : neighbours[j])
+            if (m != k)
+              jj = m;
+          const double reach = (position[k] - position[j]).norm()
+                               / std::max((position[j] - position[jj]).norm(),
+                                          std::numeric_limits<double>::min());
+          delta[k] = delta[j] + (jj == j ? 0. : reach * (delta[j] - delta[jj]));
+        }
+      std::vector<double> owned_swept(1, 0.);
       for (const auto &cell : dofs.active_cell_iterators())
         if (cell->is_locally_owned())
           for (const unsigned int f : cell->face_indices())
@@ -264,19 +282,21 @@ namespace grainflow
           const double               psi = polar_angle(position[k]);
           const dealii::Tensor<1, 2> t({std::cos(psi), std::sin(psi)});
           contact_old[k] = psi;
-          contact_new[k] = psi + delta[k] / (radius * (t * normal[k]));
-          left_old       = std::min(left_old, psi);
-          right_old      = std::max(right_old, psi);
+          if (contact_face_owned[k])
+            contact_new[k] = psi + delta[k] / (radius * (t * normal[k]));
+          left_old  = std::min(left_old, psi);
+          right_old = std::max(right_old, psi);
         }
       left_old        = dealii::Utilities::MPI::min(left_old, comm);
       right_old       = dealii::Utilities::MPI::max(right_old, comm);
+      // from the owner of each contact's face to every rank
       double left_new = inf, right_new = inf;
-      for (const auto &[k, psi] : contact_old)
+      for (const auto &[k, psi] : contact_new)
       {
-        if (psi == left_old)
-          left_new = contact_new[k];
-        if (psi == right_old)
-          right_new = contact_new[k];
+        if (contact_old[k] == left_old)
+          left_new = psi;
+        if (contact_old[k] == right_old)
+          right_new = psi;
       }
       left_new  = dealii::Utilities::MPI::min(left_new, comm);
       right_new = dealii::Utilities::MPI::min(right_new, comm);
@@ -299,7 +319,9 @@ namespace grainflow
           done[k] = 1;
           dealii::Tensor<1, 2> displacement_k;
           if (on_surface[k] && on_wall_[k])
-            displacement_k = on_wall(contact_new[k]) - position[k];
+            displacement_k
+              = on_wall(contact_old[k] == left_old ? left_new : right_new)
+                - position[k];
           else if (on_surface[k])
             displacement_k = delta[k] * normal[k];
           else

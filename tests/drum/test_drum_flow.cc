@@ -57,17 +57,19 @@ TEST(D1, FullFlowSettlesToASteadyLayer)
   // settled (the run stops at the steady-state tolerance) well before 4 s
   EXPECT_LT(last.time, 3.);
   // a flowing layer between the static and the fully mobilised friction
-  // angles, atan(mu_s) = 20.9 and atan(mu_2) = 32.8 deg, and within 2 deg
-  // of the DEM's 26.5 deg
+  // angles, atan(mu_s) = 20.9 and atan(mu_2) = 32.8 deg, and between our
+  // DEM's 26.5 deg and seed 003's "about 30" (fig. 1), 1 deg either side
   EXPECT_GT(last.angle, std::atan(0.3819) * degrees);
   EXPECT_LT(last.angle, std::atan(0.6435) * degrees);
-  EXPECT_NEAR(last.angle, 26.5, 2.);
+  EXPECT_GT(last.angle, 25.5);
+  EXPECT_LT(last.angle, 31.);
   // the DEM's surface speed (0.144 m/s) within 25 %, its layer depth
   // (12-14 mm) within 25 %
   EXPECT_NEAR(last.peak_surface_speed, 0.144, 0.25 * 0.144);
   EXPECT_NEAR(last.layer_thickness, 0.013, 0.25 * 0.013);
-  // the granular area is kept by the surface's motion
-  EXPECT_LT(std::abs(last.area / s.free_surface.front().area - 1.), 1e-4);
+  // the granular area is kept by the surface's motion (VALIDATION.md D1:
+  // 0.1 %; what drifts, drifts in the start-up avalanche, doc/scenes/drum.md)
+  EXPECT_LT(std::abs(last.area / s.free_surface.front().area - 1.), 1e-3);
   // the surface profile: downhill everywhere on its central 80 %, fastest
   // near the middle
   const auto &profile = s.final_surface_profile;

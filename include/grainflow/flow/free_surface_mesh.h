@@ -38,24 +38,23 @@ namespace grainflow
      * follows by a harmonic extension.
      *
      * One step of length dt with the velocity u at the start of the step:
-     *  - a surface vertex k moves along the surface's vertex normal n_k by
-     *    delta_k = dt int (u . n) phi_k / int phi_k over its surface faces
-     *    (phi_k its hat function, Gauss quadrature of the velocity): the
-     *    kinematic condition, as the lumped L2 projection of dt (u . n) on
-     *    the piecewise linears, so the area swept, sum_k delta_k int phi_k,
-     *    is dt times the flux of u through the surface (zero for the flow's
-     *    divergence-free velocity); the tangential motion of a surface point
-     *    is free in ALE, and leaving it out keeps the vertices evenly spaced;
+     *  - a surface vertex moves along the surface's vertex normal n by
+     *    dt (u . n): the kinematic condition (the tangential motion of a
+     *    surface point is free in ALE, and leaving it out keeps the vertices
+     *    evenly spaced); a uniform shift of all surface vertices makes the
+     *    area swept dt times the flux of u through the surface (exact
+     *    quadrature of the Q2 velocity; zero for a divergence-free one),
+     *    which the vertex values alone miss at second order;
      *  - the surface's advection along itself is upwinded (first order,
      *    `upwinding` times kappa = |u . t| L / 2 of diffusion of its shape
      *    per face of length L), which damps the grid-scale waves the central
      *    form lets a fast surface layer grow;
      *  - a contact point (surface meets wall) slides along the wall by the
-     *    arc whose displacement normal to the surface is that of the
-     *    surface vertex next to it (the contact point is not a material
-     *    point: at a no-slip wall the grains there turn with the drum), and
-     *    the flux share this takes from the corner is spread evenly over the
-     *    surface, so the swept area stays dt times the flux;
+     *    arc whose displacement normal to the surface is extrapolated
+     *    linearly from the two surface vertices next to it (the contact
+     *    point is not a material point: at a no-slip wall the grains there
+     *    turn with the drum and would drag it round); the shift above keeps
+     *    the swept area;
      *  - the wall vertices between the two contact points are redistributed
      *    along the arc by the affine map of their polar angle that carries
      *    the old contact angles to the new ones, so they stay on the circle
@@ -148,8 +147,9 @@ namespace grainflow
       const double upwinding;
       /// the vertex displacement of a step, Q1 per component
       const dealii::FESystem<2> fe;
-      /// Gauss points on a surface face: the fluxes int (u . n) phi_k
-      const dealii::QGauss<1> face_quadrature;
+      /// Gauss-Lobatto points on a surface face (the vertices and the
+      /// middle: the flux of a Q2 velocity through the face exactly)
+      const dealii::QGaussLobatto<1> face_quadrature;
       dealii::DoFHandler<2>   dofs;
       /// the last step's vertex displacements and their rate (ghosted)
       LA::MPI::Vector last_displacement;
