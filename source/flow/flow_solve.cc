@@ -163,10 +163,10 @@ namespace grainflow
         rhs(i) = system_rhs(i);
       rhs.compress(VectorOperation::insert);
 
-      SolverControl                            control(1, 0.);
+      SolverControl                                  control(1, 0.);
       TrilinosWrappers::SolverDirect::AdditionalData data(false,
                                                           "Amesos_Mumps");
-      TrilinosWrappers::SolverDirect           solver(control, data);
+      TrilinosWrappers::SolverDirect                 solver(control, data);
       solver.solve(direct_matrix, x, rhs);
       for (const auto i : owned)
         update(i) = x(i);
@@ -334,8 +334,8 @@ namespace grainflow
                     "transient flow needs inertia");
       current_time_step = time_step;
       // what a failed step goes back to
-      const LA::MPI::BlockVector start(current_solution), start_old(old_solution),
-        start_older(older_solution);
+      const LA::MPI::BlockVector start(current_solution),
+        start_old(old_solution), start_older(older_solution);
       // variable-step BDF2 (BDF1 on the first step)
       if (n_time_steps == 0)
       {

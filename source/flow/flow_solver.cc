@@ -186,7 +186,8 @@ namespace grainflow
         VectorTools::interpolate_boundary_values(mapping_q,
                                                  dofs,
                                                  bc.boundary,
-                                                 VelocityAndZeroPressure<dim>(*bc.velocity),
+                                                 VelocityAndZeroPressure<dim>(
+                                                   *bc.velocity),
                                                  solution_constraints,
                                                  ComponentMask(mask));
         VectorTools::interpolate_boundary_values(mapping_q,
@@ -248,11 +249,14 @@ namespace grainflow
         Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
         for (unsigned int c = 0; c < dim + 1; ++c)
           for (unsigned int d = 0; d < dim + 1; ++d)
-            coupling[c][d] =
-              system_coupling(c, d) ? DoFTools::always : DoFTools::none;
+            coupling[c][d]
+              = system_coupling(c, d) ? DoFTools::always : DoFTools::none;
         DynamicSparsityPattern dsp(relevant);
-        DoFTools::make_sparsity_pattern(
-          dofs, coupling, dsp, update_constraints, false);
+        DoFTools::make_sparsity_pattern(dofs,
+                                        coupling,
+                                        dsp,
+                                        update_constraints,
+                                        false);
         SparsityTools::distribute_sparsity_pattern(dsp,
                                                    dofs.locally_owned_dofs(),
                                                    mpi_communicator,

@@ -99,7 +99,7 @@ namespace grainflow
       // the flow's own velocity at the face's quadrature points (the
       // reference points of a face do not depend on the mapping; the end
       // points are the vertices)
-      dealii::FEFaceValues<2> face_values(flow_dofs.get_fe(),
+      dealii::FEFaceValues<2>                  face_values(flow_dofs.get_fe(),
                                           face_quadrature,
                                           dealii::update_values);
       const dealii::FEValuesExtractors::Vector velocities(0);
@@ -147,12 +147,12 @@ namespace grainflow
       // one), and whether a contact point's face is this rank's own
       std::vector<std::vector<unsigned int>> neighbours(n);
       std::vector<char>                      contact_face_owned(n, 0);
-      dealii::FEFaceValues<2>           face_values(fe,
+      dealii::FEFaceValues<2>                face_values(fe,
                                           face_quadrature,
                                           dealii::update_quadrature_points
                                             | dealii::update_normal_vectors
                                             | dealii::update_JxW_values);
-      std::vector<dealii::Tensor<1, 2>> u(face_quadrature.size());
+      std::vector<dealii::Tensor<1, 2>>      u(face_quadrature.size());
       // the faces this rank owns: their fluxes, lengths (for the balance)
       double owned_flux = 0., owned_length = 0.;
       for (const auto &cell : dofs.active_cell_iterators())
@@ -228,10 +228,12 @@ namespace grainflow
         }
       for (const auto &face : faces)
       {
-        const dealii::Tensor<1, 2> ab = position[face.b] - position[face.a];
+        const dealii::Tensor<1, 2> ab   = position[face.b] - position[face.a];
         const double               rate = dt * face.kappa / ab.norm_square();
-        delta[face.a] += rate * (ab * normal[face.a]) * ab.norm() / weight[face.a];
-        delta[face.b] -= rate * (ab * normal[face.b]) * ab.norm() / weight[face.b];
+        delta[face.a]
+          += rate * (ab * normal[face.a]) * ab.norm() / weight[face.a];
+        delta[face.b]
+          -= rate * (ab * normal[face.b]) * ab.norm() / weight[face.b];
       }
       // the contact point is where the surface meets the wall, not a
       // material point: at a no-slip wall the grains next to it turn with
@@ -244,7 +246,7 @@ namespace grainflow
       for (unsigned int k = 0; k < n; ++k)
         if (on_surface[k] && on_wall_[k] && contact_face_owned[k])
         {
-          const unsigned int j = neighbours[k][0];
+          const unsigned int j  = neighbours[k][0];
           unsigned int       jj = j;
           for (const unsigned int m : neighbours[j])
             if (m != k)
@@ -287,8 +289,8 @@ namespace grainflow
           left_old  = std::min(left_old, psi);
           right_old = std::max(right_old, psi);
         }
-      left_old        = dealii::Utilities::MPI::min(left_old, comm);
-      right_old       = dealii::Utilities::MPI::max(right_old, comm);
+      left_old  = dealii::Utilities::MPI::min(left_old, comm);
+      right_old = dealii::Utilities::MPI::max(right_old, comm);
       // from the owner of each contact's face to every rank
       double left_new = inf, right_new = inf;
       for (const auto &[k, psi] : contact_new)
@@ -508,7 +510,7 @@ namespace grainflow
       double       worst = 0., lowest = 0., highest = 0.;
       for (unsigned int k = 0; k + 1 < all.size(); k += 2)
       {
-        worst = std::max(worst,
+        worst              = std::max(worst,
                          std::abs(all[k + 1] - my - slope * (all[k] - mx))
                            / std::sqrt(1. + slope * slope));
         const double along = (all[k] - mx) * std::cos(angle)

@@ -40,7 +40,8 @@ namespace grainflow
                          const double            span,
                          const unsigned int      n_depths)
     {
-      const dealii::Tensor<1, 2> t({std::cos(line.angle), std::sin(line.angle)});
+      const dealii::Tensor<1, 2> t(
+        {std::cos(line.angle), std::sin(line.angle)});
       const dealii::Tensor<1, 2> n({-t[1], t[0]}); // up, out of the bed
       // the first depth just under the surface (below the surface vertex
       // furthest above the line), the last just above the wall: the points
@@ -63,10 +64,8 @@ namespace grainflow
         profile.along.push_back(xi);
         depth_of_station_bottom.push_back(bottom - margin);
         for (unsigned int k = 0; k < n_depths; ++k)
-          points.push_back(top
-                           - (margin
-                              + (bottom - 2. * margin) * k / (n_depths - 1.))
-                               * n);
+          points.push_back(
+            top - (margin + (bottom - 2. * margin) * k / (n_depths - 1.)) * n);
       }
       const auto values = flow.point_values(points);
 
@@ -84,12 +83,12 @@ namespace grainflow
           for (unsigned int k = 1; k < n_depths; ++k)
             if (downhill(k) <= 0.)
             {
-              const double step = (depth_of_station_bottom[s] - margin)
-                                  / (n_depths - 1.),
-                           upper = margin + (k - 1) * step;
-              thickness = upper
-                          + step * downhill(k - 1)
-                              / (downhill(k - 1) - downhill(k));
+              const double step
+                = (depth_of_station_bottom[s] - margin) / (n_depths - 1.),
+                upper = margin + (k - 1) * step;
+              thickness
+                = upper
+                  + step * downhill(k - 1) / (downhill(k - 1) - downhill(k));
               break;
             }
         profile.layer_thickness.push_back(thickness);

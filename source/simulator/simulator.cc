@@ -160,13 +160,13 @@ namespace grainflow
                       "Flow solver/Inertia",
                       "the transient flow under a moving free surface needs "
                       "inertia");
-        free_surface = std::make_unique<flow::FreeSurfaceMesh>(triangulation,
-                                                               surface->surface,
-                                                               surface->wall,
-                                                               surface->centre,
-                                                               surface->radius,
-                                                               flow_parameters
-                                                                 .free_surface_upwinding);
+        free_surface = std::make_unique<flow::FreeSurfaceMesh>(
+          triangulation,
+          surface->surface,
+          surface->wall,
+          surface->centre,
+          surface->radius,
+          flow_parameters.free_surface_upwinding);
       }
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       composition
@@ -336,11 +336,11 @@ namespace grainflow
           sample_free_surface(summary, 0., wall_clock.wall_time());
           pcout << std::endl;
         }
-        double       time = 0.;
-        unsigned int step = 0;
-        const double dt   = time_stepping.time_step;
-        double       step_size  = dt;
-        unsigned int halvings   = 0, accepted_since_halving = 0;
+        double       time      = 0.;
+        unsigned int step      = 0;
+        const double dt        = time_stepping.time_step;
+        double       step_size = dt;
+        unsigned int halvings = 0, accepted_since_halving = 0;
         while (time < time_stepping.end_time * (1. - 1e-12))
         {
           const double this_dt

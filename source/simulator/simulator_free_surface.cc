@@ -18,7 +18,7 @@ namespace grainflow
     {
       // the D1 diagnostics (VALIDATION.md): angle, layer depth and surface
       // speed from the fitted line, the area of the granular region
-      const flow::SurfaceLine line = free_surface->surface_line();
+      const flow::SurfaceLine        line = free_surface->surface_line();
       const flow::SurfaceFlowProfile profile
         = flow::surface_flow_profile(*flow,
                                      line,

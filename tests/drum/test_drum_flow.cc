@@ -25,18 +25,17 @@ namespace
          const std::string &end_time  = "4",
          const std::string &overrides = "")
   {
-    const auto s = make_case("prm/drum_flow.prm",
-                             set_entry("Scene/Rotating drum/Cells along radius",
-                                       std::to_string(cells))
-                               + set_entry("Scene/Refinement level",
-                                           std::to_string(level))
-                               + set_entry("Time stepping/End time", end_time)
-                               + overrides)
-                     ->run();
+    const auto s
+      = make_case("prm/drum_flow.prm",
+                  set_entry("Scene/Rotating drum/Cells along radius",
+                            std::to_string(cells))
+                    + set_entry("Scene/Refinement level", std::to_string(level))
+                    + set_entry("Time stepping/End time", end_time) + overrides)
+          ->run();
     const auto &last = s.free_surface.back();
     std::cout << name << ": " << s.n_cells << " cells, " << s.n_time_steps
-              << " steps (" << s.rejected_steps << " rejected) to t = "
-              << last.time << " s in " << s.wall_time
+              << " steps (" << s.rejected_steps
+              << " rejected) to t = " << last.time << " s in " << s.wall_time
               << " s wall; angle " << last.angle << " deg, layer "
               << last.layer_thickness * 1e3 << " mm, peak surface speed "
               << last.peak_surface_speed << " m/s, straight to "
@@ -86,12 +85,12 @@ TEST(D1, FullFlowSettlesToASteadyLayer)
 // the granular area stays within 0.1 % (VALIDATION.md D1).
 TEST(D1Slow, AreaOverTenRevolutions)
 {
-  const auto s = run_d1("D1 ten revolutions",
+  const auto s     = run_d1("D1 ten revolutions",
                         3,
                         0,
                         "37.5",
                         set_entry("Time stepping/Steady-state tolerance", "0"));
-  double worst = 0.;
+  double     worst = 0.;
   for (const auto &sample : s.free_surface)
     worst = std::max(worst,
                      std::abs(sample.area / s.free_surface.front().area - 1.));
@@ -108,16 +107,15 @@ TEST(D1Slow, MeshConvergence)
 {
   std::vector<grainflow::simulator::RunSummary::FreeSurfaceSample> levels;
   for (unsigned int level = 0; level < 3; ++level)
-    levels.push_back(
-      run_d1("D1 level " + std::to_string(level), 3, level).free_surface.back());
+    levels.push_back(run_d1("D1 level " + std::to_string(level), 3, level)
+                       .free_surface.back());
   const auto change = [&](const auto member, const unsigned int k)
   {
     return std::abs(levels[k + 1].*member - levels[k].*member);
   };
   using Sample = grainflow::simulator::RunSummary::FreeSurfaceSample;
-  for (const auto member : {&Sample::angle,
-                            &Sample::peak_surface_speed,
-                            &Sample::layer_thickness})
+  for (const auto member :
+       {&Sample::angle, &Sample::peak_surface_speed, &Sample::layer_thickness})
   {
     std::cout << "D1 mesh convergence: changes " << change(member, 0) << ", "
               << change(member, 1) << std::endl;

@@ -120,9 +120,9 @@ TEST_F(FreeSurfaceMesh, SolidBodyRotationTiltsTheSurfaceAndKeepsTheArea)
   const Velocity     rotation(omega, dealii::Tensor<1, 2>());
   for (unsigned int k = 0; k < steps; ++k)
     mesh->advance(rotation, turn / omega / steps);
-  const auto line  = mesh->surface_line();
+  const auto   line  = mesh->surface_line();
   const double angle = line.angle, worst = line.straightness;
-  const double area         = mesh->area();
+  const double area = mesh->area();
   std::cout << "free surface: " << tria.n_global_active_cells()
             << " cells; after 30 deg of rigid rotation the surface at "
             << angle * 180. / M_PI << " deg, straight to " << worst / R

@@ -222,7 +222,7 @@ namespace grainflow
       LA::MPI::BlockSparseMatrix preconditioner_matrix;
       /// the direct solver's operator: the whole system in one matrix
       LA::MPI::SparseMatrix direct_matrix;
-      LA::MPI::BlockVector       system_rhs;
+      LA::MPI::BlockVector  system_rhs;
       /// body force and tractions alone, to scale residuals
       LA::MPI::BlockVector load_vector;
       LA::MPI::BlockVector update;

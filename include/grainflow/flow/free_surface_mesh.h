@@ -117,11 +117,11 @@ namespace grainflow
     private:
       /// u at the quadrature points `points` of face f of a cell (any cell
       /// this rank sees)
-      using SurfaceVelocity = std::function<void(
-        const dealii::Triangulation<2>::active_cell_iterator &cell,
-        const unsigned int                                    f,
-        const std::vector<dealii::Point<2>>                  &points,
-        std::vector<dealii::Tensor<1, 2>>                    &u)>;
+      using SurfaceVelocity = std::function<
+        void(const dealii::Triangulation<2>::active_cell_iterator &cell,
+             const unsigned int                                    f,
+             const std::vector<dealii::Point<2>>                  &points,
+             std::vector<dealii::Tensor<1, 2>>                    &u)>;
 
       /// the step with the velocity on the surface faces
       double
@@ -150,7 +150,7 @@ namespace grainflow
       /// Gauss-Lobatto points on a surface face (the vertices and the
       /// middle: the flux of a Q2 velocity through the face exactly)
       const dealii::QGaussLobatto<1> face_quadrature;
-      dealii::DoFHandler<2>   dofs;
+      dealii::DoFHandler<2>          dofs;
       /// the last step's vertex displacements and their rate (ghosted)
       LA::MPI::Vector last_displacement;
       LA::MPI::Vector velocity_of_mesh;

@@ -51,13 +51,13 @@ namespace grainflow
     /// What a run did, for the log, the tests and the benchmarks.
     struct RunSummary
     {
-      dealii::types::global_dof_index             n_dofs  = 0;
-      unsigned int                                n_cells = 0;
-      std::optional<flow::FlowErrors>             errors;
-      unsigned int                                n_flow_solves = 0;
+      dealii::types::global_dof_index n_dofs  = 0;
+      unsigned int                    n_cells = 0;
+      std::optional<flow::FlowErrors> errors;
+      unsigned int                    n_flow_solves = 0;
       /// transient steps rejected (nonlinear failure) and retried halved
-      unsigned int rejected_steps = 0;
-      unsigned int                                n_time_steps  = 0;
+      unsigned int                                rejected_steps = 0;
+      unsigned int                                n_time_steps   = 0;
       std::vector<flow::NonlinearSolveStatistics> solves;
       double                                      wall_time = 0.;
 
@@ -160,7 +160,7 @@ namespace grainflow
       std::unique_ptr<rheology::CompositionField<dim>>  composition;
       std::unique_ptr<flow::FlowSolver<dim>>            flow;
       /// the moving mesh of a free surface (ALE), if the scene has one
-      std::unique_ptr<flow::FreeSurfaceMesh> free_surface;
+      std::unique_ptr<flow::FreeSurfaceMesh>            free_surface;
       std::optional<geometry::FreeSurfaceGeometry<dim>> free_surface_geometry;
       /// null when Segregation/Closure = none: no transport
       std::unique_ptr<transport::SegregationModel<dim>> segregation;
