@@ -448,9 +448,11 @@ namespace grainflow
           "solid-body rotation (Khakhar et al. 1997), for fast segregation "
           "pattern studies. full: the transient mu(I) flow with inertia "
           "(needs Flow solver/Inertia and a transient run), the free "
-          "surface moving with the grains (ALE, FreeSurfaceMesh) from the "
-          "flat start at the surface angle; flow only so far (no "
-          "segregation transport on the moving mesh).");
+          "surface moving with the grains (ALE, FreeSurfaceMesh) from a "
+          "flat surface at the surface angle in solid-body rotation; flow "
+          "only so far (no segregation transport on the moving mesh). "
+          "prm/drum_flow.prm has the settings it needs (direct linear "
+          "solver, minimum pressure; doc/scenes/drum.md).");
         prm.declare_entry("Flowing layer thickness",
                           "0.02",
                           Patterns::Double(0.),
