@@ -146,6 +146,13 @@ namespace grainflow
         = prm.get_double("Free surface stabilisation");
       p.free_surface_upwinding = prm.get_double("Free surface upwinding");
       prm.leave_subsection();
+#ifdef GRAINFLOW_USE_PETSC
+      // PETSc wants each rank's rows contiguous, which the block numbering
+      // of (u, p) is not
+      require_input(p.linear_solver != LinearSolver::direct,
+                    "Flow solver/Linear solver",
+                    "the direct solver needs the Trilinos build");
+#endif
       require_input(p.nonlinear_tolerance > 0.,
                     "Flow solver/Nonlinear tolerance",
                     "the tolerance must be positive");

@@ -7,7 +7,6 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/vector_tools.h>
 
-#include <grainflow/core/input_error.h>
 #include <grainflow/flow/flow_solver.h>
 
 namespace grainflow
@@ -210,16 +209,14 @@ namespace grainflow
       using namespace dealii;
       const IndexSet relevant = DoFTools::extract_locally_relevant_dofs(dofs);
 
-      // A block matrix whose blocks couple where `couples(c, d)` says.
-      auto make_matrix
-        = [&](LA::MPI::BlockSparseMatrix &matrix, const auto &couples)
+      // The sparsity pattern (block or not) of the couplings `couples(c, d)`
+      // says, distributed over the ranks.
+      auto make_pattern = [&](auto &dsp, const auto &couples)
       {
         Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
         for (unsigned int c = 0; c < dim + 1; ++c)
           for (unsigned int d = 0; d < dim + 1; ++d)
             coupling[c][d] = couples(c, d) ? DoFTools::always : DoFTools::none;
-        matrix.clear();
-        BlockDynamicSparsityPattern dsp(relevant_partitioning);
         DoFTools::make_sparsity_pattern(dofs,
                                         coupling,
                                         dsp,
@@ -229,6 +226,13 @@ namespace grainflow
                                                    dofs.locally_owned_dofs(),
                                                    mpi_communicator,
                                                    relevant);
+      };
+      auto make_matrix
+        = [&](LA::MPI::BlockSparseMatrix &matrix, const auto &couples)
+      {
+        matrix.clear();
+        BlockDynamicSparsityPattern dsp(relevant_partitioning);
+        make_pattern(dsp, couples);
         matrix.reinit(owned_partitioning, dsp, mpi_communicator);
       };
       // system: full velocity coupling (the Newton term couples components),
@@ -239,28 +243,10 @@ namespace grainflow
       };
       if (parameters.linear_solver == LinearSolver::direct)
       {
-#ifdef GRAINFLOW_USE_PETSC
-        // PETSc wants each rank's rows contiguous, which the block
-        // numbering of (u, p) is not
-        require_input(false,
-                      "Flow solver/Linear solver",
-                      "the direct solver needs the Trilinos build");
-#endif
-        Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
-        for (unsigned int c = 0; c < dim + 1; ++c)
-          for (unsigned int d = 0; d < dim + 1; ++d)
-            coupling[c][d]
-              = system_coupling(c, d) ? DoFTools::always : DoFTools::none;
+        // the whole system in one matrix (Trilinos: FlowSolverParameters
+        // refuses the direct solver in the PETSc build)
         DynamicSparsityPattern dsp(relevant);
-        DoFTools::make_sparsity_pattern(dofs,
-                                        coupling,
-                                        dsp,
-                                        update_constraints,
-                                        false);
-        SparsityTools::distribute_sparsity_pattern(dsp,
-                                                   dofs.locally_owned_dofs(),
-                                                   mpi_communicator,
-                                                   relevant);
+        make_pattern(dsp, system_coupling);
         direct_matrix.reinit(dofs.locally_owned_dofs(),
                              dofs.locally_owned_dofs(),
                              dsp,
