@@ -128,15 +128,17 @@ set_tests_properties(calibration_dem_to_closures PROPERTIES LABELS regression)
 
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc
-  drum/test_free_surface_mesh.cc drum/test_drum_flow.cc common/run_case.cc)
-foreach(_case D1 D2 D3)
+  drum/test_free_surface_mesh.cc drum/test_drum_flow.cc
+  drum/test_drum_full_segregation.cc common/run_case.cc
+  common/transport_case.cc common/prescribed_flow_cases.cc)
+foreach(_case D1 D2 D3 D2Full D3Full DrumALE)
   add_test(NAME drum_${_case} COMMAND drum_tests --gtest_filter=${_case}.*)
   set_tests_properties(drum_${_case} PROPERTIES LABELS regression)
 endforeach()
 add_test(NAME drum_D1_slow COMMAND drum_tests --gtest_filter=D1Slow.*)
 set_tests_properties(drum_D1_slow PROPERTIES LABELS slow)
 add_test(NAME drum_FreeSurfaceMesh
-  COMMAND drum_tests --gtest_filter=FreeSurfaceMesh.*)
+  COMMAND drum_tests --gtest_filter=FreeSurfaceMesh.*:AleTransport.*)
 set_tests_properties(drum_FreeSurfaceMesh PROPERTIES LABELS unit)
 add_test(NAME mpi_free_surface_mesh
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2

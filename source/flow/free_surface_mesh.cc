@@ -453,6 +453,24 @@ namespace grainflow
 
 
 
+    void
+    FreeSurfaceMesh::mid_step_mapping(dealii::MappingQCache<2> &mapping,
+                                      const dealii::Mapping<2> &base) const
+    {
+      const dealii::IndexSet owned = dofs.locally_owned_dofs();
+      dealii::IndexSet       relevant;
+      dealii::DoFTools::extract_locally_relevant_dofs(dofs, relevant);
+      const MPI_Comm  comm = triangulation.get_communicator();
+      LA::MPI::Vector half(owned, comm);
+      half = last_displacement;
+      half *= -0.5;
+      LA::MPI::Vector back(owned, relevant, comm);
+      back = half;
+      mapping.initialize(base, dofs, back, true);
+    }
+
+
+
     double
     FreeSurfaceMesh::area() const
     {

@@ -43,6 +43,20 @@ namespace grainflow
       return dealii::Tensor<1, 2>({std::cos(angle), std::sin(angle)});
     }
 
+    SlabWindow<2>
+    central_layer_window(const DrumGeometry &geometry)
+    {
+      SlabWindow<2> window;
+      window.origin
+        = dealii::Point<2>(geometry.surface_offset * geometry.normal());
+      window.across     = geometry.normal();
+      window.lower      = -(geometry.radius + geometry.surface_offset);
+      window.upper      = 0.;
+      window.along      = geometry.tangent();
+      window.half_width = geometry.half_length() / 7.;
+      return window;
+    }
+
     dealii::Tensor<1, 2>
     DrumGeometry::normal() const
     {
@@ -288,19 +302,9 @@ namespace grainflow
         std::optional<SlabWindow<2>>
         segregation_window() const override
         {
-          // seed 003 section 4, (4.1): the central 1/7 of the drum, binned
-          // normal to the surface from the top through the whole bed (their
-          // 185 bins of 0.2 mm span the 37 mm from the surface of the
-          // half-full drum to its wall)
-          SlabWindow<2> window;
-          window.origin
-            = dealii::Point<2>(geometry.surface_offset * geometry.normal());
-          window.across     = geometry.normal();
-          window.lower      = -(geometry.radius + geometry.surface_offset);
-          window.upper      = 0.;
-          window.along      = geometry.tangent();
-          window.half_width = geometry.half_length() / 7.;
-          return window;
+          // the initial surface's; a moving surface's is taken from its
+          // fitted line as it goes (Simulator::run_segregation)
+          return central_layer_window(geometry);
         }
 
         std::optional<dealii::Point<2>>
@@ -449,10 +453,10 @@ namespace grainflow
           "pattern studies. full: the transient mu(I) flow with inertia "
           "(needs Flow solver/Inertia and a transient run), the free "
           "surface moving with the grains (ALE, FreeSurfaceMesh) from a "
-          "flat surface at the surface angle in solid-body rotation; flow "
-          "only so far (no segregation transport on the moving mesh). "
-          "prm/drum_flow.prm has the settings it needs (direct linear "
-          "solver, minimum pressure; doc/scenes/drum.md).");
+          "flat surface at the surface angle in solid-body rotation; phi is "
+          "carried with the moving cells. prm/drum_flow.prm has the "
+          "settings it needs (direct linear solver, minimum pressure; "
+          "doc/scenes/drum.md), prm/drum_*_full.prm add segregation.");
         prm.declare_entry("Flowing layer thickness",
                           "0.02",
                           Patterns::Double(0.),

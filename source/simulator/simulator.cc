@@ -180,11 +180,6 @@ namespace grainflow
                     "the scene prescribes the flow (kinematic mode), so "
                     "there is nothing to compute without segregation: "
                     "choose a closure");
-      require_input(!transported || !free_surface,
-                    "Segregation/Closure",
-                    "segregation transport on a mesh that moves with a free "
-                    "surface is not available yet (issue 4): use the "
-                    "kinematic drum, or Closure = none for the flow alone");
       if (transported)
       {
         require_input(mixture.species.size() == 2,
@@ -270,6 +265,8 @@ namespace grainflow
           *segregation,
           *timer);
         transport->setup();
+        if (free_surface_geometry)
+          transport->set_mixture_boundaries({free_surface_geometry->surface});
         transport->set_concentration(*initial_concentration);
         if (rheology_follows_concentration())
           composition
@@ -336,58 +333,16 @@ namespace grainflow
           sample_free_surface(summary, 0., wall_clock.wall_time());
           pcout << std::endl;
         }
-        double       time      = 0.;
-        unsigned int step      = 0;
-        const double dt        = time_stepping.time_step;
-        double       step_size = dt;
-        unsigned int halvings = 0, accepted_since_halving = 0;
+        double       time = 0.;
+        unsigned int step = 0;
+        const double dt   = time_stepping.time_step;
         while (time < time_stepping.end_time * (1. - 1e-12))
         {
-          const double this_dt
-            = std::min(step_size, time_stepping.end_time - time);
           LA::MPI::BlockVector previous(flow->solution());
-          try
-          {
-            // ALE: the surface and the mesh move with the last velocity,
-            // the flow is then solved on the moved mesh
-            if (free_surface)
-            {
-              free_surface->advance(flow->dof_handler(),
-                                    flow->solution(),
-                                    this_dt);
-              flow->mesh_moved();
-              flow->set_mesh_velocity(free_surface->dof_handler(),
-                                      free_surface->mesh_velocity());
-            }
-            summary.solves.push_back(flow->solve_time_step(this_dt));
-          }
-          catch (const NumericalFailure &failure)
-          {
-            // the flow solver has gone back to the start of the step; the
-            // mesh follows, and the step is retried with half the size
-            if (free_surface)
-            {
-              free_surface->undo_last_step();
-              flow->mesh_moved();
-            }
-            if (halvings >= time_stepping.max_step_halvings)
-              throw;
-            ++halvings;
-            ++summary.rejected_steps;
-            step_size              = 0.5 * this_dt;
-            accepted_since_halving = 0;
-            pcout << "  step rejected at t = " << time << " s ("
-                  << failure.what() << "); retrying with dt = " << step_size
-                  << " s" << std::endl;
-            continue;
-          }
-          halvings = 0;
-          if (step_size < dt && ++accepted_since_halving == 4)
-          {
-            step_size              = std::min(2. * step_size, dt);
-            accepted_since_halving = 0;
-          }
-          ++summary.n_flow_solves;
+          const double         this_dt
+            = advance_flow(time_stepping.end_time - time, summary);
+          if (free_surface)
+            finish_ale_transport();
           time += this_dt;
           ++step;
 
@@ -400,16 +355,11 @@ namespace grainflow
               / this_dt;
           const double elapsed = wall_clock.wall_time();
           const double eta = elapsed / time * (time_stepping.end_time - time);
-          pcout << "  step " << step << ", t = " << time
-                << " s: " << summary.solves.back().nonlinear_iterations()
-                << " nonlinear, "
-                << summary.solves.back().total_linear_iterations()
-                << " linear iterations, change " << std::scientific
-                << std::setprecision(2) << change << std::defaultfloat
-                << ", ETA " << std::setprecision(3) << eta << " s";
-          if (free_surface)
-            sample_free_surface(summary, time, wall_clock.wall_time());
-          pcout << std::endl;
+          pcout << "  step " << step << ", t = " << time << " s: change "
+                << std::scientific << std::setprecision(2) << change
+                << std::defaultfloat << ", ETA " << std::setprecision(3) << eta
+                << " s, ";
+          report_flow_step(summary, time, elapsed);
           if (step % output_parameters.interval == 0)
           {
             output.write_fields(*flow, time, step);
@@ -426,14 +376,7 @@ namespace grainflow
         if (step % output_parameters.interval != 0)
           output.write_fields(*flow, time, step);
         if (free_surface)
-        {
-          summary.final_surface_profile
-            = flow::surface_flow_profile(*flow,
-                                         free_surface->surface_line(),
-                                         free_surface_geometry->centre,
-                                         free_surface_geometry->radius);
-          write_free_surface_output(summary, true);
-        }
+          finish_free_surface(summary);
         output.write_profiles(*flow, *the_scene, step);
       }
 
@@ -459,6 +402,104 @@ namespace grainflow
             << " linear iterations, " << summary.wall_time << " s wall"
             << std::endl;
       return summary;
+    }
+
+
+
+    template <int dim>
+    double
+    Simulator<dim>::advance_flow(const double max_step, RunSummary &summary)
+    {
+      using namespace dealii;
+      if (flow_step_size == 0.)
+        flow_step_size = time_stepping.time_step;
+      if (transport && free_surface)
+        transport->prepare_for_mesh_motion();
+      while (true)
+      {
+        const double this_dt = std::min(flow_step_size, max_step);
+        try
+        {
+          if (free_surface)
+          {
+            free_surface->advance(flow->dof_handler(),
+                                  flow->solution(),
+                                  this_dt);
+            flow->mesh_moved();
+            flow->set_mesh_velocity(free_surface->dof_handler(),
+                                    free_surface->mesh_velocity());
+          }
+          summary.solves.push_back(flow->solve_time_step(this_dt));
+        }
+        catch (const NumericalFailure &failure)
+        {
+          // the flow solver has gone back to the start of the step; the
+          // mesh follows, and the step is retried with half the size
+          if (free_surface)
+          {
+            free_surface->undo_last_step();
+            flow->mesh_moved();
+          }
+          if (halvings >= time_stepping.max_step_halvings)
+            throw;
+          ++halvings;
+          ++summary.rejected_steps;
+          flow_step_size         = 0.5 * this_dt;
+          accepted_since_halving = 0;
+          pcout << "  step rejected (" << failure.what()
+                << "); retrying with dt = " << flow_step_size << " s"
+                << std::endl;
+          continue;
+        }
+        halvings = 0;
+        if (flow_step_size < time_stepping.time_step
+            && ++accepted_since_halving == 4)
+        {
+          flow_step_size
+            = std::min(2. * flow_step_size, time_stepping.time_step);
+          accepted_since_halving = 0;
+        }
+        ++summary.n_flow_solves;
+        if (free_surface)
+        {
+          // phi's cells follow the mesh to the middle of the step, where
+          // the transport takes it (FreeSurfaceMesh::mid_step_mapping);
+          // finish_ale_transport() carries it to the new mesh
+          free_surface->mid_step_mapping(transport_mapping, MappingQ<dim>(2));
+          if (transport)
+            transport->mesh_moved();
+        }
+        return this_dt;
+      }
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::finish_ale_transport()
+    {
+      if (transport)
+        transport->prepare_for_mesh_motion();
+      transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
+      if (transport)
+        transport->mesh_moved();
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::report_flow_step(RunSummary  &summary,
+                                     const double time,
+                                     const double wall_time) const
+    {
+      pcout << summary.solves.back().nonlinear_iterations() << " nonlinear, "
+            << summary.solves.back().total_linear_iterations()
+            << " linear iterations";
+      if (free_surface)
+        sample_free_surface(summary, time, wall_time);
+      pcout << std::endl;
     }
 
 

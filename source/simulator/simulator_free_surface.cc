@@ -89,6 +89,22 @@ namespace grainflow
 
 
 
+    template <int dim>
+    void
+    Simulator<dim>::finish_free_surface(RunSummary &summary) const
+    {
+      summary.final_surface_profile
+        = flow::surface_flow_profile(*flow,
+                                     free_surface->surface_line(),
+                                     free_surface_geometry->centre,
+                                     free_surface_geometry->radius);
+      write_free_surface_output(summary, true);
+    }
+
+
+
+    template void
+    Simulator<2>::finish_free_surface(RunSummary &) const;
     template void
     Simulator<2>::sample_free_surface(RunSummary &,
                                       const double,

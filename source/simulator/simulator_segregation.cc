@@ -1,7 +1,9 @@
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
 #include <deal.II/base/utilities.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <grainflow/geometry/rotating_drum.h>
 #include <grainflow/io/atomic_file.h>
 #include <grainflow/simulator/simulator.h>
 #include <grainflow/transport/flow_field.h>
@@ -42,7 +44,8 @@ namespace grainflow
                                     io::FlowOutput<dim> &output)
     {
       using namespace dealii;
-      const auto prescribed = the_scene->prescribed_flow();
+      const Timer wall_clock(communicator);
+      const auto  prescribed = the_scene->prescribed_flow();
       // a prescribed flow is fixed: phi cannot change it
       const bool  follows = rheology_follows_concentration() && !prescribed;
       const bool  steady  = time_stepping.steady || prescribed.has_value();
@@ -82,7 +85,9 @@ namespace grainflow
         pcout << "  equal particle densities: rho_b does not follow phi\n";
       pcout << std::flush;
 
-      std::unique_ptr<transport::FlowField<dim>> flow_field;
+      // the flow that carries phi: prescribed, solved, or solved on a mesh
+      // that moves with a free surface (relative to the mesh)
+      std::unique_ptr<transport::FlowField<dim>> solved_field, flow_field;
       if (prescribed)
         flow_field = std::make_unique<transport::StreamFunctionFlowField<dim>>(
           triangulation,
@@ -91,6 +96,14 @@ namespace grainflow
           prescribed->pressure);
       else
         flow_field = std::make_unique<transport::SolvedFlowField<dim>>(*flow);
+      if (free_surface)
+      {
+        solved_field = std::move(flow_field);
+        flow_field   = std::make_unique<transport::MeshRelativeFlowField<dim>>(
+          *solved_field,
+          free_surface->dof_handler(),
+          free_surface->mesh_velocity());
+      }
       const auto write_fields = [&](const double time, const unsigned int index)
       {
         if (flow)
@@ -99,15 +112,22 @@ namespace grainflow
           output.write_fields(*flow_field, *transport, time, index);
       };
 
+      // a steady flow, or one transient step of at most `time_step`;
+      // returns the step taken
       LA::MPI::Vector phi_at_flow_solve;
       const auto      solve_flow = [&](const double time_step)
       {
-        summary.solves.push_back(time_stepping.steady
-                                   ? flow->solve_steady()
-                                   : flow->solve_time_step(time_step));
-        ++summary.n_flow_solves;
+        double taken = time_step;
+        if (time_stepping.steady)
+        {
+          summary.solves.push_back(flow->solve_steady());
+          ++summary.n_flow_solves;
+        }
+        else
+          taken = advance_flow(time_step, summary);
         transport->set_flow(*flow_field);
         phi_at_flow_solve = transport->solution();
+        return taken;
       };
 
       const auto [y_min, y_max] = extent(triangulation, 1);
@@ -118,8 +138,9 @@ namespace grainflow
                                     y_min + (y_max - y_min) * k / 20.);
       const auto velocity_profile = [&]()
       {
+        // (a drum's free surface is its own profile: surface_profile.csv)
         std::vector<double> u;
-        if (flow)
+        if (flow && !free_surface)
           for (const auto &v : flow->point_values(profile_points))
             u.push_back(v.velocity[0]);
         return u;
@@ -132,8 +153,24 @@ namespace grainflow
       default_window.across[1] = 1.;
       default_window.lower     = y_min;
       default_window.upper     = y_max;
-      const SlabWindow<dim> window
+      const SlabWindow<dim> scene_window
         = the_scene->segregation_window().value_or(default_window);
+      // under a moving free surface, the window of its fitted line now
+      const auto window = [&]()
+      {
+        if (!free_surface)
+          return scene_window;
+        const flow::SurfaceLine line = free_surface->surface_line();
+        geometry::DrumGeometry  drum;
+        drum.radius = free_surface_geometry->radius;
+        drum.angle  = line.angle;
+        drum.surface_offset
+          = (line.centre - free_surface_geometry->centre) * drum.normal();
+        drum.rotation_rate    = 0.;
+        SlabWindow<dim> moved = geometry::central_layer_window(drum);
+        moved.origin += free_surface_geometry->centre;
+        return moved;
+      };
       const auto centre          = the_scene->rotation_centre();
       const auto initial_centres = transport->centres_of_mass(1);
       // <phi> of S (seed 003 (4.1)): the mass of phi over the volume, which
@@ -145,7 +182,7 @@ namespace grainflow
       {
         const auto centres = transport->centres_of_mass(1);
         const auto bins
-          = transport->bin_averages(window, transport_parameters.n_bins);
+          = transport->bin_averages(window(), transport_parameters.n_bins);
         const auto radial = centre ? transport->species_means(
                               [&](const Point<dim> &x)
                               {
@@ -174,6 +211,12 @@ namespace grainflow
       summary.initial_velocity_profile = velocity_profile();
       write_fields(0., 0);
       sample(0.);
+      if (free_surface)
+      {
+        pcout << "  t = 0";
+        sample_free_surface(summary, 0., wall_clock.wall_time());
+        pcout << std::endl;
+      }
 
       double time = 0., flow_time = 0.,
              next_sample = output_parameters.sampling_interval;
@@ -186,11 +229,14 @@ namespace grainflow
         double advance_to = time_stepping.end_time;
         if (!steady)
         {
-          const double dt_flow
-            = std::min(time_stepping.time_step, time_stepping.end_time - time);
-          solve_flow(dt_flow);
-          flow_time += dt_flow;
+          flow_time += solve_flow(time_stepping.end_time - time);
           advance_to = flow_time;
+          pcout << "  flow step " << summary.n_flow_solves
+                << ", t = " << flow_time << " s: ";
+          report_flow_step(summary, flow_time, wall_clock.wall_time());
+          if (free_surface
+              && summary.n_flow_solves % output_parameters.interval == 0)
+            write_free_surface_output(summary, false);
         }
         do
         {
@@ -220,7 +266,12 @@ namespace grainflow
               solve_flow(0.);
           }
         } while (time < advance_to * (1. - 1e-12));
+        if (free_surface)
+          finish_ale_transport();
       }
+      // the fields at the end need the flow's cache on the final mesh
+      if (free_surface)
+        transport->set_flow(*flow_field);
       summary.n_transport_steps      = step;
       summary.final_velocity_profile = velocity_profile();
       summary.final_centres          = transport->centres_of_mass(1);
@@ -228,6 +279,8 @@ namespace grainflow
       // the line profiles of the final flow (none in the kinematic mode)
       if (flow)
         output.write_profiles(*flow, *the_scene, output_index);
+      if (free_surface)
+        finish_free_surface(summary);
 
       // fits at the end: S* (seed 003 (4.2)) and alpha (seed 002 (12))
       std::vector<double> t, S, alpha;
@@ -278,13 +331,17 @@ namespace grainflow
           output_parameters.directory + "/segregation_profiles.csv",
           [&](std::ostream &out)
           {
+            const SlabWindow<dim> last = window();
             out << "# time [s], then mean phi of species 0 in "
                 << transport_parameters.n_bins << " slabs of s = (x - ("
-                << window.origin << ")) . (" << window.across << ") from "
-                << window.lower << " to " << window.upper << " m";
-            if (std::isfinite(window.half_width))
-              out << ", within " << window.half_width << " m along ("
-                  << window.along << ")";
+                << last.origin << ")) . (" << last.across << ") from "
+                << last.lower << " to " << last.upper << " m";
+            if (std::isfinite(last.half_width))
+              out << ", within " << last.half_width << " m along ("
+                  << last.along << ")";
+            if (free_surface)
+              out << " (at the end: the window follows the free surface's "
+                     "fitted line)";
             out << "\n" << std::setprecision(8);
             const std::size_t n      = summary.segregation.size();
             const std::size_t stride = std::max<std::size_t>(1, n / 200);

@@ -1,5 +1,6 @@
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <grainflow/transport/flow_field.h>
@@ -166,6 +167,7 @@ namespace grainflow
       {
         states[q].velocity          = u[q];
         states[q].shear_rate        = std::sqrt(2. * strain[q] * strain[q]);
+        states[q].divergence        = trace(strain[q]);
         states[q].pressure          = p[q];
         states[q].pressure_gradient = grad_p[q];
       }
@@ -173,8 +175,52 @@ namespace grainflow
 
 
 
+    template <int dim>
+    MeshRelativeFlowField<dim>::MeshRelativeFlowField(
+      const FlowField<dim>          &flow,
+      const dealii::DoFHandler<dim> &mesh_dofs,
+      const LA::MPI::Vector         &mesh_velocity)
+        : flow(flow)
+        , mesh_dofs(mesh_dofs)
+        , mesh_velocity(mesh_velocity)
+    {
+    }
+
+
+
+    template <int dim>
+    void
+    MeshRelativeFlowField<dim>::evaluate(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim>         &reference_points,
+      const std::vector<dealii::Point<dim>> &points,
+      std::vector<FlowPointState<dim>>      &states) const
+    {
+      using namespace dealii;
+      flow.evaluate(cell, reference_points, points, states);
+      const typename DoFHandler<dim>::active_cell_iterator mesh_cell(
+        &cell->get_triangulation(),
+        cell->level(),
+        cell->index(),
+        &mesh_dofs);
+      // shape values do not depend on the mapping: Q1 is enough
+      FEValues<dim> fe_values(StaticMappingQ1<dim>::mapping,
+                              mesh_dofs.get_fe(),
+                              reference_points,
+                              update_values);
+      fe_values.reinit(mesh_cell);
+      std::vector<Tensor<1, dim>> w(reference_points.size());
+      fe_values[FEValuesExtractors::Vector(0)]
+        .get_function_values(mesh_velocity, w);
+      for (unsigned int q = 0; q < w.size(); ++q)
+        states[q].velocity -= w[q];
+    }
+
+
+
     template class PrescribedFlowField<2>;
     template class StreamFunctionFlowField<2>;
     template class SolvedFlowField<2>;
+    template class MeshRelativeFlowField<2>;
   } // namespace transport
 } // namespace grainflow

@@ -1,6 +1,9 @@
+#include <deal.II/base/mpi.h>
 #include <deal.II/fe/fe_values.h>
 
 #include <grainflow/transport/transport_solver.h>
+
+#include <algorithm>
 
 namespace grainflow
 {
@@ -25,6 +28,7 @@ namespace grainflow
         m.shear_rate        = 0.5 * (a.shear_rate + b.shear_rate);
         m.pressure          = 0.5 * (a.pressure + b.pressure);
         m.pressure_gradient = 0.5 * (a.pressure_gradient + b.pressure_gradient);
+        m.divergence        = 0.5 * (a.divergence + b.divergence);
         return m;
       }
     } // namespace
@@ -51,6 +55,53 @@ namespace grainflow
       // which is what conserves mass.
       const unsigned int n   = fe.n_dofs_per_cell();
       const unsigned int n_q = face_quadrature.size();
+
+      // Boundaries the mixture crosses (set_mixture_boundaries): what
+      // flows out leaves at its value inside; what flows in brings back what
+      // went out, at phi_in = S_out / Q_in (S_out the outflow of phi, Q_in
+      // the inflow of the mixture): the mixture that left through the
+      // surface where it is not material, near the contact points, is put
+      // back where the surface takes it in, as FreeSurfaceMesh's uniform
+      // shift puts back its volume. phi's mass is then kept exactly; a
+      // uniform phi stays uniform up to Q_out / Q_in - 1 (the wall's and
+      // div u_h's share of the surface's net flux).
+      const auto crossed = [&](const auto &cell, const unsigned int f)
+      {
+        return cell->at_boundary(f) && !cell->has_periodic_neighbor(f)
+               && std::find(mixture_boundaries.begin(),
+                            mixture_boundaries.end(),
+                            cell->face(f)->boundary_id())
+                    != mixture_boundaries.end();
+      };
+      double inflow_concentration = 0.;
+      if (!mixture_boundaries.empty())
+      {
+        double out[2] = {0., 0.}; // S_out, Q_in
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+            for (const unsigned int f : cell->face_indices())
+              if (crossed(cell, f))
+              {
+                ev.face.reinit(cell, f);
+                ev.face.get_function_values(phi_ghosted, ev.phi_minus);
+                const auto &flow_here
+                  = flow_cache[cell->active_cell_index()].faces[f];
+                for (unsigned int q = 0; q < n_q; ++q)
+                {
+                  const double un
+                    = flow_here[q].velocity * ev.face.normal_vector(q);
+                  out[un > 0. ? 0 : 1]
+                    += (un > 0. ? ev.phi_minus[q] : -1.) * un * ev.face.JxW(q);
+                }
+              }
+        Utilities::MPI::sum(ArrayView<const double>(out, 2),
+                            communicator,
+                            ArrayView<double>(out, 2));
+        // (clamped: bounded at the price of the balance, only when nearly
+        // pure phi = 1 leaves faster than the mixture comes back)
+        inflow_concentration = out[1] > 0. ? std::min(1., out[0] / out[1]) : 0.;
+      }
+
       for (const auto &cell : dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -58,8 +109,13 @@ namespace grainflow
         const unsigned int index = cell->active_cell_index();
         ev.local                 = 0.;
 
-        // Volume term: integral of F(phi) . grad v + s v, with
-        // F = phi u + phi (1 - phi) V (T1).
+        // Volume term: integral of F(phi) . grad v + (s + phi div u) v,
+        // with F = phi u + phi (1 - phi) V (T1). T1's div u = 0 makes
+        // div(phi u) = u . grad phi; the phi div u term keeps that for a
+        // discrete u whose divergence is not zero pointwise (a solved flow),
+        // so a uniform phi stays uniform, at the price of a mass error
+        // integral of phi div u_h that vanishes with it (zero for the
+        // prescribed flows).
         ev.cell.reinit(cell);
         ev.cell.get_function_values(phi_ghosted, ev.phi);
         const auto &flow    = flow_cache[index].volume;
@@ -74,9 +130,10 @@ namespace grainflow
           const Tensor<1, dim> flux
             = c * flow[q].velocity
               + c * (1. - c) * closure.velocity_scale(point);
-          const double s = source == nullptr
-                             ? 0.
-                             : source->value(ev.cell.quadrature_point(q));
+          const double s
+            = (source == nullptr ? 0.
+                                 : source->value(ev.cell.quadrature_point(q)))
+              + c * flow[q].divergence;
           for (unsigned int i = 0; i < n; ++i)
             ev.local(i) += (flux * ev.cell.shape_grad(i, q)
                             + s * ev.cell.shape_value(i, q))
@@ -86,12 +143,29 @@ namespace grainflow
         // Interior and periodic faces: local Lax-Friedrichs flux
         //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
         // alpha >= |dF/dphi . n| = |u.n + (1 - 2 phi) V.n|, with the flow
-        // state averaged over the two sides. Walls and free surfaces: zero
-        // total normal flux, no term at all.
+        // state averaged over the two sides. Boundaries the mixture crosses:
+        // phi- u.n. Walls: zero total normal flux, no term at all.
         for (const unsigned int f : cell->face_indices())
         {
           if (cell->at_boundary(f) && !cell->has_periodic_neighbor(f))
+          {
+            if (!crossed(cell, f))
+              continue;
+            ev.face.reinit(cell, f);
+            ev.face.get_function_values(phi_ghosted, ev.phi_minus);
+            const auto &flow_here = flow_cache[index].faces[f];
+            for (unsigned int q = 0; q < n_q; ++q)
+            {
+              const double un
+                = flow_here[q].velocity * ev.face.normal_vector(q);
+              const double flux
+                = (un > 0. ? ev.phi_minus[q] : inflow_concentration) * un;
+              for (unsigned int i = 0; i < n; ++i)
+                ev.local(i)
+                  -= flux * ev.face.shape_value(i, q) * ev.face.JxW(q);
+            }
             continue;
+          }
           const auto         neighbor = cell->neighbor_or_periodic_neighbor(f);
           const unsigned int nf       = cell->has_periodic_neighbor(f)
                                           ? cell->periodic_neighbor_face_no(f)
@@ -148,6 +222,17 @@ namespace grainflow
     void
     TransportSolver<dim>::apply_inverse_mass(LA::MPI::Vector &rate) const
     {
+      apply_cell_blocks(inverse_mass, rate);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::apply_cell_blocks(
+      const std::vector<dealii::FullMatrix<double>> &blocks,
+      LA::MPI::Vector                               &rate) const
+    {
       using namespace dealii;
       const unsigned int                   n = fe.n_dofs_per_cell();
       std::vector<types::global_dof_index> indices(n);
@@ -158,7 +243,7 @@ namespace grainflow
           cell->get_dof_indices(indices);
           for (unsigned int i = 0; i < n; ++i)
             local(i) = rate(indices[i]);
-          inverse_mass[cell->active_cell_index()].vmult(result, local);
+          blocks[cell->active_cell_index()].vmult(result, local);
           for (unsigned int i = 0; i < n; ++i)
             rate(indices[i]) = result(i);
         }
@@ -327,6 +412,10 @@ namespace grainflow
                                                      LA::MPI::Vector &);
     template void
     TransportSolver<2>::apply_inverse_mass(LA::MPI::Vector &) const;
+    template void
+    TransportSolver<2>::apply_cell_blocks(
+      const std::vector<dealii::FullMatrix<double>> &,
+      LA::MPI::Vector &) const;
     template void
     TransportSolver<2>::apply_limiter(LA::MPI::Vector &);
     template double

@@ -147,52 +147,11 @@ namespace grainflow
       ghosted_phi.reinit(owned_dofs, relevant_dofs, communicator);
       kinetic_stress_field.reinit(owned_dofs, relevant_dofs, communicator);
 
-      // The mass matrix of discontinuous elements is block diagonal: keep
-      // the inverse of each owned cell's block.
-      inverse_mass.assign(triangulation.n_active_cells(), FullMatrix<double>());
-      shape_integrals.assign(triangulation.n_active_cells(), Vector<double>());
-      cell_volumes.assign(triangulation.n_active_cells(), 0.);
-      FEValues<dim>      fe_values(mapping,
-                              fe,
-                              cell_quadrature,
-                              update_values | update_JxW_values);
-      const unsigned int n = fe.n_dofs_per_cell();
-      FullMatrix<double> local(n, n);
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          fe_values.reinit(cell);
-          local = 0.;
-          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-            for (unsigned int i = 0; i < n; ++i)
-              for (unsigned int j = 0; j < n; ++j)
-                local(i, j) += fe_values.shape_value(i, q)
-                               * fe_values.shape_value(j, q) * fe_values.JxW(q);
-          const unsigned int index = cell->active_cell_index();
-          inverse_mass[index].reinit(n, n);
-          inverse_mass[index].invert(local);
-          shape_integrals[index].reinit(n);
-          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-          {
-            cell_volumes[index] += fe_values.JxW(q);
-            for (unsigned int i = 0; i < n; ++i)
-              shape_integrals[index](i)
-                += fe_values.shape_value(i, q) * fe_values.JxW(q);
-          }
-        }
       ones.reinit(owned_dofs, communicator);
-      ones         = 1.;
-      shape_masses = ones;
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          std::vector<types::global_dof_index> indices(n);
-          cell->get_dof_indices(indices);
-          for (unsigned int i = 0; i < n; ++i)
-            shape_masses(indices[i])
-              = shape_integrals[cell->active_cell_index()](i);
-        }
-      shape_masses.compress(VectorOperation::insert);
+      ones = 1.;
+      moments.reinit(owned_dofs, communicator);
+      compute_cell_geometry();
+      const unsigned int n = fe.n_dofs_per_cell();
       work.assign(9, LA::MPI::Vector(owned_dofs, communicator));
       limiter_shape_values.reinit(limiter_points.size(), n);
       for (unsigned int k = 0; k < limiter_points.size(); ++k)
@@ -207,6 +166,97 @@ namespace grainflow
       flow_cache.assign(triangulation.n_active_cells(), CellFlow());
       kinetic_stress_cache.assign(triangulation.n_active_cells(),
                                   CellKineticStress());
+      have_flow = false;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::compute_cell_geometry()
+    {
+      using namespace dealii;
+      // The mass matrix of discontinuous elements is block diagonal: keep
+      // each owned cell's block and its inverse.
+      cell_mass.assign(triangulation.n_active_cells(), FullMatrix<double>());
+      inverse_mass.assign(triangulation.n_active_cells(), FullMatrix<double>());
+      shape_integrals.assign(triangulation.n_active_cells(), Vector<double>());
+      cell_volumes.assign(triangulation.n_active_cells(), 0.);
+      FEValues<dim>                        fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_JxW_values);
+      const unsigned int                   n = fe.n_dofs_per_cell();
+      std::vector<types::global_dof_index> indices(n);
+      shape_masses = ones;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          fe_values.reinit(cell);
+          const unsigned int  index = cell->active_cell_index();
+          FullMatrix<double> &local = cell_mass[index];
+          local.reinit(n, n);
+          shape_integrals[index].reinit(n);
+          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+          {
+            cell_volumes[index] += fe_values.JxW(q);
+            for (unsigned int i = 0; i < n; ++i)
+            {
+              shape_integrals[index](i)
+                += fe_values.shape_value(i, q) * fe_values.JxW(q);
+              for (unsigned int j = 0; j < n; ++j)
+                local(i, j) += fe_values.shape_value(i, q)
+                               * fe_values.shape_value(j, q) * fe_values.JxW(q);
+            }
+          }
+          inverse_mass[index].reinit(n, n);
+          inverse_mass[index].invert(local);
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < n; ++i)
+            shape_masses(indices[i]) = shape_integrals[index](i);
+        }
+      shape_masses.compress(VectorOperation::insert);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::set_mixture_boundaries(
+      const std::vector<dealii::types::boundary_id> &boundaries)
+    {
+      mixture_boundaries = boundaries;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::prepare_for_mesh_motion()
+    {
+      moments = phi;
+      apply_cell_blocks(cell_mass, moments);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::mesh_moved()
+    {
+      // The ALE form of (T1) for a basis that moves with the cells is
+      // d/dt (M phi) = R(phi; u - w), w the mesh velocity: the change of
+      // M over the step is applied here, R with u - w on the moved cells
+      // by the steps that follow (a mesh-frozen splitting: first order in
+      // the mesh motion per step, exactly conservative cell by cell). A
+      // cell that shrank holds its mass in less volume, so its average may
+      // leave [0, 1] by about dt |div w| until the step's div w term
+      // brings it back; the limiter keeps the point values at the average.
+      compute_cell_geometry();
+      phi = moments;
+      apply_inverse_mass(phi);
+      apply_limiter(phi);
+      update_ghosts();
       have_flow = false;
     }
 

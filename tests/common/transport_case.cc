@@ -49,6 +49,7 @@ namespace grainflow
                 dealii::TimerOutput::wall_times)
     {
       make_mesh(triangulation);
+      mapping.initialize(dealii::MappingQ<2>(1), triangulation);
       solver = std::make_unique<transport::TransportSolver<2>>(
         transport::TransportParameters::parse_parameters(setup.prm),
         triangulation,

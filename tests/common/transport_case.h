@@ -5,6 +5,7 @@
 #include <deal.II/base/timer.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/fe/mapping_q.h>
+#include <deal.II/fe/mapping_q_cache.h>
 
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
@@ -61,10 +62,11 @@ namespace grainflow
 
       SegregationSetup                                setup;
       dealii::parallel::distributed::Triangulation<2> triangulation;
-      dealii::MappingQ<2>                             mapping;
-      dealii::TimerOutput                             timer;
-      std::unique_ptr<transport::TransportSolver<2>>  solver;
-      double                                          time = 0.;
+      /// Q1, its points cached (a moving-mesh test may move them)
+      dealii::MappingQCache<2>                       mapping;
+      dealii::TimerOutput                            timer;
+      std::unique_ptr<transport::TransportSolver<2>> solver;
+      double                                         time = 0.;
     };
 
     /**

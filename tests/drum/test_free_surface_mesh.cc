@@ -1,9 +1,15 @@
 // The ALE mesh of the drum's free surface (issue 4, FreeSurfaceMesh): the
 // kinematic condition moves the surface with the material, the contact
 // points slide along the wall, the interior follows by harmonic extension,
-// and the granular area is conserved.
+// and the granular area is conserved; phi transported on that mesh
+// (TransportSolver::mesh_moved, MeshRelativeFlowField) keeps its mass and
+// its shape.
 #include <grainflow/flow/free_surface_mesh.h>
 #include <grainflow/geometry/mesh.h>
+#include <grainflow/transport/flow_field.h>
+
+#include "common/prescribed_flow_cases.h"
+#include "common/transport_case.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/mpi.h>
@@ -147,4 +153,125 @@ TEST_F(FreeSurfaceMesh, FlowAlongTheSurfaceMovesNothing)
   for (unsigned int k = 0; k < 5; ++k)
     largest = std::max(largest, mesh->advance(along, 0.01));
   EXPECT_LT(largest, 1e-14 * R);
+}
+
+
+
+namespace
+{
+  /// phi_0 + a Gaussian bump of amplitude a about `centre`, turned by
+  /// `angle` about the origin
+  class TurnedBump : public dealii::Function<2>
+  {
+  public:
+    TurnedBump(const double phi_0, const double a, const double angle)
+        : phi_0(phi_0)
+        , a(a)
+        , angle(angle)
+    {
+    }
+    double
+    value(const dealii::Point<2> &p, const unsigned int = 0) const override
+    {
+      // back to where the point was before the turn
+      const dealii::Point<2> q(std::cos(angle) * p[0] + std::sin(angle) * p[1],
+                               -std::sin(angle) * p[0]
+                                 + std::cos(angle) * p[1]);
+      const dealii::Point<2> centre(0.012, -0.012);
+      return phi_0 + a * std::exp(-q.distance_square(centre) / (0.006 * 0.006));
+    }
+
+  private:
+    const double phi_0, a, angle;
+  };
+
+  struct AleResult
+  {
+    double mass_change, l2_error, lower, upper;
+  };
+
+  /// phi_0 (TurnedBump(phi_0, a, 0)) carried by the bed's rigid rotation
+  /// through 30 degrees in `steps` steps of the moving mesh: the surface
+  /// vertices move by u . n only and the interior by the harmonic
+  /// extension, so the cells do not turn with the grains and u - w is not
+  /// zero
+  AleResult
+  turn_on_moving_mesh(const double a, const unsigned int steps)
+  {
+    geometry::BoundaryNames           names;
+    grainflow::testing::TransportCase c(
+      grainflow::testing::gravity_partition_parameters(0., 0., 1),
+      [&](auto &tria)
+      {
+        make_drum(tria, names);
+      },
+      dealii::Tensor<1, 2>({0., -1.}));
+    flow::FreeSurfaceMesh mesh(c.triangulation,
+                               names.at("surface"),
+                               names.at("wall"),
+                               dealii::Point<2>(),
+                               R);
+    const double          omega = 1., turn = 30. * M_PI / 180.,
+                 dt = turn / omega / steps;
+    const auto rotation
+      = std::make_shared<Velocity>(omega, dealii::Tensor<1, 2>());
+    const transport::PrescribedFlowField<2>   flow(rotation, nullptr, nullptr);
+    const transport::MeshRelativeFlowField<2> relative(flow,
+                                                       mesh.dof_handler(),
+                                                       mesh.mesh_velocity());
+    c.solver->set_concentration(TurnedBump(0.5, a, 0.));
+    const double mass_0 = c.solver->total_mass();
+    for (unsigned int k = 0; k < steps; ++k)
+    {
+      c.solver->prepare_for_mesh_motion();
+      mesh.advance(*rotation, dt);
+      // the step on the mesh at its middle, then phi onto the new mesh
+      mesh.mid_step_mapping(c.mapping, dealii::MappingQ<2>(1));
+      c.solver->mesh_moved();
+      c.solver->set_flow(relative);
+      c.run_to((k + 1) * dt);
+      c.solver->prepare_for_mesh_motion();
+      c.mapping.initialize(dealii::MappingQ<2>(1), c.triangulation);
+      c.solver->mesh_moved();
+    }
+    const auto bounds = c.solver->bounds();
+    return {(c.solver->total_mass() - mass_0) / mass_0,
+            c.solver->l2_error(TurnedBump(0.5, a, turn)),
+            bounds.first,
+            bounds.second};
+  }
+} // namespace
+
+
+
+TEST(AleTransport, UniformPhiStaysUniformAndMassIsKept)
+{
+  // the ALE form of T1 for a uniform phi: each cell's mass follows its
+  // volume change (mesh_moved) and the div w of u - w undoes it
+  const AleResult r = turn_on_moving_mesh(0., 50);
+  std::cout << "ALE transport, uniform phi over 30 degrees: mass change "
+            << r.mass_change << ", phi in [" << r.lower << ", " << r.upper
+            << "]" << std::endl;
+  EXPECT_LT(std::abs(r.mass_change), 1e-13);
+  // measured 8.3e-4 (what the wall's w . n leaks at the middle of the step);
+  // taken on the new mesh instead of the middle one: 0.25
+  EXPECT_NEAR(r.lower, 0.5, 1e-3);
+  EXPECT_NEAR(r.upper, 0.5, 1e-3);
+}
+
+
+
+TEST(AleTransport, BumpTurnsWithTheBed)
+{
+  const AleResult coarse = turn_on_moving_mesh(0.4, 50);
+  std::cout << "ALE transport, bump over 30 degrees: mass change "
+            << coarse.mass_change << ", L2 error " << coarse.l2_error
+            << std::endl;
+  EXPECT_LT(std::abs(coarse.mass_change), 1e-13);
+  EXPECT_GE(coarse.lower, 0.);
+  EXPECT_LE(coarse.upper, 1.);
+  // the bump's L2 norm is a s sqrt(pi/2) = 3.0e-3; its error after the turn
+  // was 1.0e-5 (0.3 %) when measured, 8.9e-4 with the step on the new mesh
+  const double norm = 0.4 * 0.006 * std::sqrt(M_PI / 2.);
+  EXPECT_LT(coarse.l2_error, 0.01 * norm);
 }

@@ -8,6 +8,7 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q_cache.h>
 
 #include <grainflow/core/linear_algebra.h>
 
@@ -105,6 +106,19 @@ namespace grainflow
       {
         return velocity_of_mesh;
       }
+
+      /**
+       * Set `mapping` (a cache of `base`'s support points) to the mesh at
+       * the middle of the last step: every support point moved back by half
+       * the step's displacement. An ALE transport step taken there has each
+       * cell's volume change over the step equal to the integral of div w
+       * (the discrete geometric conservation law): on the new mesh the
+       * wall's chords have turned by half the step's rotation, so w . n
+       * (the secant's) leaks through the wall at first order.
+       */
+      void
+      mid_step_mapping(dealii::MappingQCache<2> &mapping,
+                       const dealii::Mapping<2> &base) const;
 
       /// the area of the mesh (MappingQ2: the wall's curvature counts)
       double

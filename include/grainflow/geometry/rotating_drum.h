@@ -5,6 +5,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <grainflow/core/slab_window.h>
+
 namespace grainflow
 {
   namespace geometry
@@ -35,6 +37,16 @@ namespace grainflow
       double
       half_length() const;
     };
+
+    /**
+     * Where seed 003 (4.1) samples S(t) under a flat surface: the central
+     * 1/7 of the surface, binned normal to it from the surface through the
+     * bed to the wall (their 185 bins of 0.2 mm span the 37 mm from the
+     * surface of the half-full drum to its wall). The drum's centre is the
+     * origin.
+     */
+    SlabWindow<2>
+    central_layer_window(const DrumGeometry &geometry);
 
     /**
      * The kinematic flow of continuum drum models (Khakhar, McCarthy &

@@ -126,6 +126,30 @@ namespace grainflow
       /// the time loop of a run with segregation transport
       void
       run_segregation(RunSummary &summary, io::FlowOutput<dim> &output);
+      /**
+       * One transient flow step of at most `max_step`. ALE: the surface and
+       * the mesh first move with the last velocity, the flow is then solved
+       * on the moved mesh, and phi follows the moved cells
+       * (TransportSolver::mesh_moved()). A step whose nonlinear solve fails
+       * goes back (flow and mesh) and is retried with half the step, at
+       * most Time stepping/Maximum step halvings times in a row; after four
+       * accepted steps a halved step size doubles again. The solve's
+       * statistics go into `summary`; returns the step taken.
+       */
+      double
+      advance_flow(const double max_step, RunSummary &summary);
+      /// after the transport's steps over a flow step on the mesh at its
+      /// middle: phi (and the mapping) onto the step's new mesh
+      void
+      finish_ale_transport();
+      /// the log line of a flow step's solve (and of the free surface)
+      void
+      report_flow_step(RunSummary  &summary,
+                       const double time,
+                       const double wall_time) const;
+      /// surface_profile.csv and drum_flow.csv at the end of a run
+      void
+      finish_free_surface(RunSummary &summary) const;
       /// the free surface now: a sample into `summary` and the log
       void
       sample_free_surface(RunSummary  &summary,
@@ -170,6 +194,10 @@ namespace grainflow
       /// reinit, which dominated the transport step in the drum)
       dealii::MappingQCache<dim>                       transport_mapping;
       std::unique_ptr<transport::TransportSolver<dim>> transport;
+      /// advance_flow()'s next step size and how it got there
+      double       flow_step_size         = 0.;
+      unsigned int halvings               = 0;
+      unsigned int accepted_since_halving = 0;
       /// made once the input is known good: a timer destroyed while an
       /// InputError unwinds would print a warning over the message
       std::unique_ptr<dealii::TimerOutput> timer;

@@ -28,6 +28,10 @@ namespace grainflow
       double                 shear_rate = 0.;
       double                 pressure   = 0.;
       dealii::Tensor<1, dim> pressure_gradient;
+      /// div u of the flow itself (not of u - w): zero for the prescribed
+      /// flows, small but not zero for a solved Taylor-Hood one (its
+      /// incompressibility holds against the pressure space only)
+      double divergence = 0.;
     };
 
     /**
@@ -128,6 +132,36 @@ namespace grainflow
 
     private:
       const flow::FlowSolver<dim> &flow;
+    };
+
+    /**
+     * A flow seen from a moving mesh (ALE, issue 4): the velocity of `flow`
+     * minus the mesh velocity w, the rest unchanged. On cells that move
+     * with w, phi is carried across their faces by u - w (the ALE form of
+     * T1, see TransportSolver::mesh_moved()); at a free surface that moves
+     * with the grains (u - w) . n vanishes, as the zero-flux condition
+     * there assumes. w is a finite-element field on the same triangulation
+     * (ghosted), evaluated at the same reference points.
+     */
+    template <int dim>
+    class MeshRelativeFlowField : public FlowField<dim>
+    {
+    public:
+      MeshRelativeFlowField(const FlowField<dim>          &flow,
+                            const dealii::DoFHandler<dim> &mesh_dofs,
+                            const LA::MPI::Vector         &mesh_velocity);
+
+      void
+      evaluate(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>         &reference_points,
+        const std::vector<dealii::Point<dim>> &points,
+        std::vector<FlowPointState<dim>>      &states) const override;
+
+    private:
+      const FlowField<dim>          &flow;
+      const dealii::DoFHandler<dim> &mesh_dofs;
+      const LA::MPI::Vector         &mesh_velocity;
     };
   } // namespace transport
 } // namespace grainflow

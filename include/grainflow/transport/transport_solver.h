@@ -89,6 +89,32 @@ namespace grainflow
       void
       set_flow(const FlowField<dim> &flow);
 
+      /**
+       * Boundaries the mixture crosses: a free surface that the mesh
+       * follows only approximately (its vertices move with u . n, the flow
+       * between them is quadratic and a step newer), so (u - w) . n is
+       * small there but not zero. phi leaves and enters with the mixture at
+       * its value inside (a uniform phi stays uniform); the segregation and
+       * diffusion fluxes are zero (the species do not separate across it).
+       * The mass of phi then follows the granular area, which the surface
+       * keeps (FreeSurfaceMesh). Elsewhere: zero total flux.
+       */
+      void
+      set_mixture_boundaries(
+        const std::vector<dealii::types::boundary_id> &boundaries);
+
+      /// A mesh that moves (ALE, issue 4), in two calls. Before the
+      /// vertices move: keep each cell's moments M_K phi_K (M_K its mass
+      /// matrix, the basis moving with the cell).
+      void
+      prepare_for_mesh_motion();
+      /// After they have moved and the mapping follows them: recompute the
+      /// cells' geometry and take phi_K = M_K(new)^{-1} (M_K(old) phi_K),
+      /// so every cell keeps its mass of phi exactly; set_flow() must
+      /// follow, with the flow relative to the mesh (MeshRelativeFlowField).
+      void
+      mesh_moved();
+
       /// A volume source s(x, t) of (T1) (manufactured solutions, T3).
       void
       set_source(dealii::Function<dim> *source);
@@ -195,6 +221,14 @@ namespace grainflow
       /// v <- M^{-1} v, block by block
       void
       apply_inverse_mass(LA::MPI::Vector &v) const;
+      /// v <- B v for a block-diagonal B given cell by cell
+      void
+      apply_cell_blocks(const std::vector<dealii::FullMatrix<double>> &blocks,
+                        LA::MPI::Vector                               &v) const;
+      /// the cells' mass matrices, their inverses, shape integrals and
+      /// volumes on the mapping's current points
+      void
+      compute_cell_geometry();
       void
       apply_limiter(LA::MPI::Vector &phi);
       /// SSP-RK3 in Shu-Osher form: D = 0
@@ -262,7 +296,10 @@ namespace grainflow
       LA::MPI::Vector phi;
       LA::MPI::Vector ghosted_phi;
 
+      std::vector<dealii::FullMatrix<double>> cell_mass;
       std::vector<dealii::FullMatrix<double>> inverse_mass;
+      /// M phi kept by prepare_for_mesh_motion()
+      LA::MPI::Vector moments;
       /// integral of each shape function over each owned cell, and the
       /// cell volume: the cell average is sum_j phi_j w_j / |K|
       std::vector<dealii::Vector<double>> shape_integrals;
@@ -305,8 +342,9 @@ namespace grainflow
       std::unique_ptr<Evaluators> evaluators;
       bool                        diffusion_active = false;
 
-      dealii::Function<dim> *source = nullptr;
-      TransportStatistics    stats;
+      std::vector<dealii::types::boundary_id> mixture_boundaries;
+      dealii::Function<dim>                  *source = nullptr;
+      TransportStatistics                     stats;
     };
 
     /// The mixture properties (R3)-(R4) from the transported phi, for the

@@ -1,0 +1,121 @@
+// Segregation in the rotating drum in the full mode (VALIDATION.md D2, D3):
+// phi carried on the mesh that moves with the free surface (ALE, issue 4)
+// by the solved transient mu(I) flow. Mass is kept cell by cell, a uniform
+// mixture stays uniform through the start-up avalanche (the largest mesh
+// motion of the run), and the patterns go the way of the kinematic mode's.
+#include "common/run_case.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+using grainflow::testing::make_case;
+using grainflow::testing::set_entry;
+
+namespace
+{
+  /// the mean r^2 of the mixture in the half-full 36 mm drum: R^2/2
+  constexpr double mean_r2 = 0.5 * 0.036 * 0.036;
+
+  /// a full-mode drum case on the mesh of 3 cells along the radius (216
+  /// cells) for `end_time` seconds, its key numbers printed
+  grainflow::simulator::RunSummary
+  run_full(const std::string &name,
+           const std::string &prm,
+           const std::string &end_time,
+           const std::string &overrides = "")
+  {
+    const auto s
+      = make_case(prm,
+                  set_entry("Scene/Rotating drum/Cells along radius", "3")
+                    + set_entry("Time stepping/End time", end_time) + overrides)
+          ->run();
+    const auto &first = s.segregation.front(), &last = s.segregation.back();
+    const auto &surface = s.free_surface.back();
+    std::cout << name << ": " << s.n_cells << " cells, " << s.n_flow_solves
+              << " flow steps (" << s.rejected_steps << " rejected), "
+              << s.n_transport_steps << " transport steps, " << s.wall_time
+              << " s wall; angle " << surface.angle << " deg, area drift "
+              << surface.area / s.free_surface.front().area - 1.
+              << "; S(end) = " << last.segregation_index
+              << "; mean r^2 of species 0: " << first.radial_moments.first
+              << " -> " << last.radial_moments.first
+              << " m^2, of species 1: " << first.radial_moments.second << " -> "
+              << last.radial_moments.second << " m^2; mass drift "
+              << (last.mass - first.mass) / first.mass << std::endl;
+    return s;
+  }
+} // namespace
+
+
+
+// No segregation velocity (b_k = b_c = 0: S3's diffusion only) between
+// identical species: phi = 1/2 is a steady state of T1, so what moves it is
+// the scheme. Over the first second the surface avalanches from 30 degrees
+// and the mesh moves the most. Measured (216 cells): phi in [0.483, 0.546],
+// the bins under the surface within 0.025 of 1/2 (the surface's inflow
+// brings back phi at S_out / Q_in, 1/2 only when Q_in = Q_out), mass of phi
+// kept to 2.7e-5 (the phi div u_h term). Before the step was taken on the
+// mid-step mesh and the surface let the mixture through, the bins were off
+// by 0.31.
+TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
+{
+  const auto s
+    = run_full("uniform on the moving mesh",
+               "prm/drum_size_segregation_full.prm",
+               "1",
+               set_entry("Mixture/Particle diameters", "2e-3, 2e-3")
+                 + set_entry("Segregation/Kinetic stress partition/b_k", "0")
+                 + set_entry("Output/Sampling interval", "0.1"));
+  double deviation = 0.;
+  for (const auto &sample : s.segregation)
+    for (const double b : sample.bins)
+      deviation = std::max(deviation, std::abs(b - 0.5));
+  std::cout << "uniform on the moving mesh: max |bin - 1/2| = " << deviation
+            << std::endl;
+  // the surface has moved: the start-up avalanche lowers the angle
+  EXPECT_LT(s.free_surface.back().angle, 29.5);
+  const double mass_0 = s.segregation.front().mass;
+  for (const auto &sample : s.segregation)
+    EXPECT_NEAR(sample.mass, mass_0, 1e-4 * mass_0);
+  EXPECT_LT(deviation, 0.03);
+}
+
+
+
+TEST(D2Full, LargeGrainsGoToThePeriphery)
+{
+  const auto  s     = run_full("D2 full",
+                          "prm/drum_size_segregation_full.prm",
+                          "6",
+                          set_entry("Output/Sampling interval", "0.1"));
+  const auto &first = s.segregation.front(), &last = s.segregation.back();
+  // large (species 0) outwards, small inwards, by more than 5 % of the
+  // mean r^2 of the mixture, as in the kinematic mode (D2.*)
+  EXPECT_GT(last.radial_moments.first - first.radial_moments.first,
+            0.05 * mean_r2);
+  EXPECT_LT(last.radial_moments.second - first.radial_moments.second,
+            -0.05 * mean_r2);
+  EXPECT_GT(last.segregation_index, 0.1);
+  // kept but for the phi div u_h term (DrumALE above)
+  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-3);
+  EXPECT_LT(std::abs(s.free_surface.back().area / s.free_surface.front().area
+                     - 1.),
+            1e-3);
+}
+
+
+
+TEST(D3Full, LargeDenserGrainsGoToTheCore)
+{
+  const auto  s     = run_full("D3 full",
+                          "prm/drum_density_reversal_full.prm",
+                          "6",
+                          set_entry("Output/Sampling interval", "0.1"));
+  const auto &first = s.segregation.front(), &last = s.segregation.back();
+  EXPECT_LT(last.radial_moments.first - first.radial_moments.first,
+            -0.05 * mean_r2);
+  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-3);
+}
