@@ -102,20 +102,22 @@ namespace grainflow
         inflow_concentration = out[1] > 0. ? std::min(1., out[0] / out[1]) : 0.;
       }
 
+      // integral of phi div u_h and of phi (1 - phi)
+      double balance[2] = {0., 0.};
       for (const auto &cell : dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
           continue;
         const unsigned int index = cell->active_cell_index();
         ev.local                 = 0.;
+        ev.mixed                 = 0.;
 
         // Volume term: integral of F(phi) . grad v + (s + phi div u) v,
         // with F = phi u + phi (1 - phi) V (T1). T1's div u = 0 makes
         // div(phi u) = u . grad phi; the phi div u term keeps that for a
         // discrete u whose divergence is not zero pointwise (a solved flow),
-        // so a uniform phi stays uniform, at the price of a mass error
-        // integral of phi div u_h that vanishes with it (zero for the
-        // prescribed flows).
+        // so a uniform phi stays uniform. Its integral, the mass it would
+        // make, is taken back below in proportion to phi (1 - phi).
         ev.cell.reinit(cell);
         ev.cell.get_function_values(phi_ghosted, ev.phi);
         const auto &flow    = flow_cache[index].volume;
@@ -134,10 +136,16 @@ namespace grainflow
             = (source == nullptr ? 0.
                                  : source->value(ev.cell.quadrature_point(q)))
               + c * flow[q].divergence;
+          const double mixed = std::max(c * (1. - c), 0.);
+          balance[0] += c * flow[q].divergence * ev.cell.JxW(q);
+          balance[1] += mixed * ev.cell.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
+          {
             ev.local(i) += (flux * ev.cell.shape_grad(i, q)
                             + s * ev.cell.shape_value(i, q))
                            * ev.cell.JxW(q);
+            ev.mixed(i) += mixed * ev.cell.shape_value(i, q) * ev.cell.JxW(q);
+          }
         }
 
         // Interior and periodic faces: local Lax-Friedrichs flux
@@ -211,9 +219,25 @@ namespace grainflow
         }
         cell->get_dof_indices(ev.indices);
         for (unsigned int i = 0; i < n; ++i)
-          residual(ev.indices[i]) = ev.local(i);
+        {
+          residual(ev.indices[i])      = ev.local(i);
+          mixed_moments(ev.indices[i]) = ev.mixed(i);
+        }
       }
       residual.compress(VectorOperation::insert);
+      mixed_moments.compress(VectorOperation::insert);
+
+      // The mass the phi div u_h term made, integral of phi div u_h, taken
+      // back where the mixture is mixed: - lambda phi (1 - phi) with lambda
+      // = integral of phi div u_h / integral of phi (1 - phi). phi's mass
+      // is kept, a uniform phi gets lambda phi (1 - phi) = phi times the
+      // mean of div u_h (which is the surface's net flux, about zero), and
+      // pure regions get nothing, so the bounds hold.
+      Utilities::MPI::sum(ArrayView<const double>(balance, 2),
+                          communicator,
+                          ArrayView<double>(balance, 2));
+      if (balance[0] != 0. && balance[1] > 0.)
+        residual.add(-balance[0] / balance[1], mixed_moments);
     }
 
 

@@ -128,6 +128,7 @@ namespace grainflow
         , phi_minus(face_quadrature.size())
         , phi_plus(face_quadrature.size())
         , local(fe.n_dofs_per_cell())
+        , mixed(fe.n_dofs_per_cell())
         , indices(fe.n_dofs_per_cell())
     {
     }
@@ -150,6 +151,7 @@ namespace grainflow
       ones.reinit(owned_dofs, communicator);
       ones = 1.;
       moments.reinit(owned_dofs, communicator);
+      mixed_moments.reinit(owned_dofs, communicator);
       compute_cell_geometry();
       const unsigned int n = fe.n_dofs_per_cell();
       work.assign(9, LA::MPI::Vector(owned_dofs, communicator));

@@ -57,7 +57,7 @@ namespace
 // and the mesh moves the most. Measured (216 cells): phi in [0.483, 0.546],
 // the bins under the surface within 0.025 of 1/2 (the surface's inflow
 // brings back phi at S_out / Q_in, 1/2 only when Q_in = Q_out), mass of phi
-// kept to 2.7e-5 (the phi div u_h term). Before the step was taken on the
+// kept to 2e-16. Before the step was taken on the
 // mid-step mesh and the surface let the mixture through, the bins were off
 // by 0.31.
 TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
@@ -79,7 +79,7 @@ TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
   EXPECT_LT(s.free_surface.back().angle, 29.5);
   const double mass_0 = s.segregation.front().mass;
   for (const auto &sample : s.segregation)
-    EXPECT_NEAR(sample.mass, mass_0, 1e-4 * mass_0);
+    EXPECT_NEAR(sample.mass, mass_0, 1e-12 * mass_0);
   EXPECT_LT(deviation, 0.03);
 }
 
@@ -99,8 +99,7 @@ TEST(D2Full, LargeGrainsGoToThePeriphery)
   EXPECT_LT(last.radial_moments.second - first.radial_moments.second,
             -0.05 * mean_r2);
   EXPECT_GT(last.segregation_index, 0.1);
-  // kept but for the phi div u_h term (DrumALE above)
-  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-3);
+  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
   EXPECT_LT(std::abs(s.free_surface.back().area / s.free_surface.front().area
                      - 1.),
             1e-3);
@@ -117,5 +116,5 @@ TEST(D3Full, LargeDenserGrainsGoToTheCore)
   const auto &first = s.segregation.front(), &last = s.segregation.back();
   EXPECT_LT(last.radial_moments.first - first.radial_moments.first,
             -0.05 * mean_r2);
-  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-3);
+  EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
 }

@@ -300,6 +300,8 @@ namespace grainflow
       std::vector<dealii::FullMatrix<double>> inverse_mass;
       /// M phi kept by prepare_for_mesh_motion()
       LA::MPI::Vector moments;
+      /// integral of phi (1 - phi) v per dof (assemble_hyperbolic_residual)
+      LA::MPI::Vector mixed_moments;
       /// integral of each shape function over each owned cell, and the
       /// cell volume: the cell average is sum_j phi_j w_j / |K|
       std::vector<dealii::Vector<double>> shape_integrals;
@@ -336,7 +338,7 @@ namespace grainflow
         dealii::FEFaceValues<dim>                    face;
         dealii::FEFaceValues<dim>                    neighbor_face;
         std::vector<double>                          phi, phi_minus, phi_plus;
-        dealii::Vector<double>                       local;
+        dealii::Vector<double>                       local, mixed;
         std::vector<dealii::types::global_dof_index> indices;
       };
       std::unique_ptr<Evaluators> evaluators;
