@@ -457,15 +457,11 @@ namespace grainflow
     FreeSurfaceMesh::mid_step_mapping(dealii::MappingQCache<2> &mapping,
                                       const dealii::Mapping<2> &base) const
     {
-      const dealii::IndexSet owned = dofs.locally_owned_dofs();
-      dealii::IndexSet       relevant;
-      dealii::DoFTools::extract_locally_relevant_dofs(dofs, relevant);
-      const MPI_Comm  comm = triangulation.get_communicator();
-      LA::MPI::Vector half(owned, comm);
-      half = last_displacement;
-      half *= -0.5;
-      LA::MPI::Vector back(owned, relevant, comm);
-      back = half;
+      // (MappingQCache imports the ghosts itself from an owned vector)
+      LA::MPI::Vector back(dofs.locally_owned_dofs(),
+                           triangulation.get_communicator());
+      back = last_displacement;
+      back *= -0.5;
       mapping.initialize(base, dofs, back, true);
     }
 

@@ -304,6 +304,8 @@ namespace grainflow
                                                   tau_min,
                                                   tau_max);
 
+      // (collective under a free surface: every rank fits the line)
+      const SlabWindow<dim> last = window();
       if (Utilities::MPI::this_mpi_process(communicator) == 0)
       {
         io::write_atomically(
@@ -331,7 +333,6 @@ namespace grainflow
           output_parameters.directory + "/segregation_profiles.csv",
           [&](std::ostream &out)
           {
-            const SlabWindow<dim> last = window();
             out << "# time [s], then mean phi of species 0 in "
                 << transport_parameters.n_bins << " slabs of s = (x - ("
                 << last.origin << ")) . (" << last.across << ") from "

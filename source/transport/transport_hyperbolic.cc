@@ -73,7 +73,7 @@ namespace grainflow
                             cell->face(f)->boundary_id())
                     != mixture_boundaries.end();
       };
-      double inflow_concentration = 0.;
+      double inflow_concentration = 0., outflow_scale = 1.;
       if (!mixture_boundaries.empty())
       {
         double out[2] = {0., 0.}; // S_out, Q_in
@@ -97,13 +97,17 @@ namespace grainflow
         Utilities::MPI::sum(ArrayView<const double>(out, 2),
                             communicator,
                             ArrayView<double>(out, 2));
-        // (clamped: bounded at the price of the balance, only when nearly
-        // pure phi = 1 leaves faster than the mixture comes back)
+        // when more phi leaves than the returning mixture can hold
+        // (S_out > Q_in, nearly pure phi = 1 leaving faster than the mixture
+        // comes back), the inflow is pure and the outflow of phi is scaled
+        // down to what returns, so the balance and the bounds both hold
         inflow_concentration = out[1] > 0. ? std::min(1., out[0] / out[1]) : 0.;
+        outflow_scale        = out[0] > out[1] ? out[1] / out[0] : 1.;
       }
 
       // integral of phi div u_h and of phi (1 - phi)
-      double balance[2] = {0., 0.};
+      double     balance[2] = {0., 0.};
+      const bool advective  = !mixture_boundaries.empty();
       for (const auto &cell : dofs.active_cell_iterators())
       {
         if (!cell->is_locally_owned())
@@ -117,7 +121,9 @@ namespace grainflow
         // div(phi u) = u . grad phi; the phi div u term keeps that for a
         // discrete u whose divergence is not zero pointwise (a solved flow),
         // so a uniform phi stays uniform. Its integral, the mass it would
-        // make, is taken back below in proportion to phi (1 - phi).
+        // make, is taken back below in proportion to phi (1 - phi). Only
+        // with a free surface (mixture boundaries): the fixed, closed meshes
+        // of the chutes keep the conservative form as it was.
         ev.cell.reinit(cell);
         ev.cell.get_function_values(phi_ghosted, ev.phi);
         const auto &flow    = flow_cache[index].volume;
@@ -135,9 +141,10 @@ namespace grainflow
           const double s
             = (source == nullptr ? 0.
                                  : source->value(ev.cell.quadrature_point(q)))
-              + c * flow[q].divergence;
+              + (advective ? c * flow[q].divergence : 0.);
           const double mixed = std::max(c * (1. - c), 0.);
-          balance[0] += c * flow[q].divergence * ev.cell.JxW(q);
+          balance[0]
+            += (advective ? c * flow[q].divergence : 0.) * ev.cell.JxW(q);
           balance[1] += mixed * ev.cell.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
           {
@@ -166,8 +173,9 @@ namespace grainflow
             {
               const double un
                 = flow_here[q].velocity * ev.face.normal_vector(q);
-              const double flux
-                = (un > 0. ? ev.phi_minus[q] : inflow_concentration) * un;
+              const double flux = (un > 0. ? outflow_scale * ev.phi_minus[q]
+                                           : inflow_concentration)
+                                  * un;
               for (unsigned int i = 0; i < n; ++i)
                 ev.local(i)
                   -= flux * ev.face.shape_value(i, q) * ev.face.JxW(q);

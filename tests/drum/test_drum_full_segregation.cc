@@ -4,6 +4,7 @@
 // mixture stays uniform through the start-up avalanche (the largest mesh
 // motion of the run), and the patterns go the way of the kinematic mode's.
 #include "common/run_case.h"
+#include "drum/drum_case.h"
 
 #include <gtest/gtest.h>
 
@@ -11,42 +12,26 @@
 #include <cmath>
 #include <iostream>
 
-using grainflow::testing::make_case;
 using grainflow::testing::set_entry;
 
 namespace
 {
-  /// the mean r^2 of the mixture in the half-full 36 mm drum: R^2/2
-  constexpr double mean_r2 = 0.5 * 0.036 * 0.036;
-
   /// a full-mode drum case on the mesh of 3 cells along the radius (216
-  /// cells) for `end_time` seconds, its key numbers printed
+  /// cells) for `end_time` seconds
   grainflow::simulator::RunSummary
   run_full(const std::string &name,
            const std::string &prm,
            const std::string &end_time,
            const std::string &overrides = "")
   {
-    const auto s
-      = make_case(prm,
-                  set_entry("Scene/Rotating drum/Cells along radius", "3")
-                    + set_entry("Time stepping/End time", end_time) + overrides)
-          ->run();
-    const auto &first = s.segregation.front(), &last = s.segregation.back();
-    const auto &surface = s.free_surface.back();
-    std::cout << name << ": " << s.n_cells << " cells, " << s.n_flow_solves
-              << " flow steps (" << s.rejected_steps << " rejected), "
-              << s.n_transport_steps << " transport steps, " << s.wall_time
-              << " s wall; angle " << surface.angle << " deg, area drift "
-              << surface.area / s.free_surface.front().area - 1.
-              << "; S(end) = " << last.segregation_index
-              << "; mean r^2 of species 0: " << first.radial_moments.first
-              << " -> " << last.radial_moments.first
-              << " m^2, of species 1: " << first.radial_moments.second << " -> "
-              << last.radial_moments.second << " m^2; mass drift "
-              << (last.mass - first.mass) / first.mass << std::endl;
-    return s;
+    return grainflow::testing::run_drum_case(
+      name,
+      prm,
+      end_time,
+      set_entry("Scene/Rotating drum/Cells along radius", "3") + overrides);
   }
+
+  constexpr double mean_r2 = grainflow::testing::drum_mean_r2;
 } // namespace
 
 

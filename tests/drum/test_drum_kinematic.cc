@@ -3,47 +3,35 @@
 // conservation, and a uniform mixture staying uniform in the
 // divergence-free prescribed flow.
 #include "common/run_case.h"
+#include "drum/drum_case.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
 
-using grainflow::testing::make_case;
 using grainflow::testing::set_entry;
 
 namespace
 {
-  /// the mean r^2 of the mixture in the half-full 36 mm drum: R^2/2
-  constexpr double mean_r2 = 0.5 * 0.036 * 0.036;
-
   /// a drum case for `end_time` seconds on the coarse mesh (424 cells: the
   /// tests check directions and conservation, which do not need the
-  /// resolution of the prm cases), with its key numbers printed
+  /// resolution of the prm cases)
   grainflow::simulator::RunSummary
   run_drum(const std::string &name,
            const std::string &prm,
            const std::string &end_time,
            const std::string &overrides = "")
   {
-    const auto s
-      = make_case(prm,
-                  set_entry("Time stepping/End time", end_time)
-                    + set_entry("Scene/Refinement level", "0") + overrides)
-          ->run();
-    const auto &first = s.segregation.front(), &last = s.segregation.back();
-    const auto &fit = s.segregation_index_fit;
-    std::cout << name << ": " << s.n_transport_steps
-              << " transport steps, S(end) = " << last.segregation_index
-              << ", fit S_f = " << fit.final_value
-              << ", tau_c = " << fit.time_scale
-              << " s; mean r^2 of species 0: " << first.radial_moments.first
-              << " -> " << last.radial_moments.first
-              << " m^2, of species 1: " << first.radial_moments.second << " -> "
-              << last.radial_moments.second << " m^2; mass drift "
-              << std::abs(last.mass - first.mass) / first.mass << std::endl;
-    return s;
+    return grainflow::testing::run_drum_case(name,
+                                             prm,
+                                             end_time,
+                                             set_entry("Scene/Refinement level",
+                                                       "0")
+                                               + overrides);
   }
+
+  constexpr double mean_r2 = grainflow::testing::drum_mean_r2;
 } // namespace
 
 

@@ -102,8 +102,17 @@ TEST(TransportParallel, KinematicDrumOnTwoRanksEqualsOneRank)
   const std::string prm       = "prm/drum_size_segregation.prm";
   const std::string overrides = set_entry("Time stepping/End time", "1")
                                 + set_entry("Scene/Refinement level", "0");
-  const auto  p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
-  const auto  s = make_case(prm, overrides, MPI_COMM_SELF)->run();
+  const auto p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
+  // each rank's serial run writes its own files
+  const std::string own_output
+    = std::string(GRAINFLOW_TEST_OUTPUT) + "/serial_"
+      + std::to_string(
+        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
+  const auto s
+    = make_case(prm,
+                overrides + set_entry("Output/Directory", own_output),
+                MPI_COMM_SELF)
+        ->run();
   const auto &a = p.segregation.back(), &b = s.segregation.back();
   std::cout << "drum on 2 ranks / 1 rank: steps " << p.n_transport_steps
             << " / " << s.n_transport_steps << ", S " << a.segregation_index
@@ -157,4 +166,47 @@ TEST(DrumFlowParallel, FullDrumOnTwoRanksEqualsOneRank)
   EXPECT_NEAR(a.area, b.area, 1e-10 * b.area);
   EXPECT_NEAR(a.peak_surface_speed, b.peak_surface_speed, 1e-6);
   EXPECT_LT(max_du / max_u, 1e-5);
+}
+
+
+
+TEST(DrumFlowParallel, FullDrumSegregationOnTwoRanksEqualsOneRank)
+{
+  // D2 on the moving mesh: the moments and the mid-step mapping of the
+  // ALE transport, the surface's recirculation and the phi div u_h balance
+  // (global sums) across the partition
+  ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
+    << "run this test with mpirun -np 2";
+  const std::string prm = "prm/drum_size_segregation_full.prm";
+  const std::string overrides
+    = set_entry("Scene/Rotating drum/Cells along radius", "3")
+      + set_entry("Time stepping/End time", "0.2")
+      + set_entry("Output/Sampling interval", "0.05");
+  const auto p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
+  // each rank's serial run writes its own files
+  const std::string own_output
+    = std::string(GRAINFLOW_TEST_OUTPUT) + "/serial_"
+      + std::to_string(
+        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
+  const auto s
+    = make_case(prm,
+                overrides + set_entry("Output/Directory", own_output),
+                MPI_COMM_SELF)
+        ->run();
+  const auto &a = p.segregation.back(), &b = s.segregation.back();
+  std::cout << "full drum segregation on 2 ranks / 1 rank: transport steps "
+            << p.n_transport_steps << " / " << s.n_transport_steps << ", S "
+            << a.segregation_index << " / " << b.segregation_index
+            << ", mean r^2 of species 0 " << a.radial_moments.first << " / "
+            << b.radial_moments.first << ", mass " << a.mass << " / " << b.mass
+            << std::endl;
+  EXPECT_EQ(p.n_transport_steps, s.n_transport_steps);
+  EXPECT_NEAR(a.mass, b.mass, 1e-12 * b.mass);
+  EXPECT_NEAR(a.segregation_index, b.segregation_index, 1e-8);
+  EXPECT_NEAR(a.radial_moments.first,
+              b.radial_moments.first,
+              1e-10 * b.radial_moments.first);
+  EXPECT_NEAR(a.radial_moments.second,
+              b.radial_moments.second,
+              1e-10 * b.radial_moments.second);
 }
