@@ -341,8 +341,6 @@ namespace grainflow
           LA::MPI::BlockVector previous(flow->solution());
           const double         this_dt
             = advance_flow(time_stepping.end_time - time, summary);
-          if (free_surface)
-            finish_ale_transport();
           time += this_dt;
           ++step;
 
@@ -460,14 +458,13 @@ namespace grainflow
           accepted_since_halving = 0;
         }
         ++summary.n_flow_solves;
-        if (free_surface)
+        if (free_surface && transport)
         {
           // phi's cells follow the mesh to the middle of the step, where
           // the transport takes it (FreeSurfaceMesh::mid_step_mapping);
           // finish_ale_transport() carries it to the new mesh
           free_surface->mid_step_mapping(transport_mapping, MappingQ<dim>(2));
-          if (transport)
-            transport->mesh_moved();
+          transport->mesh_moved();
         }
         return this_dt;
       }
@@ -479,11 +476,9 @@ namespace grainflow
     void
     Simulator<dim>::finish_ale_transport()
     {
-      if (transport)
-        transport->prepare_for_mesh_motion();
+      transport->prepare_for_mesh_motion();
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
-      if (transport)
-        transport->mesh_moved();
+      transport->mesh_moved();
     }
 
 
