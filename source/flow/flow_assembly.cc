@@ -95,7 +95,7 @@ namespace grainflow
         std::vector<dealii::Tensor<2, dim>> velocity_gradient;
         std::vector<dealii::Tensor<1, dim>> velocity, mesh_velocity,
           old_velocity, older_velocity, face_velocity;
-        std::vector<double>                          pressure;
+        std::vector<double>                          pressure, face_pressure;
         std::vector<double>                          diameter, density;
         std::vector<dealii::Tensor<1, dim>>          phi_u;
         std::vector<dealii::Tensor<2, dim>>          grad_phi_u;
@@ -362,6 +362,74 @@ namespace grainflow
                         * scratch.face_values.JxW(q);
                     copy.rhs(i) += contribution;
                     copy.load(i) += contribution;
+                  }
+                }
+              }
+
+        // Coulomb walls (PHYSICS.md R8): the traction -mu_w p_+ s / r
+        // against the slip s = (I - n n)(u - U_w), r = sqrt(|s|^2 + s_0^2).
+        // -R gains its work on v; the Picard operator lags the slip
+        // coefficient mu_w p_+ / r, Newton adds the derivatives of s / r and
+        // of p_+.
+        for (const auto f : cell->face_indices())
+          if (cell->at_boundary(f))
+            for (const auto &wall : conditions.friction_wall)
+              if (cell->face(f)->boundary_id() == wall.boundary)
+              {
+                auto &face = scratch.face_values;
+                face.reinit(cell, f);
+                const unsigned int n_face_q = face.n_quadrature_points;
+                scratch.face_velocity.resize(n_face_q);
+                scratch.face_pressure.resize(n_face_q);
+                face[velocities].get_function_values(ghosted_solution,
+                                                     scratch.face_velocity);
+                face[pressure_extractor]
+                  .get_function_values(ghosted_solution, scratch.face_pressure);
+                for (unsigned int q = 0; q < n_face_q; ++q)
+                {
+                  const Tensor<1, dim> &n = face.normal_vector(q);
+                  const auto tangential   = [&n](const Tensor<1, dim> &a)
+                  {
+                    return a - (a * n) * n;
+                  };
+                  Tensor<1, dim> wall_velocity;
+                  for (unsigned int d = 0; d < dim; ++d)
+                    wall_velocity[d]
+                      = wall.velocity->value(face.quadrature_point(q), d);
+                  const Tensor<1, dim> slip
+                    = tangential(scratch.face_velocity[q] - wall_velocity);
+                  const double r       = std::sqrt(slip.norm_square()
+                                             + wall.slip_regularisation
+                                                 * wall.slip_regularisation);
+                  const bool   pressed = scratch.face_pressure[q] > 0.;
+                  const double beta
+                    = pressed ? wall.friction * scratch.face_pressure[q] / r
+                              : 0.;
+                  const double JxW = face.JxW(q);
+                  for (unsigned int k = 0; k < n_dofs; ++k)
+                  {
+                    scratch.phi_u[k] = face[velocities].value(k, q);
+                    scratch.phi_p[k] = face[pressure_extractor].value(k, q);
+                  }
+                  for (unsigned int i = 0; i < n_dofs; ++i)
+                    copy.rhs(i) -= beta * (slip * scratch.phi_u[i]) * JxW;
+                  if (!assemble_matrix)
+                    continue;
+                  for (unsigned int j = 0; j < n_dofs; ++j)
+                  {
+                    const Tensor<1, dim> slip_j = tangential(scratch.phi_u[j]);
+                    for (unsigned int i = 0; i < n_dofs; ++i)
+                    {
+                      const double slip_i = slip * scratch.phi_u[i];
+                      double       entry  = beta * (slip_j * scratch.phi_u[i]);
+                      if (newton && pressed)
+                        entry += wall.friction
+                                 * (scratch.phi_p[j]
+                                    - scratch.face_pressure[q] * (slip * slip_j)
+                                        / (r * r))
+                                 * slip_i / r;
+                      copy.matrix(i, j) += entry * JxW;
+                    }
                   }
                 }
               }

@@ -45,6 +45,47 @@ namespace grainflow
 
 
     template <int dim>
+    double
+    FlowSolver<dim>::mean_wall_slip() const
+    {
+      using namespace dealii;
+      const QGauss<dim - 1>       quadrature(fe.degree + 1);
+      FEFaceValues<dim>           face(mapping_q,
+                             fe,
+                             quadrature,
+                             update_values | update_normal_vectors
+                               | update_quadrature_points | update_JxW_values);
+      std::vector<Tensor<1, dim>> u(quadrature.size());
+      double                      slip_integral = 0., length = 0.;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const auto f : cell->face_indices())
+            for (const auto &wall : conditions.friction_wall)
+              if (cell->at_boundary(f)
+                  && cell->face(f)->boundary_id() == wall.boundary)
+              {
+                face.reinit(cell, f);
+                face[FEValuesExtractors::Vector(0)]
+                  .get_function_values(ghosted_solution, u);
+                for (unsigned int q = 0; q < quadrature.size(); ++q)
+                {
+                  Tensor<1, dim> s = u[q];
+                  for (unsigned int d = 0; d < dim; ++d)
+                    s[d] -= wall.velocity->value(face.quadrature_point(q), d);
+                  const Tensor<1, dim> &n = face.normal_vector(q);
+                  slip_integral += (s - (s * n) * n).norm() * face.JxW(q);
+                  length += face.JxW(q);
+                }
+              }
+      length = Utilities::MPI::sum(length, mpi_communicator);
+      return length > 0.
+               ? Utilities::MPI::sum(slip_integral, mpi_communicator) / length
+               : 0.;
+    }
+
+
+
+    template <int dim>
     rheology::ViscosityEvaluation
     FlowSolver<dim>::evaluate_viscosity(
       const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
@@ -167,6 +208,8 @@ namespace grainflow
 
     template FlowErrors
     FlowSolver<2>::compute_errors(const dealii::Function<2> &) const;
+    template double
+    FlowSolver<2>::mean_wall_slip() const;
     template rheology::ViscosityEvaluation
     FlowSolver<2>::evaluate_viscosity(
       const dealii::Triangulation<2>::active_cell_iterator &,

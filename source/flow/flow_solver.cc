@@ -147,7 +147,17 @@ namespace grainflow
     void
     FlowSolver<dim>::mesh_moved()
     {
+      // a normal-flux constraint eliminates the velocity component along
+      // the larger component of the normal, which can change as a wall
+      // vertex slides: the sparsity pattern follows the constrained set
+      const dealii::IndexSet constrained_before = constrained_dofs();
       setup_constraints();
+      // (collective: every rank rebuilds if one's set changed)
+      if (dealii::Utilities::MPI::max(constrained_dofs() != constrained_before
+                                        ? 1
+                                        : 0,
+                                      mpi_communicator))
+        setup_matrices();
       solution_constraints.distribute(current_solution);
       ghosted_solution = current_solution;
     }
@@ -196,8 +206,39 @@ namespace grainflow
                                                  update_constraints,
                                                  ComponentMask(mask));
       }
+      // Coulomb walls: u . n = U_w . n (the update: u . n = 0); the normal
+      // is the mapped one, so the constraint follows a curved wall
+      for (const auto &wall : conditions.friction_wall)
+      {
+        const std::map<types::boundary_id, const Function<dim> *> velocity{
+          {wall.boundary, wall.velocity.get()}};
+        VectorTools::compute_nonzero_normal_flux_constraints(
+          dofs,
+          0,
+          {wall.boundary},
+          velocity,
+          solution_constraints,
+          mapping_q);
+        VectorTools::compute_no_normal_flux_constraints(dofs,
+                                                        0,
+                                                        {wall.boundary},
+                                                        update_constraints,
+                                                        mapping_q);
+      }
       solution_constraints.close();
       update_constraints.close();
+    }
+
+
+
+    template <int dim>
+    dealii::IndexSet
+    FlowSolver<dim>::constrained_dofs() const
+    {
+      dealii::IndexSet constrained(dofs.n_dofs());
+      for (const auto &line : update_constraints.get_lines())
+        constrained.add_index(line.index);
+      return constrained;
     }
 
 

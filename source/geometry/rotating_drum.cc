@@ -176,6 +176,9 @@ namespace grainflow
             , rotation_rpm(prm.get_double("Rotation rate"))
             , flow_model(prm.get("Flow model"))
             , layer_thickness(prm.get_double("Flowing layer thickness"))
+            , wall_condition(prm.get("Wall condition"))
+            , wall_friction(prm.get_double("Wall friction"))
+            , slip_regularisation(prm.get_double("Slip speed regularisation"))
             , cells_along_radius(prm.get_integer("Cells along radius"))
             , mesh_file(prm.get("Mesh file"))
             , gravity_magnitude(context.gravity)
@@ -217,6 +220,18 @@ namespace grainflow
                         "the kinematic layer must be thinner than the bed "
                         "under the middle of the surface, R + c = "
                           + std::to_string(bed_depth) + " m");
+          require_input(wall_condition == "no slip" || flow_model == "full",
+                        section + "Wall condition",
+                        "a Coulomb wall needs the full flow model (the "
+                        "kinematic flow is prescribed, its wall is no slip)");
+          require_input(wall_condition == "no slip"
+                          || (wall_friction > 0. && slip_regularisation > 0.),
+                        section
+                          + (wall_friction > 0. ? "Slip speed regularisation"
+                                                : "Wall friction"),
+                        "a Coulomb wall needs mu_w > 0 and a slip speed "
+                        "scale s_0 > 0 (mu_w = 0 is a free-slip wall, on "
+                        "which the bed would not turn)");
         }
 
         BoundaryNames
@@ -259,14 +274,21 @@ namespace grainflow
         FlowBoundaryConditions<2>
         flow_boundary_conditions(const BoundaryNames &names) const override
         {
-          // the wall moves with the drum, u = Omega e_z x x (no slip); the
-          // surface is traction free (no entry), and in the full mode it
-          // moves with the material
+          // the wall moves with the drum, U_w = Omega e_z x x: the grains
+          // stick to it (no slip) or slide along it under Coulomb friction
+          // (PHYSICS.md R8); the surface is traction free (no entry), and in
+          // the full mode it moves with the material
           FlowBoundaryConditions<2> conditions;
           if (flow_model == "full")
             conditions.free_surface.push_back(names.at("surface"));
-          conditions.velocity.push_back(
-            {names.at("wall"), solid_body_rotation(), {true, true}});
+          if (wall_condition == "Coulomb")
+            conditions.friction_wall.push_back({names.at("wall"),
+                                                solid_body_rotation(),
+                                                wall_friction,
+                                                slip_regularisation});
+          else
+            conditions.velocity.push_back(
+              {names.at("wall"), solid_body_rotation(), {true, true}});
           return conditions;
         }
 
@@ -358,6 +380,11 @@ namespace grainflow
           else
             s << ", full flow: mu(I) with inertia under a free surface that "
                  "moves with the grains (ALE)";
+          if (wall_condition == "Coulomb")
+            s << ", Coulomb wall: mu_w = " << wall_friction
+              << ", slip regularised below " << slip_regularisation << " m/s";
+          else
+            s << ", no-slip wall";
           return s.str();
         }
 
@@ -411,6 +438,8 @@ namespace grainflow
         const double       fill_fraction, rotation_rpm;
         const std::string  flow_model;
         const double       layer_thickness;
+        const std::string  wall_condition;
+        const double       wall_friction, slip_regularisation;
         const unsigned int cells_along_radius;
         const std::string  mesh_file;
         const double       gravity_magnitude, bulk_density;
@@ -465,6 +494,27 @@ namespace grainflow
                           "003 figure 1c: the velocity vanishes about 20 mm "
                           "below the surface); along the surface it is the "
                           "same fraction of the bed depth.");
+        prm.declare_entry(
+          "Wall condition",
+          "no slip",
+          Patterns::Selection("no slip|Coulomb"),
+          "Full flow model: no slip (the grains turn with the wall) or "
+          "Coulomb (no flow through the wall, the grains slide along it "
+          "where the tangential stress would exceed mu_w p; PHYSICS.md R8).");
+        prm.declare_entry("Wall friction",
+                          "0.5",
+                          Patterns::Double(0.),
+                          "Coulomb wall: the wall friction coefficient mu_w "
+                          "(the drum turns the bed only if mu_w exceeds "
+                          "about tan of the surface angle; below, the bed "
+                          "slips).");
+        prm.declare_entry("Slip speed regularisation",
+                          "1e-3",
+                          Patterns::Double(0.),
+                          "Coulomb wall: the slip speed s_0 [m/s] below "
+                          "which the friction becomes a stiff viscous slip "
+                          "mu_w p / s_0 (a sticking wall creeps at about s_0 "
+                          "times the friction it needs over mu_w p).");
         prm.declare_entry("Cells along radius",
                           "6",
                           Patterns::Integer(2),

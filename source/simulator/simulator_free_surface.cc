@@ -31,12 +31,15 @@ namespace grainflow
                                       line.straightness,
                                       profile.middle_layer_thickness(),
                                       profile.peak_surface_speed(),
+                                      flow->mean_wall_slip(),
                                       wall_time});
       const auto &now = summary.free_surface.back();
       pcout << "; surface at " << now.angle << " deg, layer "
             << now.layer_thickness * 1e3 << " mm, surface speed "
             << now.peak_surface_speed << " m/s, area drift "
             << now.area / summary.free_surface.front().area - 1.;
+      if (now.wall_slip > 0.)
+        pcout << ", wall slip " << now.wall_slip << " m/s";
     }
 
 
@@ -57,16 +60,17 @@ namespace grainflow
                  "least-squares line [deg], its straightness [m], the area "
                  "of the granular region [m^2] and its drift from t = 0, the "
                  "flowing layer's depth at the middle [m] (where u . t "
-                 "changes sign), the peak downhill surface speed [m/s], wall "
-                 "time [s]\n"
+                 "changes sign), the peak downhill surface speed [m/s], the "
+                 "mean slip speed along a Coulomb wall [m/s] (0 at no "
+                 "slip), wall time [s]\n"
               << "t,angle,straightness,area,area_drift,layer_thickness,"
-                 "peak_surface_speed,wall_time\n"
+                 "peak_surface_speed,wall_slip,wall_time\n"
               << std::setprecision(10);
           for (const auto &s : samples)
             out << s.time << ',' << s.angle << ',' << s.straightness << ','
                 << s.area << ',' << s.area / samples.front().area - 1. << ','
                 << s.layer_thickness << ',' << s.peak_surface_speed << ','
-                << s.wall_time << '\n';
+                << s.wall_slip << ',' << s.wall_time << '\n';
         });
       if (!final)
         return;

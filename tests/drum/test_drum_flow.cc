@@ -81,6 +81,63 @@ TEST(D1, FullFlowSettlesToASteadyLayer)
 
 
 
+// The Coulomb wall (PHYSICS.md R8): the drum turns the bed only through the
+// wall's friction. A half-full bed at angle theta needs the wall torque
+// M g (4R/3pi) sin(theta) = mu_w R int p ds >= mu_w R M g, so sin(theta)
+// <= (3pi/4) mu_w (int p ds over the bed's weight, >= 1): mu_w = 1 holds
+// the rolling layer of the no-slip wall, mu_w = 0.12 cannot (16.5 deg with
+// int p ds = M g), and the bed slides back along the wall.
+TEST(CoulombWall, FrictionTurnsTheBedOrLetsItSlip)
+{
+  const double wall_speed = 16. * 2. * M_PI / 60. * 0.036; // Omega R
+  const auto   late_means = [](const grainflow::simulator::RunSummary &s)
+  {
+    double slip = 0., angle = 0.;
+    int    n = 0;
+    for (const auto &sample : s.free_surface)
+      if (sample.time >= 0.5)
+      {
+        slip += sample.wall_slip;
+        angle += sample.angle;
+        ++n;
+      }
+    return std::make_pair(slip / n, angle / n);
+  };
+  const auto coulomb = [](const std::string &friction)
+  {
+    return set_entry("Scene/Rotating drum/Wall condition", "Coulomb")
+           + set_entry("Scene/Rotating drum/Wall friction", friction)
+           + set_entry("Time stepping/Steady-state tolerance", "0");
+  };
+
+  const auto rough = run_d1("D1 mu_w = 1", 3, 0, "1.5", coulomb("1"));
+  const auto [rough_slip, rough_angle] = late_means(rough);
+  const auto smooth = run_d1("D1 mu_w = 0.12", 3, 0, "1.5", coulomb("0.12"));
+  const auto [smooth_slip, smooth_angle] = late_means(smooth);
+  std::cout << "Coulomb wall, means over t >= 0.5 s: mu_w = 1: slip "
+            << rough_slip / wall_speed << " Omega R, angle " << rough_angle
+            << " deg; mu_w = 0.12: slip " << smooth_slip / wall_speed
+            << " Omega R, angle " << smooth_angle << " deg" << std::endl;
+
+  // a rough wall: the grains creep along it (within the slip speed scale's
+  // reach), the layer is the no-slip wall's (D1.FullFlowSettlesToASteadyLayer)
+  EXPECT_LT(rough_slip, 0.1 * wall_speed);
+  EXPECT_GT(rough.free_surface.back().angle, 25.5);
+  EXPECT_LT(rough.free_surface.back().angle, 31.);
+  // a smooth wall: the bed slides about as fast as the wall turns, at the
+  // angle the wall's torque can hold, below the static angle atan(mu_s)
+  EXPECT_GT(smooth_slip, 0.5 * wall_speed);
+  EXPECT_GT(smooth_angle, std::asin(0.75 * M_PI * 0.12) * degrees - 1.);
+  EXPECT_LT(smooth_angle, std::atan(0.3819) * degrees);
+  // no flow through the wall: the granular area is kept
+  for (const auto *s : {&rough, &smooth})
+    EXPECT_LT(
+      std::abs(s->free_surface.back().area / s->free_surface.front().area - 1.),
+      1e-3);
+}
+
+
+
 // The steady state moves the mesh no more: over 10 revolutions (37.5 s)
 // the granular area stays within 0.1 % (VALIDATION.md D1).
 TEST(D1Slow, AreaOverTenRevolutions)

@@ -133,12 +133,16 @@ TEST(DrumFlowParallel, FullDrumOnTwoRanksEqualsOneRank)
 {
   // D1 in the full mode: the distributed direct solver, the free surface
   // moved from the velocity of both ranks' cells, the contact points and
-  // the harmonic extension across the partition
+  // the harmonic extension across the partition; with a Coulomb wall (the
+  // no-slip wall is in the test below): the normal-flux constraints on the
+  // partition's wall and the sparsity rebuilt on every rank as they change
   ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
     << "run this test with mpirun -np 2";
   const std::string prm = "prm/drum_flow.prm";
   const std::string overrides
     = set_entry("Scene/Rotating drum/Cells along radius", "3")
+      + set_entry("Scene/Rotating drum/Wall condition", "Coulomb")
+      + set_entry("Scene/Rotating drum/Wall friction", "0.3")
       + set_entry("Time stepping/End time", "0.2");
   auto        parallel = make_case(prm, overrides, MPI_COMM_WORLD);
   auto        serial   = make_case(prm, overrides, MPI_COMM_SELF);
@@ -159,9 +163,12 @@ TEST(DrumFlowParallel, FullDrumOnTwoRanksEqualsOneRank)
   std::cout << "full drum on 2 ranks / 1 rank: steps " << p.n_time_steps
             << " / " << s.n_time_steps << ", angle " << a.angle << " / "
             << b.angle << " deg, area " << a.area << " / " << b.area
-            << " m^2, max |u_2 - u_1| / max |u| = " << max_du / max_u
+            << " m^2, wall slip " << a.wall_slip << " / " << b.wall_slip
+            << " m/s, max |u_2 - u_1| / max |u| = " << max_du / max_u
             << std::endl;
   EXPECT_EQ(p.n_time_steps, s.n_time_steps);
+  EXPECT_GT(b.wall_slip, 0.);
+  EXPECT_NEAR(a.wall_slip, b.wall_slip, 1e-8);
   EXPECT_NEAR(a.angle, b.angle, 1e-6);
   EXPECT_NEAR(a.area, b.area, 1e-10 * b.area);
   EXPECT_NEAR(a.peak_surface_speed, b.peak_surface_speed, 1e-6);

@@ -130,6 +130,11 @@ namespace grainflow
       FlowErrors
       compute_errors(const dealii::Function<dim> &exact) const;
 
+      /// The mean slip speed |(I - n n)(u - U_w)| over the Coulomb walls
+      /// (weighted by length; collective); 0 without one.
+      double
+      mean_wall_slip() const;
+
       /// Values at arbitrary points (collective; every rank gets all).
       std::vector<FlowPointValues<dim>>
       point_values(const std::vector<dealii::Point<dim>> &points) const;
@@ -167,6 +172,9 @@ namespace grainflow
       setup_constraints();
       void
       setup_matrices();
+      /// the DoFs update_constraints eliminates (of the locally relevant)
+      dealii::IndexSet
+      constrained_dofs() const;
 
       /// Residual -R(x) into system_rhs (always) and the operator of
       /// `linearisation` into system_matrix (if `assemble_matrix`).

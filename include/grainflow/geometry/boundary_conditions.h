@@ -20,7 +20,8 @@ namespace grainflow
     /**
      * The flow boundary conditions a scene asks for, in the form the flow
      * solver applies them. A scene maps each named boundary to its role
-     * (no-slip or moving wall, free surface, confining wall, periodic pair;
+     * (no-slip or moving wall, Coulomb wall, free surface, confining wall,
+     * periodic pair;
      * PHYSICS.md R8) by filling these lists.
      */
     template <int dim>
@@ -46,6 +47,23 @@ namespace grainflow
           traction;
       };
 
+      /**
+       * A wall the grains slide along under Coulomb friction (PHYSICS.md
+       * R8): no flow through it, u . n = U_w . n, and the tangential
+       * traction -mu_w p s / sqrt(|s|^2 + s_0^2) against the slip s = (I -
+       * n n)(u - U_w), which is the Coulomb law |sigma_t| = mu_w p with the
+       * slip's direction once |s| >> s_0, and a stiff viscous slip below
+       * (a stuck wall creeps at about s_0 times the friction it needs over
+       * the friction it has).
+       */
+      struct FrictionWall
+      {
+        dealii::types::boundary_id                   boundary;
+        std::shared_ptr<const dealii::Function<dim>> velocity; // U_w
+        double                                       friction; // mu_w
+        double slip_regularisation;                            // s_0, m/s
+      };
+
       struct PeriodicPair
       {
         dealii::types::boundary_id first;
@@ -55,6 +73,7 @@ namespace grainflow
 
       std::vector<Velocity>     velocity;
       std::vector<Traction>     traction;
+      std::vector<FrictionWall> friction_wall;
       std::vector<PeriodicPair> periodic;
       /// traction-free boundaries that move with the material (ALE): the
       /// flow solver stabilises them (Kaus et al. 2010)

@@ -91,6 +91,8 @@ namespace grainflow
         double layer_thickness;
         /// the largest downhill speed at the surface [m/s]
         double peak_surface_speed;
+        /// the mean slip speed along a Coulomb wall [m/s] (0 if no slip)
+        double wall_slip;
         /// wall time since the start of the run [s]
         double wall_time;
       };
