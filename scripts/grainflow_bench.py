@@ -46,11 +46,11 @@ def run_case(prm, overrides, ranks=1, fields=False):
 READING = "## Reading the tables"
 
 
-def write_benchmark(name, lines):
-    """Write doc/benchmarks/NAME.md from the generated lines, keeping the
+def write_benchmark(name, lines, folder="benchmarks"):
+    """Write doc/FOLDER/NAME.md from the generated lines, keeping the
     hand-written reading of an earlier version (from READING on): it
     survives a re-run, to be checked against the new numbers."""
-    out = os.path.join(ROOT, "doc", "benchmarks", name + ".md")
+    out = os.path.join(ROOT, "doc", folder, name + ".md")
     previous = open(out).read() if os.path.exists(out) else ""
     if READING in previous:
         lines = lines + ["", previous[previous.index(READING):].rstrip("\n")]
