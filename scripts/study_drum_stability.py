@@ -20,8 +20,13 @@ noise that grows under refinement instead of converging. What is measured:
    a converging smooth field's jumps shrink with h, grid noise's do not;
  - the surface's straightness (largest distance of a vertex from its line).
 Two runs go at a time (one rank each, the machine's two cores), so the wall
-times are those of a shared machine.
-Usage: scripts/study_drum_stability.py [--finest] [END_TIME [WINDOW]]
+times are those of a shared machine. --cap ETA_MAX replaces the prm's
+viscosity cap (1e3 Pa s), which stands in for the law wherever mu(I)
+would ask for more, in the creeping bed below the layer, where I < I_1 and
+the two laws differ; the table then goes to drum_stability_cap<ETA_MAX>.md.
+--meshes N runs the N coarsest meshes only.
+Usage: scripts/study_drum_stability.py [--finest] [--cap ETA_MAX] [--meshes N]
+                                       [END_TIME [WINDOW]]
        (default 2.5 and 1 s)
 """
 import concurrent.futures
@@ -59,24 +64,31 @@ def shear_rate_jump_index(directory):
     return spread.sum() / mean.sum()
 
 
-def run(law, cells, level, end_time, window):
-    log, out, wall = run_case(CASE, {"Rheology/Friction law": law,
-                                     "Scene/Rotating drum/Cells along radius": str(cells),
-                                     "Scene/Refinement level": str(level),
-                                     "Time stepping/End time": str(end_time),
-                                     "Time stepping/Steady-state tolerance": "0",
-                                     # fields at t = 0 and at the end only
-                                     "Output/Interval": "1000000",
-                                     "Output/HDF5": "false"}, fields=True)
+def run(law, cells, level, end_time, window, cap):
+    overrides = {"Rheology/Friction law": law,
+                 "Scene/Rotating drum/Cells along radius": str(cells),
+                 "Scene/Refinement level": str(level),
+                 "Time stepping/End time": str(end_time),
+                 "Time stepping/Steady-state tolerance": "0",
+                 # fields at t = 0 and at the end only
+                 "Output/Interval": "1000000",
+                 "Output/HDF5": "false"}
+    if cap:
+        overrides["Rheology/Regularisation/Maximum viscosity"] = cap
+    log, out, wall = run_case(CASE, overrides, fields=True)
     s = log.stdout
     r = {"law": law, "cells": int(re.search(r"Q2-Q1, (\d+) cells", s).group(1)),
          "rejected": s.count("step rejected"), "wall": wall, "failed": log.returncode != 0}
+    if r["failed"]:
+        times = re.findall(r"step \d+, t = ([0-9.e+-]+) s", s)
+        r["t_end"] = float(times[-1]) if times else 0.
+        r["error"] = ([line for line in log.stderr.splitlines() if "grainflow:" in line]
+                      or ["(no message)"])[-1]
+        open(os.path.join(out, "run.log"), "w").write(s + log.stderr)
+        print("%s, %d cells failed: log in %s" % (law, r["cells"], out), flush=True)
+        return r
     with open(os.path.join(out, "drum_flow.csv")) as f:
         rows = [row for row in csv.DictReader(line for line in f if not line.startswith("#"))]
-    r["t_end"] = float(rows[-1]["t"])
-    if r["failed"]:
-        r["error"] = (log.stderr.strip().splitlines() or ["(no message)"])[-1]
-        return r
     late = [row for row in rows if float(row["t"]) >= end_time - window]
     angle = np.array([float(row["angle"]) for row in late])
     speed = np.array([float(row["peak_surface_speed"]) for row in late])
@@ -91,8 +103,9 @@ def run(law, cells, level, end_time, window):
 
 def row(cells, level, r):
     if r["failed"]:
-        return "| %d, %d | %d | %s | failed at t = %.3g s: %s | | | | | | | %.0f |" % (
-            cells, level, r["cells"], r["law"], r["t_end"], r["error"][:80], r["wall"])
+        return "| %d, %d | %d | %s | failed at t = %.3g s after %d rejected steps: %s | | | | | | | | %.0f |" % (
+            cells, level, r["cells"], r["law"], r["t_end"], r["rejected"], r["error"][:120],
+            r["wall"])
     return ("| %d, %d | %d | %s | %d (%d) | %.1f | %.2f | %.3f | %.4f | %.4f | %.3f | %.2f | %.0f |"
             % (cells, level, r["cells"], r["law"], r["steps"], r["rejected"],
                r["nonlinear"] / r["steps"], r["angle"], r["angle_std"], r["speed"],
@@ -102,25 +115,36 @@ def row(cells, level, r):
 def main():
     args = [a for a in sys.argv[1:] if a != "--finest"]
     meshes = MESHES + ((FINEST,) if "--finest" in sys.argv else ())
+    if "--meshes" in args:
+        meshes = meshes[:int(args.pop(args.index("--meshes") + 1))]
+        args.remove("--meshes")
+    cap = None
+    if "--cap" in args:
+        cap = args.pop(args.index("--cap") + 1)
+        args.remove("--cap")
     end_time = float(args[0]) if args else 2.5
     window = float(args[1]) if len(args) > 1 else 1.
-    lines = ["# Rotating drum: stability stress test (plain Jop against partially regularised)", "",
+    lines = ["# Rotating drum: stability stress test (plain Jop against partially regularised%s)"
+             % (", eta_max = " + cap if cap else ""), "",
              "Written by `scripts/study_drum_stability.py` (`%s` to t = %g s, steady-state stop "
              "off, each law on the generated mesh family; everything but the friction law as in "
-             "the prm: gdot_min, p_min, eta_max; this 2-core machine, Release, two runs at a "
+             "the prm: gdot_min, p_min, %s; this 2-core machine, Release, two runs at a "
              "time). Time statistics over the last %g s; the shear-rate jump index and the "
-             "straightness at the end (see the script's docstring)." % (CASE, end_time, window), "",
+             "straightness at the end (see the script's docstring)." % (
+                 CASE, end_time, "eta_max = %s Pa s instead of the prm's" % cap if cap else "eta_max",
+                 window), "",
              "| cells along R, level | cells | law | steps (rejected) | nonlinear its per step "
              "| angle [deg] | std angle [deg] | peak surface speed [m/s] | std / mean speed "
              "| gdot jump index | straightness [mm] | wall [s] |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         for cells, level in meshes:
-            results = list(pool.map(lambda law: run(law, cells, level, end_time, window), LAWS))
+            results = list(pool.map(lambda law: run(law, cells, level, end_time, window, cap),
+                                    LAWS))
             for r in results:
                 lines.append(row(cells, level, r))
                 print(lines[-1], flush=True)
-    write_benchmark("drum_stability", lines, folder="scenes")
+    write_benchmark("drum_stability" + ("_cap" + cap if cap else ""), lines, folder="scenes")
 
 
 if __name__ == "__main__":

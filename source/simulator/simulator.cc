@@ -439,7 +439,13 @@ namespace grainflow
             flow->mesh_moved();
           }
           if (halvings >= time_stepping.max_step_halvings)
+          {
+            // the run ends here: keep the surface's history up to the
+            // failure (drum_flow.csv), which shows how it came about
+            if (free_surface)
+              write_free_surface_output(summary, false);
             throw;
+          }
           ++halvings;
           ++summary.rejected_steps;
           flow_step_size         = 0.5 * this_dt;
