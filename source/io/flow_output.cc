@@ -1,10 +1,12 @@
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature_lib.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 
 #include <grainflow/io/atomic_file.h>
 #include <grainflow/io/flow_output.h>
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 
@@ -70,6 +72,36 @@ namespace grainflow
 
     namespace
     {
+      /**
+       * The unit points of a cell's DataOut evaluation points: DataOut
+       * evaluates on the trapezoidal grid of its subdivisions, in
+       * lexicographic order. Inverting the mapping at the real points would
+       * fail on a strongly deformed ALE cell; the forward map checks that
+       * the grid is the one DataOut used.
+       */
+      template <int dim>
+      std::vector<dealii::Point<dim>>
+      patch_unit_points(
+        const dealii::Mapping<dim>                               &mapping,
+        const typename dealii::Triangulation<dim>::cell_iterator &cell,
+        const std::vector<dealii::Point<dim>>                    &points)
+      {
+        const auto n_1d = static_cast<unsigned int>(
+          std::lround(std::pow(points.size(), 1. / dim)));
+        AssertThrow(n_1d >= 2, dealii::ExcInternalError());
+        const dealii::QIterated<dim> grid(dealii::QTrapezoid<1>(), n_1d - 1);
+        AssertThrow(grid.size() == points.size(), dealii::ExcInternalError());
+        for (unsigned int q = 0; q < grid.size(); ++q)
+          AssertThrow(mapping.transform_unit_to_real_cell(cell, grid.point(q))
+                          .distance(points[q])
+                        <= 1e-8 * cell->diameter(),
+                      dealii::ExcMessage("DataOut's evaluation points are not "
+                                         "the trapezoidal grid of the patch"));
+        return grid.get_points();
+      }
+
+
+
       /// Shear rate, inertial number, viscosity and mu from (u, p) (R1)-(R5).
       template <int dim>
       class RheologyPostprocessor : public dealii::DataPostprocessor<dim>
@@ -86,19 +118,17 @@ namespace grainflow
           std::vector<dealii::Vector<double>> &computed) const override
         {
           const auto cell = inputs.template get_cell<dim>();
+          const auto unit = patch_unit_points(solver.mapping(),
+                                              cell,
+                                              inputs.evaluation_points);
           for (unsigned int q = 0; q < inputs.evaluation_points.size(); ++q)
           {
             dealii::Tensor<2, dim> grad_u;
             for (unsigned int d = 0; d < dim; ++d)
               grad_u[d] = inputs.solution_gradients[q][d];
-            const dealii::Point<dim> unit
-              = dealii::GeometryInfo<dim>::project_to_unit_cell(
-                solver.mapping().transform_real_to_unit_cell(
-                  cell,
-                  inputs.evaluation_points[q]));
             const auto eval
               = solver.evaluate_viscosity(cell,
-                                          unit,
+                                          unit[q],
                                           grad_u,
                                           inputs.solution_values[q][dim]);
             const auto D   = dealii::symmetrize(grad_u);
@@ -147,16 +177,13 @@ namespace grainflow
           std::vector<dealii::Vector<double>> &computed) const override
         {
           const auto cell = inputs.template get_cell<dim>();
-          std::vector<dealii::Point<dim>> unit_points;
-          for (const auto &x : inputs.evaluation_points)
-            unit_points.push_back(
-              dealii::GeometryInfo<dim>::project_to_unit_cell(
-                mapping.transform_real_to_unit_cell(cell, x)));
           std::vector<transport::FlowPointState<dim>> states;
-          flow.evaluate(cell,
-                        dealii::Quadrature<dim>(unit_points),
-                        inputs.evaluation_points,
-                        states);
+          flow.evaluate(
+            cell,
+            dealii::Quadrature<dim>(
+              patch_unit_points(mapping, cell, inputs.evaluation_points)),
+            inputs.evaluation_points,
+            states);
           for (unsigned int q = 0; q < states.size(); ++q)
           {
             for (unsigned int d = 0; d < dim; ++d)
