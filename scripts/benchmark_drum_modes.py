@@ -51,7 +51,8 @@ def main():
              "of D2 and D3 in each mode on the default 424-cell mesh; one rank, fields off; this "
              "2-core machine, Release). Kinematic: the prescribed flowing layer over solid-body "
              "rotation, no flow solve. Full: the mu(I) flow with inertia under the ALE free "
-             "surface, phi carried on the moving mesh." % (end_time, end_time / PERIOD), "",
+             "surface, phi carried on the moving mesh. The mass change is read from "
+             "segregation.csv, to its 10 digits." % (end_time, end_time / PERIOD), "",
              "| case | mode | cells | transport steps | flow solves | run wall [s] "
              "| wall per revolution [s] | S(%g s) | mean r^2 / initial, species 0 "
              "| species 1 | mass change of phi | surface angle, layer |" % end_time,
