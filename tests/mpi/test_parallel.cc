@@ -7,12 +7,34 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <utility>
 
 using grainflow::testing::make_case;
 using grainflow::testing::set_entry;
 
 namespace
 {
+  /// `prm` with `overrides` on the 2 ranks together, then on each rank
+  /// alone (MPI_COMM_SELF), each serial run writing its own files
+  std::pair<grainflow::simulator::RunSummary, grainflow::simulator::RunSummary>
+  run_on_two_ranks_and_alone(const std::string &prm,
+                             const std::string &overrides)
+  {
+    auto parallel = make_case(prm, overrides, MPI_COMM_WORLD)->run();
+    const std::string own_output
+      = std::string(GRAINFLOW_TEST_OUTPUT) + "/serial_"
+        + std::to_string(
+          dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
+    auto serial
+      = make_case(prm,
+                  overrides + set_entry("Output/Directory", own_output),
+                  MPI_COMM_SELF)
+          ->run();
+    return {std::move(parallel), std::move(serial)};
+  }
+
+
+
   void
   compare_ranks(const std::string &prm,
                 const std::string &overrides,
@@ -102,17 +124,7 @@ TEST(TransportParallel, KinematicDrumOnTwoRanksEqualsOneRank)
   const std::string prm       = "prm/drum_size_segregation.prm";
   const std::string overrides = set_entry("Time stepping/End time", "1")
                                 + set_entry("Scene/Refinement level", "0");
-  const auto p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
-  // each rank's serial run writes its own files
-  const std::string own_output
-    = std::string(GRAINFLOW_TEST_OUTPUT) + "/serial_"
-      + std::to_string(
-        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
-  const auto s
-    = make_case(prm,
-                overrides + set_entry("Output/Directory", own_output),
-                MPI_COMM_SELF)
-        ->run();
+  const auto [p, s] = run_on_two_ranks_and_alone(prm, overrides);
   const auto &a = p.segregation.back(), &b = s.segregation.back();
   std::cout << "drum on 2 ranks / 1 rank: steps " << p.n_transport_steps
             << " / " << s.n_transport_steps << ", S " << a.segregation_index
@@ -189,17 +201,7 @@ TEST(DrumFlowParallel, FullDrumSegregationOnTwoRanksEqualsOneRank)
     = set_entry("Scene/Rotating drum/Cells along radius", "3")
       + set_entry("Time stepping/End time", "0.2")
       + set_entry("Output/Sampling interval", "0.05");
-  const auto p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
-  // each rank's serial run writes its own files
-  const std::string own_output
-    = std::string(GRAINFLOW_TEST_OUTPUT) + "/serial_"
-      + std::to_string(
-        dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD));
-  const auto s
-    = make_case(prm,
-                overrides + set_entry("Output/Directory", own_output),
-                MPI_COMM_SELF)
-        ->run();
+  const auto [p, s] = run_on_two_ranks_and_alone(prm, overrides);
   const auto &a = p.segregation.back(), &b = s.segregation.back();
   std::cout << "full drum segregation on 2 ranks / 1 rank: transport steps "
             << p.n_transport_steps << " / " << s.n_transport_steps << ", S "
