@@ -14,7 +14,9 @@
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/sparsity_tools.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <map>
 
@@ -521,18 +523,52 @@ namespace grainflow
       const double mx = sx / w, my = sy / w;
       const double slope = (sxy / w - mx * my) / (sxx / w - mx * mx);
       const double angle = std::atan(slope);
-      double       worst = 0., lowest = 0., highest = 0.;
+      SurfaceLine  line{angle, 0., dealii::Point<2>(mx, my), 0., {}};
       for (unsigned int k = 0; k + 1 < all.size(); k += 2)
       {
-        worst              = std::max(worst,
-                         std::abs(all[k + 1] - my - slope * (all[k] - mx))
-                           / std::sqrt(1. + slope * slope));
-        const double along = (all[k] - mx) * std::cos(angle)
-                             + (all[k + 1] - my) * std::sin(angle);
-        lowest  = std::min(lowest, along);
-        highest = std::max(highest, along);
+        const double dx = all[k] - mx, dy = all[k + 1] - my;
+        line.vertices.emplace_back(dx * std::cos(angle) + dy * std::sin(angle),
+                                   dy * std::cos(angle) - dx * std::sin(angle));
       }
-      return {angle, worst, dealii::Point<2>(mx, my), 0.5 * (highest - lowest)};
+      // a vertex between two surface faces came twice
+      std::sort(line.vertices.begin(), line.vertices.end());
+      const double same = 1e-12 * radius;
+      line.vertices.erase(std::unique(line.vertices.begin(),
+                                      line.vertices.end(),
+                                      [same](const auto &a, const auto &b)
+                                      {
+                                        return std::abs(a.first - b.first)
+                                                 < same
+                                               && std::abs(a.second - b.second)
+                                                    < same;
+                                      }),
+                          line.vertices.end());
+      for (const auto &[xi, eta] : line.vertices)
+        line.straightness = std::max(line.straightness, std::abs(eta));
+      line.half_length
+        = 0.5 * (line.vertices.back().first - line.vertices.front().first);
+      return line;
+    }
+
+
+
+    double
+    SurfaceLine::height(const double xi) const
+    {
+      const auto above = std::lower_bound(vertices.begin(),
+                                          vertices.end(),
+                                          xi,
+                                          [](const auto &v, const double x)
+                                          {
+                                            return v.first < x;
+                                          });
+      if (above == vertices.begin())
+        return vertices.front().second;
+      if (above == vertices.end())
+        return vertices.back().second;
+      const auto   below = std::prev(above);
+      const double w     = (xi - below->first) / (above->first - below->first);
+      return (1. - w) * below->second + w * above->second;
     }
   } // namespace flow
 } // namespace grainflow

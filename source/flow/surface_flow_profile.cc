@@ -43,29 +43,31 @@ namespace grainflow
       const dealii::Tensor<1, 2> t(
         {std::cos(line.angle), std::sin(line.angle)});
       const dealii::Tensor<1, 2> n({-t[1], t[0]}); // up, out of the bed
-      // the first depth just under the surface (below the surface vertex
-      // furthest above the line), the last just above the wall: the points
-      // stay inside the moved mesh
-      const double margin = line.straightness + 1e-3 * radius;
+      // the first depth a fixed small distance under the surface itself
+      // (not under the line: the surface's bow, the straightness, grows
+      // under refinement and would move the sample into the layer's shear),
+      // the last as far above the wall: the points stay inside the moved
+      // mesh
+      const double margin = 1e-3 * radius;
 
       SurfaceFlowProfile            profile;
       std::vector<dealii::Point<2>> points;
-      std::vector<double>           depth_of_station_bottom;
+      std::vector<double>           sampled_depth;
       for (unsigned int s = 0; s < n_stations; ++s)
       {
         const double xi
           = line.half_length * span
             * (n_stations == 1 ? 0. : -1. + 2. * s / (n_stations - 1.));
-        const dealii::Point<2> top = line.centre + xi * t;
+        const dealii::Point<2> top = line.centre + xi * t + line.height(xi) * n;
         // the wall below: |top - depth n - centre| = radius
         const dealii::Tensor<1, 2> r = top - centre;
         const double               b = r * n;
         const double bottom = b + std::sqrt(b * b - r * r + radius * radius);
         profile.along.push_back(xi);
-        depth_of_station_bottom.push_back(bottom - margin);
+        sampled_depth.push_back(bottom - 2. * margin);
         for (unsigned int k = 0; k < n_depths; ++k)
           points.push_back(
-            top - (margin + (bottom - 2. * margin) * k / (n_depths - 1.)) * n);
+            top - (margin + sampled_depth.back() * k / (n_depths - 1.)) * n);
       }
       const auto values = flow.point_values(points);
 
@@ -83,9 +85,8 @@ namespace grainflow
           for (unsigned int k = 1; k < n_depths; ++k)
             if (downhill(k) <= 0.)
             {
-              const double step
-                = (depth_of_station_bottom[s] - margin) / (n_depths - 1.),
-                upper = margin + (k - 1) * step;
+              const double step  = sampled_depth[s] / (n_depths - 1.),
+                           upper = margin + (k - 1) * step;
               thickness
                 = upper
                   + step * downhill(k - 1) / (downhill(k - 1) - downhill(k));

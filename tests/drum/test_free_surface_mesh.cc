@@ -17,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
@@ -140,6 +141,68 @@ TEST_F(FreeSurfaceMesh, SolidBodyRotationTiltsTheSurfaceAndKeepsTheArea)
   EXPECT_LT(std::abs(area - area0), 1e-4 * area0);
   EXPECT_NEAR(area0, 0.5 * M_PI * R * R, 1e-4 * area0);
   EXPECT_GT(smallest_cell(tria), 0.3 * cell0);
+}
+
+
+
+TEST_F(FreeSurfaceMesh, SurfaceLineKnowsTheSurfaceBetweenItsVertices)
+{
+  // the level surface bowed up by A cos(pi x / 2R) and tilted by 0.1: the
+  // line's height h(xi) must give every surface vertex's height above it
+  // (each vertex once, on every rank) and the straight face between two
+  // neighbours at their middle
+  const double      A = 0.05 * R;
+  std::vector<bool> moved(tria.n_vertices(), false);
+  for (const auto &cell : tria.active_cell_iterators())
+    for (const unsigned int f : cell->face_indices())
+      if (cell->face(f)->at_boundary()
+          && cell->face(f)->boundary_id() == names.at("surface"))
+        for (const unsigned int v : cell->face(f)->vertex_indices())
+          if (!moved[cell->face(f)->vertex_index(v)])
+          {
+            moved[cell->face(f)->vertex_index(v)] = true;
+            dealii::Point<2> &x                   = cell->face(f)->vertex(v);
+            x[1] += A * std::cos(0.5 * M_PI * x[0] / R) + 0.1 * x[0];
+          }
+  const auto                 line = mesh->surface_line();
+  const dealii::Tensor<1, 2> t({std::cos(line.angle), std::sin(line.angle)});
+  const dealii::Tensor<1, 2> n({-t[1], t[0]});
+  const auto                 height_at = [&](const dealii::Point<2> &x)
+  {
+    return std::make_pair((x - line.centre) * t, (x - line.centre) * n);
+  };
+
+  std::cout << "bowed surface: " << line.vertices.size() << " vertices, angle "
+            << line.angle << " rad, straight to " << line.straightness / A
+            << " A" << std::endl;
+  // an open polyline: one vertex more than it has faces
+  unsigned int faces = 0;
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const unsigned int f : cell->face_indices())
+        faces += cell->face(f)->at_boundary()
+                 && cell->face(f)->boundary_id() == names.at("surface");
+  EXPECT_EQ(line.vertices.size(),
+            dealii::Utilities::MPI::sum(faces, MPI_COMM_WORLD) + 1);
+  // the bow of A about a line of slope about 0.1 (the fit takes part of
+  // the bow into the line's offset)
+  EXPECT_NEAR(std::tan(line.angle), 0.1, 0.01);
+  EXPECT_GT(line.straightness, 0.4 * A);
+  EXPECT_LT(line.straightness, A);
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary()
+            && cell->face(f)->boundary_id() == names.at("surface"))
+        {
+          const auto a = height_at(cell->face(f)->vertex(0)),
+                     b = height_at(cell->face(f)->vertex(1));
+          EXPECT_NEAR(line.height(a.first), a.second, 1e-12 * R);
+          EXPECT_NEAR(line.height(b.first), b.second, 1e-12 * R);
+          EXPECT_NEAR(line.height(0.5 * (a.first + b.first)),
+                      0.5 * (a.second + b.second),
+                      1e-12 * R);
+        }
 }
 
 

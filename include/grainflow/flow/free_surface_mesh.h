@@ -31,6 +31,17 @@ namespace grainflow
       dealii::Point<2> centre;
       /// half the extent of the vertices along the line [m]
       double half_length;
+      /// the surface itself: its vertices as (xi, eta), xi along the line
+      /// from the centre (uphill positive), eta the height above the line,
+      /// sorted by xi
+      std::vector<std::pair<double, double>> vertices;
+
+      /// the height of the surface above the line at xi [m]: the surface
+      /// faces are straight (the ALE mesh's interior manifold is flat), so
+      /// linear interpolation between the vertices is exact; constant
+      /// beyond the contact points
+      double
+      height(const double xi) const;
     };
 
     /**

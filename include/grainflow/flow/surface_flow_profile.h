@@ -25,10 +25,11 @@ namespace grainflow
     {
       /// xi [m] along the line from its centre, uphill positive
       std::vector<double> along;
-      /// -u . t just under the surface [m/s]
+      /// -u . t just under the surface (1e-3 R below it, along the line's
+      /// normal) [m/s]
       std::vector<double> surface_speed;
-      /// the layer depth normal to the line [m]; 0 where nothing runs
-      /// downhill
+      /// the layer depth below the surface, normal to the line [m]; 0
+      /// where nothing runs downhill
       std::vector<double> layer_thickness;
 
       /// the largest surface speed [m/s]
