@@ -15,10 +15,12 @@
 #include <deal.II/lac/sparsity_tools.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iterator>
 #include <limits>
 #include <map>
+#include <numeric>
 
 namespace grainflow
 {
@@ -37,6 +39,7 @@ namespace grainflow
         , centre(centre)
         , radius(radius)
         , upwinding(upwinding)
+        , end_reach(0.25 * radius)
         , fe(dealii::FE_Q<2>(1), 2)
         , face_quadrature(3)
         , dofs(tria)
@@ -143,6 +146,11 @@ namespace grainflow
       {
         unsigned int a, b;
         double       kappa;
+        bool         owned;
+        /// the quadrature points, where they are from a to b (0 to 1), and
+        /// their JxW and u . n JxW
+        std::vector<dealii::Point<2>> points;
+        std::vector<double>           from_a, JxW, flux;
       };
       std::vector<SurfaceFace> faces;
       // the other vertices of a vertex's surface faces (a contact point has
@@ -176,13 +184,23 @@ namespace grainflow
           face_values.reinit(cell, f);
           surface_velocity(cell, f, face_values.get_quadrature_points(), u);
           const dealii::Point<2> a = face->vertex(0), b = face->vertex(1);
+          SurfaceFace            seen{face->vertex_index(0),
+                           face->vertex_index(1),
+                           0.,
+                           cell->is_locally_owned(),
+                           face_values.get_quadrature_points(),
+                           {},
+                           {},
+                           {}};
           double                 along = 0.; // int u . t
           for (unsigned int q = 0; q < face_quadrature.size(); ++q)
           {
             const double JxW = face_values.JxW(q);
             along += u[q] * (b - a) / (b - a).norm() * JxW;
-            if (cell->is_locally_owned())
-              owned_flux += u[q] * face_values.normal_vector(q) * JxW;
+            seen.from_a.push_back((seen.points[q] - a) * (b - a)
+                                  / (b - a).norm_square());
+            seen.JxW.push_back(JxW);
+            seen.flux.push_back(u[q] * face_values.normal_vector(q) * JxW);
             // the end points of the Gauss-Lobatto rule are the vertices
             for (const unsigned int v : face->vertex_indices())
               if ((face_values.quadrature_point(q) - face->vertex(v)).norm()
@@ -190,10 +208,13 @@ namespace grainflow
                 vertex_velocity[face->vertex_index(v)] = u[q];
           }
           if (cell->is_locally_owned())
+          {
+            owned_flux
+              += std::accumulate(seen.flux.begin(), seen.flux.end(), 0.);
             owned_length += face->measure();
-          faces.push_back({face->vertex_index(0),
-                           face->vertex_index(1),
-                           upwinding * 0.5 * std::abs(along)});
+          }
+          seen.kappa = upwinding * 0.5 * std::abs(along);
+          faces.push_back(std::move(seen));
           for (const unsigned int v : face->vertex_indices())
           {
             const unsigned int k = face->vertex_index(v);
@@ -237,14 +258,12 @@ namespace grainflow
         delta[face.b]
           -= rate * (ab * normal[face.b]) * ab.norm() / weight[face.b];
       }
-      // the contact point is where the surface meets the wall, not a
-      // material point: at a no-slip wall the grains next to it turn with
-      // the drum, which would drag it round; its normal displacement is
-      // extrapolated linearly from the two surface vertices next to it
-      // (exact for a rigid rotation), and the flux the corner's own share
-      // would have carried is spread over the whole surface by the shift
-      // below, which keeps the swept area. The rank that owns the contact's
-      // face sees both vertices (the second is on a ghost cell at worst).
+      // The contact point is where the surface meets the wall, not a
+      // material point: at a no-slip wall the grains there turn with the
+      // drum, and its own velocity would drag it round. Its normal
+      // displacement is extrapolated linearly from the two surface vertices
+      // next to it (exact for a rigid rotation). The rank that owns the
+      // contact's face sees both (the second is on a ghost cell at worst).
       for (unsigned int k = 0; k < n; ++k)
         if (on_surface[k] && on_wall_[k] && contact_face_owned[k])
         {
@@ -258,6 +277,61 @@ namespace grainflow
                                           std::numeric_limits<double>::min());
           delta[k] = delta[j] + (jj == j ? 0. : reach * (delta[j] - delta[jj]));
         }
+      // That alone leaves the steady shape one condition short at each end
+      // (the vertices' u . n = 0 do not see the flux where the layer meets
+      // the wall, and the steady angle depended on the start by 0.3-0.5 deg
+      // at every mesh level). So each end region also keeps its mass: with
+      // the hat w_e = max(0, 1 - |x - x_e| / l) about contact point x_e, the
+      // vertices move by c_e w_e more, c_e such that
+      // int w_e (delta - dt u . n) = 0 over the surface. A steady surface
+      // then has int w_e u . n = 0 near each wall; l is fixed in space, so
+      // the correction's response time does not shrink with the faces.
+      const double inf      = std::numeric_limits<double>::infinity();
+      double       left_old = inf, right_old = -inf;
+      std::map<unsigned int, double> contact_old;
+      for (unsigned int k = 0; k < n; ++k)
+        if (on_surface[k] && on_wall_[k])
+        {
+          contact_old[k] = polar_angle(position[k]);
+          left_old       = std::min(left_old, contact_old[k]);
+          right_old      = std::max(right_old, contact_old[k]);
+        }
+      left_old  = dealii::Utilities::MPI::min(left_old, comm);
+      right_old = dealii::Utilities::MPI::max(right_old, comm);
+      const std::array<dealii::Point<2>, 2> ends{
+        {on_wall(left_old), on_wall(right_old)}};
+      const auto hat = [&](const unsigned int e, const dealii::Point<2> &x)
+      {
+        return std::max(0., 1. - (x - ends[e]).norm() / end_reach);
+      };
+      // int w_e delta, int w_e u . n, int w_e^2 for e = 0, 1
+      std::vector<double> end_sums(6, 0.);
+      for (const auto &face : faces)
+        if (face.owned)
+          for (unsigned int q = 0; q < face.points.size(); ++q)
+          {
+            const double delta_q = (1. - face.from_a[q]) * delta[face.a]
+                                   + face.from_a[q] * delta[face.b];
+            for (unsigned int e = 0; e < 2; ++e)
+            {
+              const double w = hat(e, face.points[q]);
+              end_sums[3 * e] += w * delta_q * face.JxW[q];
+              end_sums[3 * e + 1] += w * face.flux[q];
+              end_sums[3 * e + 2] += w * w * face.JxW[q];
+            }
+          }
+      MPI_Allreduce(MPI_IN_PLACE,
+                    end_sums.data(),
+                    end_sums.size(),
+                    MPI_DOUBLE,
+                    MPI_SUM,
+                    comm);
+      for (unsigned int k = 0; k < n; ++k)
+        if (on_surface[k])
+          for (unsigned int e = 0; e < 2; ++e)
+            delta[k] += hat(e, position[k])
+                        * (dt * end_sums[3 * e + 1] - end_sums[3 * e])
+                        / end_sums[3 * e + 2];
       std::vector<double> owned_swept(1, 0.);
       for (const auto &cell : dofs.active_cell_iterators())
         if (cell->is_locally_owned())
@@ -274,25 +348,25 @@ namespace grainflow
         if (on_surface[k])
           delta[k] += shift;
 
-      // contact points: their old and new polar angles; the left one has
-      // the smaller angle
-      const double inf      = std::numeric_limits<double>::infinity();
-      double       left_old = inf, right_old = -inf;
+      // the contact points' new polar angles
       std::map<unsigned int, double> contact_new;
-      std::map<unsigned int, double> contact_old;
-      for (unsigned int k = 0; k < n; ++k)
-        if (on_surface[k] && on_wall_[k])
+      for (const auto &[k, psi] : contact_old)
+        if (contact_face_owned[k])
         {
-          const double               psi = polar_angle(position[k]);
-          const dealii::Tensor<1, 2> t({std::cos(psi), std::sin(psi)});
-          contact_old[k] = psi;
-          if (contact_face_owned[k])
-            contact_new[k] = psi + delta[k] / (radius * (t * normal[k]));
-          left_old  = std::min(left_old, psi);
-          right_old = std::max(right_old, psi);
+          // where on the circle the contact's displacement along n is delta
+          // (Newton from the tangent's estimate): the tangent's own error,
+          // R dpsi^2 / 2 along n, would take L R dpsi^2 / 4 of area at
+          // every step, the same sign whichever way the contact point goes
+          const auto tangent = [](const double angle)
+          {
+            return dealii::Tensor<1, 2>({std::cos(angle), std::sin(angle)});
+          };
+          double moved = psi + delta[k] / (radius * (tangent(psi) * normal[k]));
+          for (unsigned int it = 0; it < 4; ++it)
+            moved -= ((on_wall(moved) - position[k]) * normal[k] - delta[k])
+                     / (radius * (tangent(moved) * normal[k]));
+          contact_new[k] = moved;
         }
-      left_old  = dealii::Utilities::MPI::min(left_old, comm);
-      right_old = dealii::Utilities::MPI::max(right_old, comm);
       // from the owner of each contact's face to every rank
       double left_new = inf, right_new = inf;
       for (const auto &[k, psi] : contact_new)

@@ -65,8 +65,13 @@ namespace grainflow
      *    arc whose displacement normal to the surface is extrapolated
      *    linearly from the two surface vertices next to it (the contact
      *    point is not a material point: at a no-slip wall the grains there
-     *    turn with the drum and would drag it round); the shift above keeps
-     *    the swept area;
+     *    turn with the drum and would drag it round);
+     *  - each end region of the surface keeps its mass: the vertices within
+     *    `end_reach` of a contact point move by c w more (w the hat that is
+     *    1 at the contact point), c such that int w (displacement - dt u .
+     *    n) = 0; the vertex values of u . n miss the flux where the layer
+     *    meets the wall, and without this the steady shape was one condition
+     *    short at each end (its angle depended on the start);
      *  - the wall vertices between the two contact points are redistributed
      *    along the arc by the affine map of their polar angle that carries
      *    the old contact angles to the new ones, so they stay on the circle
@@ -170,6 +175,10 @@ namespace grainflow
       const double                                     radius;
       /// the fraction of first-order upwinding of the surface's advection
       const double upwinding;
+      /// the reach l of the mass balance of each end region of the surface
+      /// (a quarter of the radius: about the flowing layer's depth, where
+      /// the wall's shear reaches the surface)
+      const double end_reach;
       /// the vertex displacement of a step, Q1 per component
       const dealii::FESystem<2> fe;
       /// Gauss-Lobatto points on a surface face (the vertices and the
