@@ -81,6 +81,33 @@ TEST(D1, FullFlowSettlesToASteadyLayer)
 
 
 
+// The steady state does not remember the start (FreeSurfaceMesh: the end
+// regions' mass balance). Without it the contact points only followed their
+// neighbours, the steady shape was one condition short at each end, and
+// the two starts settled 0.26 deg apart on this mesh (0.45 deg on 424
+// cells); with it 0.11 deg, what remains being the two meshes gmsh makes
+// at the two start angles.
+TEST(D1, SteadyStateForgetsTheStart)
+{
+  const auto from_22 = run_d1("D1 from 22 deg", 3, 0).free_surface.back();
+  const auto from_30
+    = run_d1("D1 from 30 deg",
+             3,
+             0,
+             "4",
+             set_entry("Scene/Rotating drum/Surface angle", "30"))
+        .free_surface.back();
+  EXPECT_LT(std::abs(from_22.angle - from_30.angle), 0.2);
+  EXPECT_NEAR(from_22.layer_thickness,
+              from_30.layer_thickness,
+              0.01 * from_30.layer_thickness);
+  EXPECT_NEAR(from_22.peak_surface_speed,
+              from_30.peak_surface_speed,
+              0.01 * from_30.peak_surface_speed);
+}
+
+
+
 // The Coulomb wall (PHYSICS.md R8): the drum turns the bed only through the
 // wall's friction. A half-full bed at angle theta needs the wall torque
 // M g (4R/3pi) sin(theta) = mu_w R int p ds >= mu_w R M g, so sin(theta)
