@@ -332,17 +332,13 @@ namespace grainflow
             delta[k] += hat(e, position[k])
                         * (dt * end_sums[3 * e + 1] - end_sums[3 * e])
                         / end_sums[3 * e + 2];
-      std::vector<double> owned_swept(1, 0.);
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-          for (const unsigned int f : cell->face_indices())
-            if (cell->face(f)->at_boundary()
-                && cell->face(f)->boundary_id() == surface)
-              owned_swept[0] += 0.5 * cell->face(f)->measure()
-                                * (delta[cell->face(f)->vertex_index(0)]
-                                   + delta[cell->face(f)->vertex_index(1)]);
+      double owned_swept = 0.;
+      for (const auto &face : faces)
+        if (face.owned)
+          owned_swept += 0.5 * (position[face.b] - position[face.a]).norm()
+                         * (delta[face.a] + delta[face.b]);
       const double shift = (dt * dealii::Utilities::MPI::sum(owned_flux, comm)
-                            - dealii::Utilities::MPI::sum(owned_swept[0], comm))
+                            - dealii::Utilities::MPI::sum(owned_swept, comm))
                            / dealii::Utilities::MPI::sum(owned_length, comm);
       for (unsigned int k = 0; k < n; ++k)
         if (on_surface[k])
