@@ -88,8 +88,61 @@ namespace grainflow
     FlowSolver<dim>::setup()
     {
       dealii::TimerOutput::Scope t(timer, "flow: setup");
-      using namespace dealii;
+      distribute_dofs();
+      // the first iterate satisfies the Dirichlet values
+      current_solution = 0.;
+      solution_constraints.distribute(current_solution);
+      ghosted_solution = current_solution;
+      n_time_steps     = 0;
+    }
 
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::prepare_for_refinement()
+    {
+      solution_transfer
+        = std::make_unique<dealii::parallel::distributed::
+                             SolutionTransfer<dim, LA::MPI::BlockVector>>(dofs);
+      solution_transfer->prepare_for_coarsening_and_refinement(
+        {&ghosted_solution, &old_solution, &older_solution});
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::mesh_refined()
+    {
+      Assert(solution_transfer != nullptr,
+             dealii::ExcMessage("prepare_for_refinement() was not called"));
+      dealii::TimerOutput::Scope t(timer, "flow: setup");
+      distribute_dofs();
+      // the iterate and both time levels of BDF2 on the new mesh: the next
+      // step goes on from where the coarser mesh left off
+      std::vector<LA::MPI::BlockVector> transferred(
+        3,
+        LA::MPI::BlockVector(owned_partitioning, mpi_communicator));
+      std::vector<LA::MPI::BlockVector *> out;
+      for (auto &v : transferred)
+        out.push_back(&v);
+      solution_transfer->interpolate(out);
+      solution_transfer.reset();
+      current_solution = transferred[0];
+      solution_constraints.distribute(current_solution);
+      ghosted_solution = current_solution;
+      old_solution     = transferred[1];
+      older_solution   = transferred[2];
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::distribute_dofs()
+    {
+      using namespace dealii;
       dofs.distribute_dofs(fe);
       std::vector<unsigned int> block_component(dim + 1, 0);
       block_component[dim] = 1;
@@ -117,12 +170,6 @@ namespace grainflow
                               mpi_communicator);
       old_solution.reinit(ghosted_solution);
       older_solution.reinit(ghosted_solution);
-
-      // the first iterate satisfies the Dirichlet values
-      current_solution = 0.;
-      solution_constraints.distribute(current_solution);
-      ghosted_solution = current_solution;
-      n_time_steps     = 0;
     }
 
 

@@ -492,6 +492,19 @@ namespace grainflow
 
 
 
+    void
+    FreeSurfaceMesh::mesh_refined()
+    {
+      dofs.distribute_dofs(fe);
+      last_displacement.reinit(dofs.locally_owned_dofs(),
+                               dealii::DoFTools::extract_locally_relevant_dofs(
+                                 dofs),
+                               triangulation.get_communicator());
+      velocity_of_mesh.reinit(last_displacement);
+    }
+
+
+
     double
     FreeSurfaceMesh::move_vertices(const double factor)
     {

@@ -47,6 +47,17 @@ namespace grainflow
                         Patterns::Double(0.),
                         "Stop a transient run early when max|u_new - u_old| / "
                         "max|u| over a step falls below this (0: never).");
+      prm.declare_entry(
+        "Steady-state refinements",
+        "0",
+        Patterns::Integer(0),
+        "Mesh sequencing: each time the flow reaches the steady-state "
+        "tolerance, refine the mesh globally once and go on from that state "
+        "(the solution and its BDF2 history interpolated, a free surface "
+        "kept where it is), this many times; the run ends at the steady "
+        "state of the finest mesh or at the end time. Each level's steady "
+        "state is in the run's summary (a mesh convergence study in one "
+        "run, without a start-up on the finest mesh). Flow-only runs.");
       prm.leave_subsection();
     }
 
@@ -57,12 +68,18 @@ namespace grainflow
     {
       prm.enter_subsection("Time stepping");
       TimeSteppingParameters p;
-      p.steady                 = prm.get_bool("Steady");
-      p.end_time               = prm.get_double("End time");
-      p.time_step              = prm.get_double("Time step");
-      p.max_step_halvings      = prm.get_integer("Maximum step halvings");
-      p.steady_state_tolerance = prm.get_double("Steady-state tolerance");
+      p.steady                   = prm.get_bool("Steady");
+      p.end_time                 = prm.get_double("End time");
+      p.time_step                = prm.get_double("Time step");
+      p.max_step_halvings        = prm.get_integer("Maximum step halvings");
+      p.steady_state_tolerance   = prm.get_double("Steady-state tolerance");
+      p.steady_state_refinements = prm.get_integer("Steady-state refinements");
       prm.leave_subsection();
+      require_input(p.steady_state_refinements == 0
+                      || (!p.steady && p.steady_state_tolerance > 0.),
+                    "Time stepping/Steady-state refinements",
+                    "refining at the steady state needs a transient run "
+                    "(Steady = false) with a Steady-state tolerance > 0");
       require_input(p.steady || p.time_step > 0.,
                     "Time stepping/Time step",
                     "the time step must be positive");
@@ -141,7 +158,14 @@ namespace grainflow
         , gravity(prm.get_double("Gravity"))
         , transport_parameters(
             transport::TransportParameters::parse_parameters(prm))
-        , triangulation(communicator)
+        // no automatic repartitioning: a free surface moves the vertices,
+        // which p4est does not know, and a cell that changed rank in a
+        // refinement would come back with the coarse mesh's unmoved ones
+        // (the mesh is partitioned once it is built, below)
+        , triangulation(communicator,
+                        dealii::Triangulation<dim>::none,
+                        dealii::parallel::distributed::Triangulation<
+                          dim>::no_automatic_repartitioning)
         , transport_mapping(2)
     {
       the_scene      = geometry::create_scene<dim>(prm,
@@ -149,6 +173,7 @@ namespace grainflow
                                                                      *viscosity,
                                                                      gravity});
       boundary_names = the_scene->create_mesh(triangulation, refinement_level);
+      triangulation.repartition();
       free_surface_geometry = the_scene->free_surface(boundary_names);
       if (const auto &surface = free_surface_geometry)
       {
@@ -180,6 +205,16 @@ namespace grainflow
                     "the scene prescribes the flow (kinematic mode), so "
                     "there is nothing to compute without segregation: "
                     "choose a closure");
+      require_input(!transported || time_stepping.steady_state_refinements == 0,
+                    "Time stepping/Steady-state refinements",
+                    "mesh sequencing is for flow-only runs: phi is not "
+                    "carried to the refined mesh (Segregation/Closure must "
+                    "be none)");
+      require_input(!the_scene->prescribed_flow()
+                      || time_stepping.steady_state_refinements == 0,
+                    "Time stepping/Steady-state refinements",
+                    "the scene prescribes the flow (kinematic mode): there "
+                    "is no flow to take to a steady state");
       if (transported)
       {
         require_input(mixture.species.size() == 2,
@@ -366,10 +401,24 @@ namespace grainflow
           }
           if (change < time_stepping.steady_state_tolerance)
           {
-            pcout << "  steady state reached" << std::endl;
-            break;
+            record_mesh_stage(summary, time, step, elapsed);
+            if (summary.mesh_stages.size()
+                > time_stepping.steady_state_refinements)
+            {
+              pcout << "  steady state reached" << std::endl;
+              break;
+            }
+            refine_mesh_globally();
+            summary.n_cells = triangulation.n_global_active_cells();
+            summary.n_dofs  = flow->n_dofs();
+            pcout << "  steady state reached; mesh refined to "
+                  << summary.n_cells << " cells, " << summary.n_dofs << " DoFs"
+                  << std::endl;
           }
         }
+        if (summary.mesh_stages.empty()
+            || summary.mesh_stages.back().time != time)
+          record_mesh_stage(summary, time, step, wall_clock.wall_time());
         summary.n_time_steps = step;
         if (step % output_parameters.interval != 0)
           output.write_fields(*flow, time, step);
@@ -474,6 +523,43 @@ namespace grainflow
         }
         return this_dt;
       }
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::refine_mesh_globally()
+    {
+      flow->prepare_for_refinement();
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          cell->set_refine_flag();
+      triangulation.execute_coarsening_and_refinement();
+      if (free_surface)
+        free_surface->mesh_refined();
+      flow->mesh_refined();
+      transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::record_mesh_stage(RunSummary        &summary,
+                                      const double       time,
+                                      const unsigned int step,
+                                      const double       wall_time) const
+    {
+      RunSummary::MeshStage stage{summary.n_cells,
+                                  summary.n_dofs,
+                                  time,
+                                  step,
+                                  wall_time,
+                                  std::nullopt};
+      if (free_surface)
+        stage.free_surface = summary.free_surface.back();
+      summary.mesh_stages.push_back(stage);
     }
 
 

@@ -187,15 +187,36 @@ TEST(D1Slow, AreaOverTenRevolutions)
 
 // Mesh convergence: angle, peak surface speed and layer depth change less
 // at each refinement of the 3-cells-per-radius mesh (VALIDATION.md D1).
+// Mesh sequencing (Time stepping/Steady-state refinements): level 0 from
+// the flat start to its steady state, each finer level from the steady
+// state of the one below; D1.SteadyStateForgetsTheStart is why that may
+// stand for a start from rest (and the finest mesh does not get through
+// the start-up avalanche, doc/scenes/drum.md).
 TEST(D1Slow, MeshConvergence)
 {
-  std::vector<grainflow::simulator::RunSummary::FreeSurfaceSample> levels;
-  for (unsigned int level = 0; level < 3; ++level)
-    levels.push_back(run_d1("D1 level " + std::to_string(level), 3, level)
-                       .free_surface.back());
+  const auto s
+    = run_d1("D1 mesh sequence",
+             3,
+             0,
+             "10",
+             set_entry("Time stepping/Steady-state refinements", "2"));
+  ASSERT_EQ(s.mesh_stages.size(), 3u);
+  for (const auto &stage : s.mesh_stages)
+  {
+    const auto &f = *stage.free_surface;
+    std::cout << "D1 mesh sequence: " << stage.n_cells << " cells, "
+              << stage.n_dofs << " DoFs, steady at t = " << stage.time << " s ("
+              << stage.wall_time << " s wall): angle " << f.angle
+              << " deg, peak surface speed " << f.peak_surface_speed
+              << " m/s, layer " << f.layer_thickness * 1e3 << " mm"
+              << std::endl;
+    // each level reached its steady state before the end time
+    EXPECT_LT(stage.time, 10. - 1e-9);
+  }
   const auto change = [&](const auto member, const unsigned int k)
   {
-    return std::abs(levels[k + 1].*member - levels[k].*member);
+    return std::abs((*s.mesh_stages[k + 1].free_surface).*member
+                    - (*s.mesh_stages[k].free_surface).*member);
   };
   using Sample = grainflow::simulator::RunSummary::FreeSurfaceSample;
   for (const auto member :

@@ -60,6 +60,7 @@ namespace
                                        names.at("wall"),
                                        dealii::Point<2>());
     tria.refine_global(1);
+    tria.repartition();
   }
 
   /// u = Omega e_z x x, or a uniform velocity
@@ -98,8 +99,13 @@ namespace
   class FreeSurfaceMesh : public ::testing::Test
   {
   protected:
+    // no automatic repartitioning, as the Simulator's: the moved mesh can
+    // be refined (FreeSurfaceMesh::mesh_refined)
     FreeSurfaceMesh()
-        : tria(MPI_COMM_WORLD)
+        : tria(MPI_COMM_WORLD,
+               dealii::Triangulation<2>::none,
+               dealii::parallel::distributed::Triangulation<
+                 2>::no_automatic_repartitioning)
     {
       make_drum(tria, names);
       mesh = std::make_unique<flow::FreeSurfaceMesh>(tria,
@@ -141,6 +147,73 @@ TEST_F(FreeSurfaceMesh, SolidBodyRotationTiltsTheSurfaceAndKeepsTheArea)
   EXPECT_LT(std::abs(area - area0), 1e-4 * area0);
   EXPECT_NEAR(area0, 0.5 * M_PI * R * R, 1e-4 * area0);
   EXPECT_GT(smallest_cell(tria), 0.3 * cell0);
+}
+
+
+
+TEST_F(FreeSurfaceMesh, RefinedMeshIsTheMovedMesh)
+{
+  // the bed turned rigidly by 30 degrees, then every cell refined (mesh
+  // sequencing): the new surface vertices lie on the old straight faces,
+  // the new wall vertices on the circle, on every rank's cells (owned and
+  // ghost: no cell may come back unmoved from the coarse mesh), the area
+  // is the moved mesh's, and the refined mesh moves on
+  const Velocity rotation(1., dealii::Tensor<1, 2>());
+  const double   turn = 30. * M_PI / 180.;
+  for (unsigned int k = 0; k < 50; ++k)
+    mesh->advance(rotation, turn / 50.);
+  const auto         before      = mesh->surface_line();
+  const double       area_before = mesh->area();
+  const unsigned int cells       = tria.n_global_active_cells();
+
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned())
+      cell->set_refine_flag();
+  tria.execute_coarsening_and_refinement();
+  mesh->mesh_refined();
+
+  const auto                 after = mesh->surface_line();
+  const dealii::Tensor<1, 2> t(
+    {std::cos(before.angle), std::sin(before.angle)});
+  const dealii::Tensor<1, 2> n({-t[1], t[0]});
+  double                     off_surface = 0., off_wall = 0.;
+  for (const auto &cell : tria.active_cell_iterators())
+    if (!cell->is_artificial())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          for (const unsigned int v : cell->face(f)->vertex_indices())
+          {
+            const dealii::Point<2> &x = cell->face(f)->vertex(v);
+            if (cell->face(f)->boundary_id() == names.at("wall"))
+              off_wall = std::max(off_wall, std::abs(x.norm() - R));
+            else
+              off_surface
+                = std::max(off_surface,
+                           std::abs(before.height((x - before.centre) * t)
+                                    - (x - before.centre) * n));
+          }
+  off_surface = dealii::Utilities::MPI::max(off_surface, MPI_COMM_WORLD);
+  off_wall    = dealii::Utilities::MPI::max(off_wall, MPI_COMM_WORLD);
+  const double area_after = mesh->area();
+  std::cout << "refined moved mesh: " << cells << " -> "
+            << tria.n_global_active_cells() << " cells, surface vertices "
+            << before.vertices.size() << " -> " << after.vertices.size()
+            << ", off the old surface " << off_surface / R
+            << " R, off the circle " << off_wall / R << " R, area change "
+            << area_after / area_before - 1. << std::endl;
+  EXPECT_EQ(tria.n_global_active_cells(), 4 * cells);
+  EXPECT_EQ(after.vertices.size(), 2 * before.vertices.size() - 1);
+  EXPECT_LT(off_surface, 1e-12 * R);
+  EXPECT_LT(off_wall, 1e-12 * R);
+  EXPECT_NEAR(after.angle, before.angle, 1e-6);
+  // the Q2 mapping of the coarse wall cells against the finer ones
+  EXPECT_LT(std::abs(area_after / area_before - 1.), 1e-5);
+
+  // and on: another 10 degrees of rigid rotation on the refined mesh
+  for (unsigned int k = 0; k < 20; ++k)
+    mesh->advance(rotation, 10. * M_PI / 180. / 20.);
+  EXPECT_NEAR(mesh->surface_line().angle, 40. * M_PI / 180., 1e-3);
+  EXPECT_LT(std::abs(mesh->area() / area_after - 1.), 1e-5);
 }
 
 

@@ -141,6 +141,70 @@ TEST(TransportParallel, KinematicDrumOnTwoRanksEqualsOneRank)
 
 
 
+namespace
+{
+  /// D1 in the full mode with `overrides` on 2 ranks and on 1: both runs'
+  /// summaries and max |u_2 - u_1| / max |u| at points across the bed
+  struct FullDrums
+  {
+    grainflow::simulator::RunSummary parallel, serial;
+    double                           velocity_difference;
+  };
+  FullDrums
+  run_full_drums(const std::string &overrides)
+  {
+    const std::string prm      = "prm/drum_flow.prm";
+    auto              parallel = make_case(prm, overrides, MPI_COMM_WORLD);
+    auto              serial   = make_case(
+      prm,
+      overrides
+        + set_entry("Output/Directory",
+                    std::string(GRAINFLOW_TEST_OUTPUT) + "/serial_drum_"
+                      + std::to_string(dealii::Utilities::MPI::this_mpi_process(
+                        MPI_COMM_WORLD))),
+      MPI_COMM_SELF);
+    FullDrums                     drums{parallel->run(), serial->run(), 0.};
+    std::vector<dealii::Point<2>> points;
+    for (unsigned int i = 0; i < 20; ++i)
+      points.emplace_back(-0.015 + 0.0015 * i, -0.025 + 0.001 * i);
+    const auto pv    = parallel->flow_solver().point_values(points);
+    const auto sv    = serial->flow_solver().point_values(points);
+    double     max_u = 0., max_du = 0.;
+    for (unsigned int i = 0; i < points.size(); ++i)
+    {
+      max_u  = std::max(max_u, sv[i].velocity.norm());
+      max_du = std::max(max_du, (pv[i].velocity - sv[i].velocity).norm());
+    }
+    drums.velocity_difference = max_du / max_u;
+    const auto &a             = drums.parallel.free_surface.back(),
+               &b             = drums.serial.free_surface.back();
+    std::cout << "full drum on 2 ranks / 1 rank: " << drums.parallel.n_cells
+              << " / " << drums.serial.n_cells << " cells, steps "
+              << drums.parallel.n_time_steps << " / "
+              << drums.serial.n_time_steps << ", angle " << a.angle << " / "
+              << b.angle << " deg, area " << a.area << " / " << b.area
+              << " m^2, wall slip " << a.wall_slip << " / " << b.wall_slip
+              << " m/s, max |u_2 - u_1| / max |u| = "
+              << drums.velocity_difference << std::endl;
+    return drums;
+  }
+
+  /// the two runs' last free-surface samples agree
+  void
+  expect_same_surface(const FullDrums &drums)
+  {
+    const auto &a = drums.parallel.free_surface.back(),
+               &b = drums.serial.free_surface.back();
+    EXPECT_EQ(drums.parallel.n_time_steps, drums.serial.n_time_steps);
+    EXPECT_NEAR(a.angle, b.angle, 1e-6);
+    EXPECT_NEAR(a.area, b.area, 1e-10 * b.area);
+    EXPECT_NEAR(a.peak_surface_speed, b.peak_surface_speed, 1e-6);
+    EXPECT_LT(drums.velocity_difference, 1e-5);
+  }
+} // namespace
+
+
+
 TEST(DrumFlowParallel, FullDrumOnTwoRanksEqualsOneRank)
 {
   // D1 in the full mode: the distributed direct solver, the free surface
@@ -150,41 +214,44 @@ TEST(DrumFlowParallel, FullDrumOnTwoRanksEqualsOneRank)
   // partition's wall and the sparsity rebuilt on every rank as they change
   ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
     << "run this test with mpirun -np 2";
-  const std::string prm = "prm/drum_flow.prm";
-  const std::string overrides
-    = set_entry("Scene/Rotating drum/Cells along radius", "3")
-      + set_entry("Scene/Rotating drum/Wall condition", "Coulomb")
-      + set_entry("Scene/Rotating drum/Wall friction", "0.3")
-      + set_entry("Time stepping/End time", "0.2");
-  auto        parallel = make_case(prm, overrides, MPI_COMM_WORLD);
-  auto        serial   = make_case(prm, overrides, MPI_COMM_SELF);
-  const auto  p        = parallel->run();
-  const auto  s        = serial->run();
-  const auto &a = p.free_surface.back(), &b = s.free_surface.back();
-  std::vector<dealii::Point<2>> points;
-  for (unsigned int i = 0; i < 20; ++i)
-    points.emplace_back(-0.015 + 0.0015 * i, -0.025 + 0.001 * i);
-  const auto pv    = parallel->flow_solver().point_values(points);
-  const auto sv    = serial->flow_solver().point_values(points);
-  double     max_u = 0., max_du = 0.;
-  for (unsigned int i = 0; i < points.size(); ++i)
+  const auto drums = run_full_drums(
+    set_entry("Scene/Rotating drum/Cells along radius", "3")
+    + set_entry("Scene/Rotating drum/Wall condition", "Coulomb")
+    + set_entry("Scene/Rotating drum/Wall friction", "0.3")
+    + set_entry("Time stepping/End time", "0.2"));
+  expect_same_surface(drums);
+  EXPECT_GT(drums.serial.free_surface.back().wall_slip, 0.);
+  EXPECT_NEAR(drums.parallel.free_surface.back().wall_slip,
+              drums.serial.free_surface.back().wall_slip,
+              1e-8);
+}
+
+
+
+TEST(DrumFlowParallel, MeshSequencingOnTwoRanksEqualsOneRank)
+{
+  // Time stepping/Steady-state refinements with the no-slip wall: the
+  // tolerance is met at the second step on purpose (the start-up's change
+  // is 0.07-0.19 per step), the mesh refined there, and the run goes on on
+  // 864 cells: the flow's solution transfer and the moved mesh's refinement
+  // across the partition
+  ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
+    << "run this test with mpirun -np 2";
+  const auto drums
+    = run_full_drums(set_entry("Scene/Rotating drum/Cells along radius", "3")
+                     + set_entry("Time stepping/Steady-state tolerance", "0.08")
+                     + set_entry("Time stepping/Steady-state refinements", "1")
+                     + set_entry("Time stepping/End time", "0.06"));
+  for (const auto *s : {&drums.parallel, &drums.serial})
   {
-    max_u  = std::max(max_u, sv[i].velocity.norm());
-    max_du = std::max(max_du, (pv[i].velocity - sv[i].velocity).norm());
+    ASSERT_EQ(s->mesh_stages.size(), 2u);
+    EXPECT_EQ(s->mesh_stages[0].n_cells, 216u);
+    EXPECT_EQ(s->mesh_stages[0].n_time_steps, 2u);
+    EXPECT_EQ(s->mesh_stages[1].n_cells, 864u);
+    EXPECT_EQ(s->n_cells, 864u);
+    EXPECT_NEAR(s->mesh_stages[1].time, 0.06, 1e-12);
   }
-  std::cout << "full drum on 2 ranks / 1 rank: steps " << p.n_time_steps
-            << " / " << s.n_time_steps << ", angle " << a.angle << " / "
-            << b.angle << " deg, area " << a.area << " / " << b.area
-            << " m^2, wall slip " << a.wall_slip << " / " << b.wall_slip
-            << " m/s, max |u_2 - u_1| / max |u| = " << max_du / max_u
-            << std::endl;
-  EXPECT_EQ(p.n_time_steps, s.n_time_steps);
-  EXPECT_GT(b.wall_slip, 0.);
-  EXPECT_NEAR(a.wall_slip, b.wall_slip, 1e-8);
-  EXPECT_NEAR(a.angle, b.angle, 1e-6);
-  EXPECT_NEAR(a.area, b.area, 1e-10 * b.area);
-  EXPECT_NEAR(a.peak_surface_speed, b.peak_surface_speed, 1e-6);
-  EXPECT_LT(max_du / max_u, 1e-5);
+  expect_same_surface(drums);
 }
 
 

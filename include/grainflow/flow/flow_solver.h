@@ -4,6 +4,7 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/distributed/solution_transfer.h>
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
@@ -16,6 +17,7 @@
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
 
+#include <memory>
 #include <vector>
 
 namespace grainflow
@@ -98,6 +100,18 @@ namespace grainflow
       void
       mesh_moved();
 
+      /**
+       * Mesh sequencing: register the iterate and its two time levels for
+       * transfer to a refined mesh. Call before the triangulation's
+       * execute_coarsening_and_refinement(), and mesh_refined() after it.
+       */
+      void
+      prepare_for_refinement();
+      /// DoFs, constraints and matrices on the refined mesh, and there the
+      /// iterate and the BDF2 history transferred from the coarser one
+      void
+      mesh_refined();
+
       /// Start from the velocity u0 (dim components; the Dirichlet values
       /// win on their boundaries), p = 0.
       void
@@ -168,6 +182,9 @@ namespace grainflow
         newton
       };
 
+      /// DoFs, their partitioning, constraints, matrices and vectors
+      void
+      distribute_dofs();
       void
       setup_constraints();
       void
@@ -241,6 +258,10 @@ namespace grainflow
       /// u at the two previous time levels (ghosted) for BDF2
       LA::MPI::BlockVector old_solution;
       LA::MPI::BlockVector older_solution;
+      /// the three between prepare_for_refinement() and mesh_refined()
+      std::unique_ptr<dealii::parallel::distributed::
+                        SolutionTransfer<dim, LA::MPI::BlockVector>>
+        solution_transfer;
 
       /// BDF coefficients: du/dt ~ a0 u + a1 u_old + a2 u_older; 0 if steady
       double bdf_coefficients[3] = {0., 0., 0.};

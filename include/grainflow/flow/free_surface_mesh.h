@@ -109,6 +109,18 @@ namespace grainflow
       void
       undo_last_step();
 
+      /**
+       * The triangulation has been refined (mesh sequencing): the new
+       * vertices were placed by the manifolds on the moved mesh (the flat
+       * interior, the wall's circle), so the refined mesh is the moved one
+       * with its cells split; the displacement field is redistributed, and
+       * the mesh is at rest until the next advance(). Needs a triangulation
+       * without automatic repartitioning: a cell that moved to another
+       * rank would be rebuilt from the coarse mesh's unmoved vertices.
+       */
+      void
+      mesh_refined();
+
       /// the Q1 field of the mesh's displacements and its last step's
       /// displacement divided by the step: the mesh velocity w of the ALE
       /// convective term (u - w) . grad u (ghosted)

@@ -37,6 +37,8 @@ namespace grainflow
       unsigned int max_step_halvings;
       /// stop early when max|u_new - u_old| / max|u| per step drops below
       double steady_state_tolerance;
+      /// mesh sequencing: global refinements, one at each steady state
+      unsigned int steady_state_refinements;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -100,6 +102,22 @@ namespace grainflow
       std::vector<FreeSurfaceSample> free_surface;
       /// the surface's flow at the end
       flow::SurfaceFlowProfile final_surface_profile;
+      /// transient flow-only runs: the state at the end of each mesh (Time
+      /// stepping/Steady-state refinements: one per level, each at its
+      /// steady state but perhaps the last, which the end time may stop)
+      struct MeshStage
+      {
+        unsigned int                    n_cells;
+        dealii::types::global_dof_index n_dofs;
+        double                          time;
+        /// time steps since the start of the run
+        unsigned int n_time_steps;
+        /// since the start of the run [s]
+        double wall_time;
+        /// a free surface's last sample on this mesh
+        std::optional<FreeSurfaceSample> free_surface;
+      };
+      std::vector<MeshStage> mesh_stages;
     };
 
     /**
@@ -140,6 +158,16 @@ namespace grainflow
        */
       double
       advance_flow(const double max_step, RunSummary &summary);
+      /// mesh sequencing: refine every cell once and carry the flow (and a
+      /// free surface's mesh) over
+      void
+      refine_mesh_globally();
+      /// the state at the end of the current mesh into summary.mesh_stages
+      void
+      record_mesh_stage(RunSummary        &summary,
+                        const double       time,
+                        const unsigned int step,
+                        const double       wall_time) const;
       /// after the transport's steps over a flow step on the mesh at its
       /// middle: phi (and the mapping) onto the step's new mesh
       void
