@@ -170,8 +170,7 @@ namespace grainflow
             : A(non_negative(prm, "A", "Inertial number"))
             , fluid_density(
                 non_negative(prm, "Fluid density", "Inertial number"))
-            , minimum_pressure(
-                context.viscosity.regularisation.minimum_pressure)
+            , regularisation(context.viscosity.regularisation)
             , gravity(context.gravity)
         {
           for (const auto &species : context.mixture.species)
@@ -198,7 +197,8 @@ namespace grainflow
         velocity_scale(const SegregationPoint<dim> &point) const override
         {
           const double rho_p = point.particle_density;
-          const double p     = std::max(point.flow.pressure, minimum_pressure);
+          const double p
+            = regularisation.floored_pressure(point.flow.pressure).first;
           const double I
             = point.flow.shear_rate * point.diameter * std::sqrt(rho_p / p);
           const double reduced_gravity
@@ -215,10 +215,11 @@ namespace grainflow
         }
 
       private:
-        const double         A;
-        const double         fluid_density;
-        const double         minimum_pressure;
-        const Tensor<1, dim> gravity;
+        const double A;
+        const double fluid_density;
+        /// p as eta and I see it (R1)-(R2)
+        const rheology::Regularisation regularisation;
+        const Tensor<1, dim>           gravity;
       };
 
 

@@ -166,8 +166,7 @@ namespace grainflow
                            const SegregationContext<dim> &context)
             : a_k(checked(prm, "a_k", kinetic_path + "/Local", false))
             , n_k(checked(prm, "n_k", kinetic_path + "/Local", false))
-            , minimum_pressure(
-                context.viscosity.regularisation.minimum_pressure)
+            , regularisation(context.viscosity.regularisation)
         {
         }
         static void
@@ -187,7 +186,8 @@ namespace grainflow
         double
         fluctuation_term(const SegregationPoint<dim> &point) const override
         {
-          const double p = std::max(point.flow.pressure, minimum_pressure);
+          const double p
+            = regularisation.floored_pressure(point.flow.pressure).first;
           const double I = point.flow.shear_rate * point.diameter
                            * std::sqrt(point.particle_density / p);
           return p / point.particle_density * a_k * std::pow(I, n_k);
@@ -199,7 +199,9 @@ namespace grainflow
         }
 
       private:
-        const double a_k, n_k, minimum_pressure;
+        const double a_k, n_k;
+        /// p as eta and I see it (R1)-(R2)
+        const rheology::Regularisation regularisation;
       };
 
       /// K2 (seed 004): n . grad <v'v'> = (xi_v^2 / 2) d_mix gdot^2.

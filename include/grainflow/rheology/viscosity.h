@@ -7,6 +7,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 namespace grainflow
 {
@@ -21,7 +22,14 @@ namespace grainflow
     {
       double minimum_shear_rate;
       double minimum_pressure;
+      /// the width of the pressure floor's smoothing (0: the sharp floor)
+      double minimum_pressure_smoothing;
       double maximum_viscosity;
+
+      /// the pressure eta and I see and its derivative by p: max(p, p_min),
+      /// or its smooth form p_min + w ln(1 + exp((p - p_min) / w))
+      std::pair<double, double>
+      floored_pressure(const double p) const;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
