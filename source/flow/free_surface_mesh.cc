@@ -20,12 +20,34 @@
 #include <iterator>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 
 namespace grainflow
 {
   namespace flow
   {
+    namespace
+    {
+      /// int u . t over a face, t its unit tangent from vertex 0 to 1, u at
+      /// the quadrature points of `values`
+      double
+      integral_along(
+        const dealii::TriaIterator<dealii::TriaAccessor<1, 2, 2>> &face,
+        const dealii::FEFaceValues<2>                             &values,
+        const std::vector<dealii::Tensor<1, 2>>                   &u)
+      {
+        const dealii::Tensor<1, 2> t
+          = (face->vertex(1) - face->vertex(0)) / face->measure();
+        double along = 0.;
+        for (unsigned int q = 0; q < u.size(); ++q)
+          along += u[q] * t * values.JxW(q);
+        return along;
+      }
+    } // namespace
+
+
+
     FreeSurfaceMesh::FreeSurfaceMesh(
       dealii::parallel::distributed::Triangulation<2> &tria,
       const dealii::types::boundary_id                 surface,
@@ -74,24 +96,63 @@ namespace grainflow
 
 
 
+    FreeSurfaceMesh::SurfaceVelocity
+    FreeSurfaceMesh::function_velocity(const dealii::Function<2> &velocity)
+    {
+      return [&velocity](const dealii::Triangulation<2>::active_cell_iterator &,
+                         const unsigned int,
+                         const std::vector<dealii::Point<2>> &points,
+                         std::vector<dealii::Tensor<1, 2>>   &u)
+      {
+        dealii::Vector<double> value(2);
+        for (unsigned int q = 0; q < points.size(); ++q)
+        {
+          velocity.vector_value(points[q], value);
+          u[q] = dealii::Tensor<1, 2>({value[0], value[1]});
+        }
+      };
+    }
+
+
+
     double
     FreeSurfaceMesh::advance(const dealii::Function<2> &velocity,
                              const double               dt)
     {
-      dealii::Vector<double> value(2);
-      return advance(
-        [&](const dealii::Triangulation<2>::active_cell_iterator &,
-            const unsigned int,
-            const std::vector<dealii::Point<2>> &points,
-            std::vector<dealii::Tensor<1, 2>>   &u)
-        {
-          for (unsigned int q = 0; q < points.size(); ++q)
-          {
-            velocity.vector_value(points[q], value);
-            u[q] = dealii::Tensor<1, 2>({value[0], value[1]});
-          }
-        },
-        dt);
+      return advance(function_velocity(velocity), dt);
+    }
+
+
+
+    FreeSurfaceMesh::SurfaceVelocity
+    FreeSurfaceMesh::finite_element_velocity(
+      const dealii::DoFHandler<2> &flow_dofs,
+      const LA::MPI::BlockVector  &solution) const
+    {
+      // the flow's own velocity at the face's quadrature points (the
+      // reference points of a face do not depend on the mapping; the end
+      // points are the vertices)
+      const auto face_values
+        = std::make_shared<dealii::FEFaceValues<2>>(flow_dofs.get_fe(),
+                                                    face_quadrature,
+                                                    dealii::update_values);
+      return [face_values,
+              &flow_dofs,
+              &solution,
+              this](const dealii::Triangulation<2>::active_cell_iterator &cell,
+                    const unsigned int                                    f,
+                    const std::vector<dealii::Point<2>> &,
+                    std::vector<dealii::Tensor<1, 2>> &u)
+      {
+        face_values->reinit(
+          dealii::DoFHandler<2>::active_cell_iterator(&triangulation,
+                                                      cell->level(),
+                                                      cell->index(),
+                                                      &flow_dofs),
+          f);
+        (*face_values)[dealii::FEValuesExtractors::Vector(0)]
+          .get_function_values(solution, u);
+      };
     }
 
 
@@ -101,28 +162,76 @@ namespace grainflow
                              const LA::MPI::BlockVector  &solution,
                              const double                 dt)
     {
-      // the flow's own velocity at the face's quadrature points (the
-      // reference points of a face do not depend on the mapping; the end
-      // points are the vertices)
-      dealii::FEFaceValues<2>                  face_values(flow_dofs.get_fe(),
+      return advance(finite_element_velocity(flow_dofs, solution), dt);
+    }
+
+
+
+    void
+    FreeSurfaceMesh::for_each_surface_face(
+      const SurfaceVelocity    &surface_velocity,
+      const SurfaceFaceVisitor &visit) const
+    {
+      dealii::FEFaceValues<2>           face_values(fe,
                                           face_quadrature,
-                                          dealii::update_values);
-      const dealii::FEValuesExtractors::Vector velocities(0);
-      return advance(
+                                          dealii::update_quadrature_points
+                                            | dealii::update_normal_vectors
+                                            | dealii::update_JxW_values);
+      std::vector<dealii::Tensor<1, 2>> u(face_quadrature.size());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary()
+                && cell->face(f)->boundary_id() == surface)
+            {
+              face_values.reinit(cell, f);
+              surface_velocity(cell, f, face_values.get_quadrature_points(), u);
+              visit(cell, f, face_values, u);
+            }
+    }
+
+
+
+    double
+    FreeSurfaceMesh::surface_advection_rate(
+      const dealii::DoFHandler<2> &flow_dofs,
+      const LA::MPI::BlockVector  &solution) const
+    {
+      return surface_advection_rate(
+        finite_element_velocity(flow_dofs, solution));
+    }
+
+
+
+    double
+    FreeSurfaceMesh::surface_advection_rate(
+      const dealii::Function<2> &velocity) const
+    {
+      return surface_advection_rate(function_velocity(velocity));
+    }
+
+
+
+    double
+    FreeSurfaceMesh::surface_advection_rate(
+      const SurfaceVelocity &surface_velocity) const
+    {
+      double rate = 0.;
+      for_each_surface_face(
+        surface_velocity,
         [&](const dealii::Triangulation<2>::active_cell_iterator &cell,
             const unsigned int                                    f,
-            const std::vector<dealii::Point<2>> &,
-            std::vector<dealii::Tensor<1, 2>> &u)
+            const dealii::FEFaceValues<2>                        &values,
+            const std::vector<dealii::Tensor<1, 2>>              &u)
         {
-          face_values.reinit(
-            dealii::DoFHandler<2>::active_cell_iterator(&triangulation,
-                                                        cell->level(),
-                                                        cell->index(),
-                                                        &flow_dofs),
-            f);
-          face_values[velocities].get_function_values(solution, u);
-        },
-        dt);
+          const auto face = cell->face(f);
+          rate
+            = std::max(rate,
+                       std::abs(integral_along(face, values, u))
+                         / dealii::Utilities::fixed_power<2>(face->measure()));
+        });
+      return dealii::Utilities::MPI::max(rate,
+                                         triangulation.get_communicator());
     }
 
 
@@ -157,32 +266,27 @@ namespace grainflow
       // one), and whether a contact point's face is this rank's own
       std::vector<std::vector<unsigned int>> neighbours(n);
       std::vector<char>                      contact_face_owned(n, 0);
-      dealii::FEFaceValues<2>                face_values(fe,
-                                          face_quadrature,
-                                          dealii::update_quadrature_points
-                                            | dealii::update_normal_vectors
-                                            | dealii::update_JxW_values);
-      std::vector<dealii::Tensor<1, 2>>      u(face_quadrature.size());
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+        {
+          for (const unsigned int v : cell->vertex_indices())
+            position[cell->vertex_index(v)] = cell->vertex(v);
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary()
+                && cell->face(f)->boundary_id() == wall)
+              for (const unsigned int v : cell->face(f)->vertex_indices())
+                on_wall_[cell->face(f)->vertex_index(v)] = 1;
+        }
       // the faces this rank owns: their fluxes, lengths (for the balance)
       double owned_flux = 0., owned_length = 0.;
-      for (const auto &cell : dofs.active_cell_iterators())
-      {
-        if (cell->is_artificial())
-          continue;
-        for (const unsigned int v : cell->vertex_indices())
-          position[cell->vertex_index(v)] = cell->vertex(v);
-        for (const unsigned int f : cell->face_indices())
+      for_each_surface_face(
+        surface_velocity,
+        [&](const dealii::Triangulation<2>::active_cell_iterator &cell,
+            const unsigned int                                    f,
+            const dealii::FEFaceValues<2>                        &face_values,
+            const std::vector<dealii::Tensor<1, 2>>              &u)
         {
-          const auto face = cell->face(f);
-          if (!face->at_boundary())
-            continue;
-          for (const unsigned int v : face->vertex_indices())
-            if (face->boundary_id() == wall)
-              on_wall_[face->vertex_index(v)] = 1;
-          if (face->boundary_id() != surface)
-            continue;
-          face_values.reinit(cell, f);
-          surface_velocity(cell, f, face_values.get_quadrature_points(), u);
+          const auto             face = cell->face(f);
           const dealii::Point<2> a = face->vertex(0), b = face->vertex(1);
           SurfaceFace            seen{face->vertex_index(0),
                            face->vertex_index(1),
@@ -192,11 +296,9 @@ namespace grainflow
                            {},
                            {},
                            {}};
-          double                 along = 0.; // int u . t
           for (unsigned int q = 0; q < face_quadrature.size(); ++q)
           {
             const double JxW = face_values.JxW(q);
-            along += u[q] * (b - a) / (b - a).norm() * JxW;
             seen.from_a.push_back((seen.points[q] - a) * (b - a)
                                   / (b - a).norm_square());
             seen.JxW.push_back(JxW);
@@ -213,7 +315,8 @@ namespace grainflow
               += std::accumulate(seen.flux.begin(), seen.flux.end(), 0.);
             owned_length += face->measure();
           }
-          seen.kappa = upwinding * 0.5 * std::abs(along);
+          seen.kappa
+            = upwinding * 0.5 * std::abs(integral_along(face, face_values, u));
           faces.push_back(std::move(seen));
           for (const unsigned int v : face->vertex_indices())
           {
@@ -225,8 +328,7 @@ namespace grainflow
             weight[k] += 0.5 * face->measure();
             normal[k] += face->measure() * face_values.normal_vector(0);
           }
-        }
-      }
+        });
       // a surface face is seen from one cell only, so each face adds once
 
       // The normal displacement of each surface vertex, dt (u . n) there,

@@ -8,8 +8,10 @@
 #include <grainflow/transport/segregation_closure.h>
 #include <grainflow/transport/transport_parameters.h>
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 
 namespace grainflow
 {
@@ -48,6 +50,15 @@ namespace grainflow
                         "Stop a transient run early when max|u_new - u_old| / "
                         "max|u| over a step falls below this (0: never).");
       prm.declare_entry(
+        "Surface Courant number",
+        "0.5",
+        Patterns::Double(0., 1.),
+        "A free surface's step is explicit, and its upwinding stable for "
+        "Courant numbers dt |u . t| / L up to 1 (L a surface face's length): "
+        "each step is cut to this Courant number at the surface velocity "
+        "it starts from (FreeSurfaceMesh::surface_advection_rate). 0: no "
+        "limit.");
+      prm.declare_entry(
         "Steady-state refinements",
         "0",
         Patterns::Integer(0),
@@ -74,6 +85,7 @@ namespace grainflow
       p.max_step_halvings        = prm.get_integer("Maximum step halvings");
       p.steady_state_tolerance   = prm.get_double("Steady-state tolerance");
       p.steady_state_refinements = prm.get_integer("Steady-state refinements");
+      p.surface_courant_number   = prm.get_double("Surface Courant number");
       prm.leave_subsection();
       require_input(p.steady_state_refinements == 0
                       || (!p.steady && p.steady_state_tolerance > 0.),
@@ -388,10 +400,12 @@ namespace grainflow
               / this_dt;
           const double elapsed = wall_clock.wall_time();
           const double eta = elapsed / time * (time_stepping.end_time - time);
-          pcout << "  step " << step << ", t = " << time << " s: change "
-                << std::scientific << std::setprecision(2) << change
-                << std::defaultfloat << ", ETA " << std::setprecision(3) << eta
-                << " s, ";
+          pcout << "  step " << step << ", t = " << time << " s";
+          if (this_dt < dt * (1. - 1e-12))
+            pcout << " (dt = " << this_dt << " s)";
+          pcout << ": change " << std::scientific << std::setprecision(2)
+                << change << std::defaultfloat << ", ETA "
+                << std::setprecision(3) << eta << " s, ";
           report_flow_step(summary, time, elapsed);
           if (step % output_parameters.interval == 0)
           {
@@ -462,9 +476,18 @@ namespace grainflow
         flow_step_size = time_stepping.time_step;
       if (transport && free_surface)
         transport->prepare_for_mesh_motion();
+      // the surface's stable step, at the velocity the step starts from
+      double surface_step = std::numeric_limits<double>::infinity();
+      if (free_surface && time_stepping.surface_courant_number > 0.)
+        surface_step
+          = time_stepping.surface_courant_number
+            / std::max(free_surface->surface_advection_rate(flow->dof_handler(),
+                                                            flow->solution()),
+                       std::numeric_limits<double>::min());
       while (true)
       {
-        const double this_dt = std::min(flow_step_size, max_step);
+        const double this_dt
+          = std::min({flow_step_size, max_step, surface_step});
         try
         {
           if (free_surface)

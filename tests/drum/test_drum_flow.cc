@@ -189,9 +189,12 @@ TEST(D1Slow, AreaOverTenRevolutions)
 // at each refinement of the 3-cells-per-radius mesh (VALIDATION.md D1).
 // Mesh sequencing (Time stepping/Steady-state refinements): level 0 from
 // the flat start to its steady state, each finer level from the steady
-// state of the one below; D1.SteadyStateForgetsTheStart is why that may
-// stand for a start from rest (and the finest mesh does not get through
-// the start-up avalanche, doc/scenes/drum.md).
+// state of the one below (D1.SteadyStateForgetsTheStart is why that may
+// stand for a start from rest; it spares the finest mesh the start-up).
+// The prm's steady-state tolerance (1e-4 per 0.01 s) stops while the
+// angle still swings by some 0.03 deg about its steady value (a damped
+// oscillation of about 0.8 s), as much as it changes between the levels:
+// 1e-5 here.
 TEST(D1Slow, MeshConvergence)
 {
   const auto s
@@ -199,7 +202,8 @@ TEST(D1Slow, MeshConvergence)
              3,
              0,
              "10",
-             set_entry("Time stepping/Steady-state refinements", "2"));
+             set_entry("Time stepping/Steady-state refinements", "2")
+               + set_entry("Time stepping/Steady-state tolerance", "1e-5"));
   ASSERT_EQ(s.mesh_stages.size(), 3u);
   for (const auto &stage : s.mesh_stages)
   {

@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -289,6 +290,35 @@ TEST_F(FreeSurfaceMesh, FlowAlongTheSurfaceMovesNothing)
   for (unsigned int k = 0; k < 5; ++k)
     largest = std::max(largest, mesh->advance(along, 0.01));
   EXPECT_LT(largest, 1e-14 * R);
+}
+
+
+
+TEST_F(FreeSurfaceMesh, SurfaceAdvectionRateIsSpeedOverTheShortestFace)
+{
+  // |u . t| / L: a uniform 0.1 m/s along the level surface gives 0.1 over
+  // the shortest surface face; a rigid rotation is normal to the level
+  // surface (u . t = -Omega y = 0 there); a flow across it counts only its
+  // part along the surface
+  double shortest = std::numeric_limits<double>::max();
+  for (const auto &cell : tria.active_cell_iterators())
+    if (cell->is_locally_owned())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary()
+            && cell->face(f)->boundary_id() == names.at("surface"))
+          shortest = std::min(shortest, cell->face(f)->measure());
+  shortest          = dealii::Utilities::MPI::min(shortest, MPI_COMM_WORLD);
+  const double rate = mesh->surface_advection_rate(
+    Velocity(0., dealii::Tensor<1, 2>({0.1, 0.})));
+  std::cout << "surface advection rate " << rate << " 1/s, shortest face "
+            << shortest / R << " R" << std::endl;
+  EXPECT_NEAR(rate, 0.1 / shortest, 1e-12 * rate);
+  EXPECT_LT(mesh->surface_advection_rate(Velocity(2., dealii::Tensor<1, 2>())),
+            1e-12 * rate);
+  EXPECT_NEAR(mesh->surface_advection_rate(
+                Velocity(0., dealii::Tensor<1, 2>({0.1, 0.3}))),
+              rate,
+              1e-12 * rate);
 }
 
 

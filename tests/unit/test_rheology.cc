@@ -175,3 +175,58 @@ TEST(Viscosity, DerivativesMatchFiniteDifferences)
       }
   }
 }
+
+TEST(Viscosity, SmoothPressureFloor)
+{
+  // Minimum pressure smoothing w: p_min + w ln(1 + exp((p - p_min) / w)),
+  // the sharp floor's values away from p_min, smooth across it, and the
+  // Newton Jacobian's d eta/dp still exact
+  const Regularisation sharp{1e-3, 10., 1e12}, smooth{1e-3, 10., 1e12, 2.5};
+  EXPECT_EQ(sharp.floored_pressure(4.).first, 10.);
+  EXPECT_EQ(sharp.floored_pressure(4.).second, 0.);
+  EXPECT_EQ(sharp.floored_pressure(40.).first, 40.);
+  EXPECT_NEAR(smooth.floored_pressure(10.).first,
+              10. + 2.5 * std::log(2.),
+              1e-12);
+  EXPECT_NEAR(smooth.floored_pressure(10.).second, 0.5, 1e-15);
+  // 36 widths above and below: the sharp floor to w exp(-36)
+  EXPECT_NEAR(smooth.floored_pressure(100.).first, 100., 1e-13);
+  EXPECT_NEAR(smooth.floored_pressure(-80.).first, 10., 1e-13);
+  EXPECT_NEAR(smooth.floored_pressure(-80.).second, 0., 1e-15);
+  // no overflow far away on either side
+  EXPECT_EQ(smooth.floored_pressure(1e6).first, 1e6);
+  EXPECT_EQ(smooth.floored_pressure(-1e6).first, 10.);
+
+  auto law
+    = std::make_shared<PartiallyRegularisedFrictionLaw>(mu_s, mu_2, I_0, 0.05);
+  const MixtureViscosity eta(law, smooth);
+  const double           d = 2e-3, rho = 2500., gdot = 40.;
+  double                 previous = 0.;
+  for (const double p : {0., 5., 9., 10., 11., 15., 30.})
+  {
+    const auto [q, dq] = smooth.floored_pressure(p);
+    EXPECT_GT(q, previous);
+    previous = q;
+    EXPECT_GE(q, std::max(p, 10.));
+    EXPECT_NEAR(dq,
+                central_difference(
+                  [&](double x)
+                  {
+                    return smooth.floored_pressure(x).first;
+                  },
+                  p,
+                  1e-4),
+                1e-8);
+    const double fd_p = central_difference(
+      [&](double x)
+      {
+        return eta.evaluate(gdot, x, d, rho).viscosity;
+      },
+      p,
+      1e-4);
+    EXPECT_NEAR(eta.evaluate(gdot, p, d, rho).viscosity_pressure_derivative,
+                fd_p,
+                1e-6 * std::abs(fd_p))
+      << "p = " << p;
+  }
+}

@@ -8,6 +8,7 @@
 #include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q_cache.h>
 
 #include <grainflow/core/linear_algebra.h>
@@ -104,6 +105,22 @@ namespace grainflow
               const LA::MPI::BlockVector  &solution,
               const double                 time_step);
 
+      /**
+       * The largest |u . t| / L over the surface faces [1/s], u the
+       * velocity of the finite-element field (as in advance()), u . t its
+       * mean over a face of length L. The step's upwinding is an explicit
+       * diffusion of kappa = |u . t| L / 2, stable for dt kappa / L^2 <= 1/2:
+       * advance() is stable for Courant numbers dt |u . t| / L up to 1, and
+       * beyond it the surface grows grid-scale waves (on the finest D1 mesh
+       * at 0.01 s steps, doc/scenes/drum.md).
+       */
+      double
+      surface_advection_rate(const dealii::DoFHandler<2> &flow_dofs,
+                             const LA::MPI::BlockVector  &solution) const;
+      /// the same with the velocity of a function
+      double
+      surface_advection_rate(const dealii::Function<2> &velocity) const;
+
       /// move the vertices back to where they were before the last advance
       /// (a rejected time step); the mesh velocity becomes zero
       void
@@ -164,6 +181,31 @@ namespace grainflow
              const unsigned int                                    f,
              const std::vector<dealii::Point<2>>                  &points,
              std::vector<dealii::Tensor<1, 2>>                    &u)>;
+
+      /// what to do with each surface face: the cell, the face's number,
+      /// FEFaceValues on it (points, normals, JxW) and u at its points
+      using SurfaceFaceVisitor = std::function<
+        void(const dealii::Triangulation<2>::active_cell_iterator &cell,
+             const unsigned int                                    f,
+             const dealii::FEFaceValues<2>                        &values,
+             const std::vector<dealii::Tensor<1, 2>>              &u)>;
+
+      /// components 0 and 1 of `solution` (ghosted) on `flow_dofs`, or
+      /// the values of a function
+      SurfaceVelocity
+      finite_element_velocity(const dealii::DoFHandler<2> &flow_dofs,
+                              const LA::MPI::BlockVector  &solution) const;
+      static SurfaceVelocity
+      function_velocity(const dealii::Function<2> &velocity);
+      /// the largest |u . t| / L with u from `surface_velocity`
+      double
+      surface_advection_rate(const SurfaceVelocity &surface_velocity) const;
+
+      /// visit every surface face of the cells this rank sees (owned and
+      /// ghost) with the velocity there
+      void
+      for_each_surface_face(const SurfaceVelocity    &surface_velocity,
+                            const SurfaceFaceVisitor &visit) const;
 
       /// the step with the velocity on the surface faces
       double

@@ -39,6 +39,9 @@ namespace grainflow
       double steady_state_tolerance;
       /// mesh sequencing: global refinements, one at each steady state
       unsigned int steady_state_refinements;
+      /// a free surface's steps are cut to dt |u . t| / L at most this
+      /// (0: no limit)
+      double surface_courant_number;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
