@@ -1,7 +1,6 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/rheology/viscosity.h>
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -24,16 +23,6 @@ namespace grainflow
                         dealii::Patterns::Double(0.),
                         "p_min of the pressure floor p >= p_min used in eta "
                         "and I (R1)-(R2), in Pa.");
-      prm.declare_entry(
-        "Minimum pressure smoothing",
-        "0",
-        dealii::Patterns::Double(0.),
-        "Width w of a smooth pressure floor, in Pa: p_min + w ln(1 + exp((p "
-        "- p_min) / w)) in place of max(p, p_min), which differs from p by "
-        "less than w exp(-(p - p_min) / w) above the floor. The sharp floor's "
-        "kink stalls Newton's method where many quadrature points sit near "
-        "p_min (a free surface's contact with a wall on a fine mesh). 0: the "
-        "sharp floor.");
       prm.declare_entry("Maximum viscosity",
                         "1e8",
                         dealii::Patterns::Double(0.),
@@ -51,9 +40,7 @@ namespace grainflow
       Regularisation r;
       r.minimum_shear_rate = prm.get_double("Minimum shear rate");
       r.minimum_pressure   = prm.get_double("Minimum pressure");
-      r.minimum_pressure_smoothing
-        = prm.get_double("Minimum pressure smoothing");
-      r.maximum_viscosity = prm.get_double("Maximum viscosity");
+      r.maximum_viscosity  = prm.get_double("Maximum viscosity");
       prm.leave_subsection();
       require_input(r.maximum_viscosity > 0.,
                     "Rheology/Regularisation/Maximum viscosity",
@@ -69,15 +56,8 @@ namespace grainflow
     std::pair<double, double>
     Regularisation::floored_pressure(const double p) const
     {
-      const double w = minimum_pressure_smoothing;
-      if (w == 0.)
-        return p < minimum_pressure ? std::make_pair(minimum_pressure, 0.)
-                                    : std::make_pair(p, 1.);
-      // the softplus, without overflow of exp on either side
-      const double x = (p - minimum_pressure) / w;
-      const double e = std::exp(-std::abs(x));
-      return {minimum_pressure + w * (std::max(x, 0.) + std::log1p(e)),
-              x >= 0. ? 1. / (1. + e) : e / (1. + e)};
+      return p < minimum_pressure ? std::make_pair(minimum_pressure, 0.)
+                                  : std::make_pair(p, 1.);
     }
 
 

@@ -131,9 +131,12 @@ namespace grainflow
        * vertices were placed by the manifolds on the moved mesh (the flat
        * interior, the wall's circle), so the refined mesh is the moved one
        * with its cells split; the displacement field is redistributed, and
-       * the mesh is at rest until the next advance(). Needs a triangulation
-       * without automatic repartitioning: a cell that moved to another
-       * rank would be rebuilt from the coarse mesh's unmoved vertices.
+       * the mesh is at rest until the next advance(). Meant for a
+       * triangulation without automatic repartitioning: a cell that moved
+       * to another rank would be rebuilt from the coarse mesh's unmoved
+       * vertices (a uniform refinement of a balanced mesh keeps the
+       * partition anyway: RefinedMeshIsTheMovedMesh passes on 2 ranks with
+       * automatic repartitioning too).
        */
       void
       mesh_refined();

@@ -23,11 +23,8 @@ namespace grainflow
       double minimum_shear_rate;
       double minimum_pressure;
       double maximum_viscosity;
-      /// the width of the pressure floor's smoothing (0: the sharp floor)
-      double minimum_pressure_smoothing = 0.;
 
-      /// the pressure eta and I see and its derivative by p: max(p, p_min),
-      /// or its smooth form p_min + w ln(1 + exp((p - p_min) / w))
+      /// the pressure eta and I see, max(p, p_min), and its derivative by p
       std::pair<double, double>
       floored_pressure(const double p) const;
 
