@@ -191,10 +191,15 @@ TEST(D1Slow, AreaOverTenRevolutions)
 // the flat start to its steady state, each finer level from the steady
 // state of the one below (D1.SteadyStateForgetsTheStart is why that may
 // stand for a start from rest; it spares the finest mesh the start-up).
-// The prm's steady-state tolerance (1e-4 per 0.01 s) stops while the
-// angle still swings by some 0.03 deg about its steady value (a damped
-// oscillation of about 0.8 s), as much as it changes between the levels:
-// 1e-5 here.
+// One time step for all levels, 3 ms (the finest mesh's surface Courant
+// number 0.5): the steady state depends on dt (216 cells: 27.36 deg at
+// 0.01 s, 27.28 deg at 3 ms; likely the free-surface stabilisation, whose
+// traction dt rho g.n (u.n) stays where the upwinding holds a steady
+// surface against u.n), so the Courant cut's smaller steps on the finer
+// meshes would add a change of dt to the change of h. The steady-state
+// tolerance is 3e-6 per 3 ms step (1e-5 per 0.01 s): the prm's 1e-4 per 0.01 s
+// stops while the angle still swings by some 0.03 deg about its steady value (a
+// damped oscillation of about 0.8 s), as much as it changes between the levels.
 TEST(D1Slow, MeshConvergence)
 {
   const auto s
@@ -203,7 +208,8 @@ TEST(D1Slow, MeshConvergence)
              0,
              "10",
              set_entry("Time stepping/Steady-state refinements", "2")
-               + set_entry("Time stepping/Steady-state tolerance", "1e-5"));
+               + set_entry("Time stepping/Time step", "0.003")
+               + set_entry("Time stepping/Steady-state tolerance", "3e-6"));
   ASSERT_EQ(s.mesh_stages.size(), 3u);
   for (const auto &stage : s.mesh_stages)
   {
