@@ -62,11 +62,18 @@ namespace grainflow
                          const dealii::Quadrature<dim> &quadrature)
         {
           if (mesh_fe)
+          {
             mesh_values
               = std::make_unique<dealii::FEValues<dim>>(mapping,
                                                         *mesh_fe,
                                                         quadrature,
                                                         dealii::update_values);
+            mesh_face_values = std::make_unique<dealii::FEFaceValues<dim>>(
+              mapping,
+              *mesh_fe,
+              face_values.get_quadrature(),
+              dealii::update_values);
+          }
         }
 
         void
@@ -87,14 +94,16 @@ namespace grainflow
           phi_p.resize(n_dofs);
         }
 
-        const dealii::FiniteElement<dim>      *mesh_fe;
-        dealii::FEValues<dim>                  fe_values;
-        dealii::FEFaceValues<dim>              face_values;
-        std::unique_ptr<dealii::FEValues<dim>> mesh_values;
+        const dealii::FiniteElement<dim>          *mesh_fe;
+        dealii::FEValues<dim>                      fe_values;
+        dealii::FEFaceValues<dim>                  face_values;
+        std::unique_ptr<dealii::FEValues<dim>>     mesh_values;
+        std::unique_ptr<dealii::FEFaceValues<dim>> mesh_face_values;
 
         std::vector<dealii::Tensor<2, dim>> velocity_gradient;
         std::vector<dealii::Tensor<1, dim>> velocity, mesh_velocity,
-          old_velocity, older_velocity, face_velocity;
+          old_velocity, older_velocity, face_velocity, face_old_velocity,
+          face_mesh_velocity;
         std::vector<double>                          pressure, face_pressure;
         std::vector<double>                          diameter, density;
         std::vector<dealii::Tensor<1, dim>>          phi_u;
@@ -302,7 +311,16 @@ namespace grainflow
 
         // free-surface stabilisation (Kaus et al. 2010): the weight on the
         // surface where it will be after theta dt, -theta dt (rho_b g . n)
-        // (u . n) (v . n), a restoring spring for a sloshing surface
+        // r (v . n), a restoring spring for a sloshing surface. r is the
+        // surface's normal rate of motion in the coming step: u . n, and
+        // what the surface's own step adds to it (its upwinding, the end
+        // regions' mass balance, FreeSurfaceMesh::advance), lagged by one
+        // step as (w - u_old) . n, w the mesh velocity of the step just
+        // taken with u_old. A steady surface has w = 0 and u = u_old, so
+        // r = 0 and the steady state does not depend on dt; with u . n
+        // alone the spring stays where the upwinding holds a steady surface
+        // against u . n (216-cell D1: 27.36 deg at 0.01 s steps, 27.28 deg
+        // at 3 ms). Only u . n is implicit: the spring's stabilising part.
         const double theta_dt
           = parameters.free_surface_stabilisation * current_time_step;
         if (unsteady && theta_dt > 0.)
@@ -321,10 +339,32 @@ namespace grainflow
               scratch.face_velocity.resize(face.n_quadrature_points);
               face[velocities].get_function_values(ghosted_solution,
                                                    scratch.face_velocity);
+              // the lag (w - u_old) . n of the surface's own step
+              scratch.face_old_velocity.resize(face.n_quadrature_points);
+              scratch.face_mesh_velocity.assign(face.n_quadrature_points,
+                                                Tensor<1, dim>());
+              face[velocities].get_function_values(old_solution,
+                                                   scratch.face_old_velocity);
+              if (mesh_velocity != nullptr)
+              {
+                scratch.mesh_face_values->reinit(
+                  typename DoFHandler<dim>::active_cell_iterator(&triangulation,
+                                                                 cell->level(),
+                                                                 cell->index(),
+                                                                 mesh_dofs),
+                  f);
+                (*scratch.mesh_face_values)[velocities].get_function_values(
+                  *mesh_velocity,
+                  scratch.face_mesh_velocity);
+              }
               for (unsigned int q = 0; q < face.n_quadrature_points; ++q)
               {
                 const Tensor<1, dim> &n = face.normal_vector(q);
-                const double          weight_n
+                const double          rate
+                  = (scratch.face_velocity[q] + scratch.face_mesh_velocity[q]
+                     - scratch.face_old_velocity[q])
+                    * n;
+                const double weight_n
                   = scene.body_force(face.quadrature_point(q),
                                      mixture.solids_fraction * mean_density)
                     * n;
@@ -332,7 +372,7 @@ namespace grainflow
                 for (unsigned int i = 0; i < n_dofs; ++i)
                 {
                   const double vi = face[velocities].value(i, q) * n;
-                  copy.rhs(i) -= spring * (scratch.face_velocity[q] * n) * vi;
+                  copy.rhs(i) -= spring * rate * vi;
                   if (assemble_matrix)
                     for (unsigned int j = 0; j < n_dofs; ++j)
                       copy.matrix(i, j)
