@@ -113,6 +113,23 @@ namespace grainflow
     FlowSolver<dim>::point_values(
       const std::vector<dealii::Point<dim>> &points) const
     {
+      std::vector<FlowPointValues<dim>> result;
+      for (const auto &found : point_values_where_found(points))
+      {
+        AssertThrow(found.has_value(),
+                    dealii::ExcMessage("a sample point lies outside the mesh"));
+        result.push_back(*found);
+      }
+      return result;
+    }
+
+
+
+    template <int dim>
+    std::vector<std::optional<FlowPointValues<dim>>>
+    FlowSolver<dim>::point_values_where_found(
+      const std::vector<dealii::Point<dim>> &points) const
+    {
       using namespace dealii;
       const unsigned int my_rank
         = Utilities::MPI::this_mpi_process(mpi_communicator);
@@ -187,20 +204,21 @@ namespace grainflow
                     MPI_SUM,
                     mpi_communicator);
 
-      std::vector<FlowPointValues<dim>> result(points.size());
+      std::vector<std::optional<FlowPointValues<dim>>> result(points.size());
       for (unsigned int k = 0; k < points.size(); ++k)
-      {
-        AssertThrow(owner[k] != std::numeric_limits<unsigned int>::max(),
-                    ExcMessage("a profile point lies outside the mesh"));
-        const double *v           = &values[k * n_values];
-        result[k].shear_rate      = v[0];
-        result[k].inertial_number = v[1];
-        result[k].viscosity       = v[2];
-        result[k].friction        = v[3];
-        result[k].pressure        = v[4];
-        for (unsigned int d = 0; d < dim; ++d)
-          result[k].velocity[d] = v[5 + d];
-      }
+        if (owner[k] != std::numeric_limits<unsigned int>::max())
+        {
+          const double        *v = &values[k * n_values];
+          FlowPointValues<dim> found;
+          found.shear_rate      = v[0];
+          found.inertial_number = v[1];
+          found.viscosity       = v[2];
+          found.friction        = v[3];
+          found.pressure        = v[4];
+          for (unsigned int d = 0; d < dim; ++d)
+            found.velocity[d] = v[5 + d];
+          result[k] = found;
+        }
       return result;
     }
 
@@ -218,5 +236,8 @@ namespace grainflow
       const double) const;
     template std::vector<FlowPointValues<2>>
     FlowSolver<2>::point_values(const std::vector<dealii::Point<2>> &) const;
+    template std::vector<std::optional<FlowPointValues<2>>>
+    FlowSolver<2>::point_values_where_found(
+      const std::vector<dealii::Point<2>> &) const;
   } // namespace flow
 } // namespace grainflow

@@ -50,7 +50,7 @@ namespace grainflow
       // mesh
       const double margin = 1e-3 * radius;
 
-      SurfaceFlowProfile            profile;
+      std::vector<double>           along;
       std::vector<dealii::Point<2>> points;
       std::vector<double>           sampled_depth;
       for (unsigned int s = 0; s < n_stations; ++s)
@@ -63,20 +63,32 @@ namespace grainflow
         const dealii::Tensor<1, 2> r = top - centre;
         const double               b = r * n;
         const double bottom = b + std::sqrt(b * b - r * r + radius * radius);
-        profile.along.push_back(xi);
+        along.push_back(xi);
         sampled_depth.push_back(bottom - 2. * margin);
         for (unsigned int k = 0; k < n_depths; ++k)
           points.push_back(
             top - (margin + sampled_depth.back() * k / (n_depths - 1.)) * n);
       }
-      const auto values = flow.point_values(points);
+      const auto values = flow.point_values_where_found(points);
 
+      SurfaceFlowProfile profile;
       for (unsigned int s = 0; s < n_stations; ++s)
       {
+        // a station whose column leaves the moved mesh (a surface that is
+        // no longer a graph over its line, or a point outside a chord of the
+        // wall) is left out rather than guessed at
+        if (std::any_of(values.begin() + s * n_depths,
+                        values.begin() + (s + 1) * n_depths,
+                        [](const auto &v)
+                        {
+                          return !v.has_value();
+                        }))
+          continue;
         const auto downhill = [&](const unsigned int k)
         {
-          return -(values[s * n_depths + k].velocity * t);
+          return -(values[s * n_depths + k]->velocity * t);
         };
+        profile.along.push_back(along[s]);
         profile.surface_speed.push_back(downhill(0));
         // the first sign change of the downhill speed, linearly
         // interpolated between the sample depths

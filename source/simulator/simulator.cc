@@ -581,7 +581,14 @@ namespace grainflow
                                   wall_time,
                                   std::nullopt};
       if (free_surface)
+      {
         stage.free_surface = summary.free_surface.back();
+        // each level's steady surface, for a mesh-convergence study
+        if (time_stepping.steady_state_refinements > 0)
+          write_surface_shape("surface_shape-stage"
+                              + std::to_string(summary.mesh_stages.size())
+                              + ".csv");
+      }
       summary.mesh_stages.push_back(stage);
     }
 

@@ -4,6 +4,7 @@
 #include <grainflow/io/atomic_file.h>
 #include <grainflow/simulator/simulator.h>
 
+#include <cmath>
 #include <iomanip>
 
 namespace grainflow
@@ -103,12 +104,45 @@ namespace grainflow
                                      free_surface_geometry->centre,
                                      free_surface_geometry->radius);
       write_free_surface_output(summary, true);
+      write_surface_shape("surface_shape.csv");
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::write_surface_shape(const std::string &file_name) const
+    {
+      const flow::SurfaceLine line = free_surface->surface_line();
+      if (dealii::Utilities::MPI::this_mpi_process(communicator) != 0)
+        return;
+      const dealii::Tensor<1, 2> t(
+        {std::cos(line.angle), std::sin(line.angle)});
+      const dealii::Tensor<1, 2> n({-t[1], t[0]});
+      io::write_atomically(
+        output_parameters.directory + "/" + file_name,
+        [&](std::ostream &out)
+        {
+          out << "# the free surface's vertices, from the downhill contact "
+                 "point to the uphill one: x, y [m] in the drum's frame; xi "
+                 "[m] along the least-squares line from its centre (uphill "
+                 "positive) and eta [m] the height above it; the line at "
+              << std::setprecision(10) << line.angle * 180. / M_PI << " deg\n"
+              << "x,y,xi,eta\n";
+          for (const auto &[xi, eta] : line.vertices)
+          {
+            const dealii::Point<2> x = line.centre + xi * t + eta * n;
+            out << x[0] << ',' << x[1] << ',' << xi << ',' << eta << '\n';
+          }
+        });
     }
 
 
 
     template void
     Simulator<2>::finish_free_surface(RunSummary &) const;
+    template void
+    Simulator<2>::write_surface_shape(const std::string &) const;
     template void
     Simulator<2>::sample_free_surface(RunSummary &,
                                       const double,

@@ -194,6 +194,13 @@ TEST(F2, VerticalChuteProfileAndPlug)
     EXPECT_NEAR(std::abs(values[1000].velocity[0]),
                 plug_speed,
                 2e-2 * plug_speed);
+    // a point outside the channel has no value, and one inside the same
+    // as point_values gives
+    const auto found = sim->flow_solver().point_values_where_found(
+      {points[1000], dealii::Point<2>(0., W)});
+    ASSERT_TRUE(found[0].has_value());
+    EXPECT_EQ(found[0]->velocity[0], values[1000].velocity[0]);
+    EXPECT_FALSE(found[1].has_value());
   }
 }
 

@@ -18,6 +18,7 @@
 #include <grainflow/rheology/viscosity.h>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace grainflow
@@ -150,8 +151,14 @@ namespace grainflow
       mean_wall_slip() const;
 
       /// Values at arbitrary points (collective; every rank gets all).
+      /// Every point must lie in the mesh.
       std::vector<FlowPointValues<dim>>
       point_values(const std::vector<dealii::Point<dim>> &points) const;
+      /// The same where a point may lie outside the mesh (a sample near a
+      /// moving boundary): no value there.
+      std::vector<std::optional<FlowPointValues<dim>>>
+      point_values_where_found(
+        const std::vector<dealii::Point<dim>> &points) const;
 
       /// The ghosted solution (u, p).
       const LA::MPI::BlockVector &

@@ -44,7 +44,9 @@ namespace grainflow
      * Sample `flow` (collective: every rank gets the whole profile) at
      * `n_stations` stations spread over the central `span` of the surface
      * line, each down to the wall of the drum (axis `centre`, `radius`) in
-     * `n_depths` points.
+     * `n_depths` points. A station with a point outside the mesh (a
+     * surface that has folded over its line) is left out of the profile,
+     * and the diagnostics come from the others.
      */
     SurfaceFlowProfile
     surface_flow_profile(const FlowSolver<2>    &flow,

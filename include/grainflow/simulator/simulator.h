@@ -180,7 +180,8 @@ namespace grainflow
       report_flow_step(RunSummary  &summary,
                        const double time,
                        const double wall_time) const;
-      /// surface_profile.csv and drum_flow.csv at the end of a run
+      /// surface_profile.csv, surface_shape.csv and drum_flow.csv at the
+      /// end of a run
       void
       finish_free_surface(RunSummary &summary) const;
       /// the free surface now: a sample into `summary` and the log
@@ -193,6 +194,10 @@ namespace grainflow
       void
       write_free_surface_output(const RunSummary &summary,
                                 const bool        final) const;
+      /// the surface's vertices now, in the drum's coordinates and about
+      /// the fitted line, into `file_name` in the output directory
+      void
+      write_surface_shape(const std::string &file_name) const;
       /// true if phi changes the flow (two-way coupling and species that
       /// differ in d or rho_p)
       bool
