@@ -192,14 +192,17 @@ TEST(D1Slow, AreaOverTenRevolutions)
 // state of the one below (D1.SteadyStateForgetsTheStart is why that may
 // stand for a start from rest; it spares the finest mesh the start-up).
 // One time step for all levels, 3 ms (the finest mesh's surface Courant
-// number 0.5): the steady state depends on dt (216 cells: 27.36 deg at
-// 0.01 s, 27.28 deg at 3 ms; likely the free-surface stabilisation, whose
-// traction dt rho g.n (u.n) stays where the upwinding holds a steady
-// surface against u.n), so the Courant cut's smaller steps on the finer
-// meshes would add a change of dt to the change of h. The steady-state
-// tolerance is 3e-6 per 3 ms step (1e-5 per 0.01 s): the prm's 1e-4 per 0.01 s
-// stops while the angle still swings by some 0.03 deg about its steady value (a
-// damped oscillation of about 0.8 s), as much as it changes between the levels.
+// number 0.5): the steady state still depends on dt a little (216 cells,
+// each run to 6 s: 27.2951 deg at 0.01 s, 27.2600 deg at 3 ms), likely
+// through the mesh, whose vertices' places along the surface depend on
+// the path the surface took (up to 0.26 mm, 6 % of a face, apart between
+// the two), so the Courant cut's smaller steps on the finer meshes would
+// add a change of dt to the change of h. (The free-surface stabilisation's
+// spring is zero in a steady state: it acts on the surface's own rate of
+// motion.) The steady-state tolerance is 3e-6 per 3 ms step (1e-5 per
+// 0.01 s): the prm's 1e-4 per 0.01 s stops while the angle still swings by
+// some 0.03 deg about its steady value (a damped oscillation of about
+// 0.8 s), as much as it changes between the levels.
 TEST(D1Slow, MeshConvergence)
 {
   const auto s
