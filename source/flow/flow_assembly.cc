@@ -317,10 +317,11 @@ namespace grainflow
         // regions' mass balance, FreeSurfaceMesh::advance), lagged by one
         // step as (w - u_old) . n, w the mesh velocity of the step just
         // taken with u_old. A steady surface has w = 0 and u = u_old, so
-        // r = 0 and the steady state does not depend on dt; with u . n
-        // alone the spring stays where the upwinding holds a steady surface
-        // against u . n (216-cell D1: 27.36 deg at 0.01 s steps, 27.28 deg
-        // at 3 ms). Only u . n is implicit: the spring's stabilising part.
+        // r = 0 and the steady state does not depend on dt through the
+        // spring; with u . n alone the spring stays where the upwinding
+        // holds a steady surface against u . n, and D1's angle did not
+        // converge under refinement (doc/scenes/drum.md). Only u . n is
+        // implicit: the spring's stabilising part.
         const double theta_dt
           = parameters.free_surface_stabilisation * current_time_step;
         if (unsteady && theta_dt > 0.)

@@ -125,8 +125,9 @@ namespace grainflow
         {
           out << "# the free surface's vertices, from the downhill contact "
                  "point to the uphill one: x, y [m] in the drum's frame; xi "
-                 "[m] along the least-squares line from its centre (uphill "
-                 "positive) and eta [m] the height above it; the line at "
+                 "[m] along the least-squares line (of y on x, the contact "
+                 "points at half weight) from its centre (uphill positive) "
+                 "and eta [m] the height above it; the line at "
               << std::setprecision(10) << line.angle * 180. / M_PI << " deg\n"
               << "x,y,xi,eta\n";
           for (const auto &[xi, eta] : line.vertices)

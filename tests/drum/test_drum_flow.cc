@@ -8,8 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <fstream>
 #include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 using grainflow::testing::make_case;
 using grainflow::testing::set_entry;
@@ -51,7 +57,9 @@ namespace
 
 TEST(D1, FullFlowSettlesToASteadyLayer)
 {
-  const auto  s    = run_d1("D1 full", 3, 0);
+  const std::string directory = std::string(GRAINFLOW_TEST_OUTPUT) + "/d1";
+  const auto        s
+    = run_d1("D1 full", 3, 0, "4", set_entry("Output/Directory", directory));
   const auto &last = s.free_surface.back();
   // settled (the run stops at the steady-state tolerance) well before 4 s
   EXPECT_LT(last.time, 3.);
@@ -77,6 +85,40 @@ TEST(D1, FullFlowSettlesToASteadyLayer)
     EXPECT_GT(u, 0.);
   EXPECT_GT(profile.middle_layer_thickness(), profile.layer_thickness.front());
   EXPECT_GT(profile.middle_layer_thickness(), profile.layer_thickness.back());
+
+  // surface_shape.csv is the surface about its least-squares line (of y
+  // on x, the contact points at half weight): the weighted heights and
+  // their moment along x vanish, the largest height is the straightness,
+  // and the rows go from the lower (downhill) contact point to the upper
+  std::ifstream                      file(directory + "/surface_shape.csv");
+  std::vector<std::array<double, 4>> rows;
+  for (std::string line; std::getline(file, line);)
+    if (!line.empty() && line[0] != '#' && line[0] != 'x')
+    {
+      std::array<double, 4> row;
+      char                  comma;
+      std::istringstream(line) >> row[0] >> comma >> row[1] >> comma >> row[2]
+        >> comma >> row[3];
+      rows.push_back(row);
+    }
+  ASSERT_GE(rows.size(), 10u);
+  const double angle = last.angle / degrees;
+  double       sum = 0., moment = 0., largest = 0.;
+  for (unsigned int k = 0; k < rows.size(); ++k)
+  {
+    const double w   = (k == 0 || k + 1 == rows.size()) ? 0.5 : 1.;
+    const double eta = rows[k][3];
+    sum += w * eta;
+    moment += w * (rows[k][2] * std::cos(angle) - eta * std::sin(angle)) * eta;
+    largest = std::max(largest, std::abs(eta));
+  }
+  // to the file's 10 digits, against heights of some 1e-3 m
+  EXPECT_LT(std::abs(sum), 1e-11);
+  EXPECT_LT(std::abs(moment), 1e-12);
+  EXPECT_NEAR(largest, last.straightness, 1e-9);
+  EXPECT_LT(rows.front()[1], rows.back()[1]);
+  for (unsigned int k = 1; k < rows.size(); ++k)
+    EXPECT_GT(rows[k][2], rows[k - 1][2]);
 }
 
 
