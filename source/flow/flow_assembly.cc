@@ -191,11 +191,17 @@ namespace grainflow
                                        quadrature,
                                        scratch.diameter,
                                        scratch.density);
-        // ALE: convection relative to the moving mesh
+        // ALE: convection relative to the moving mesh (this cell on the
+        // mesh velocity's DoFHandler, also for the surface faces below)
+        const typename DoFHandler<dim>::active_cell_iterator mesh_cell
+          = mesh_velocity != nullptr
+              ? typename DoFHandler<dim>::active_cell_iterator(&triangulation,
+                                                               cell->level(),
+                                                               cell->index(),
+                                                               mesh_dofs)
+              : typename DoFHandler<dim>::active_cell_iterator();
         if (mesh_velocity != nullptr)
         {
-          const typename DoFHandler<dim>::active_cell_iterator
-            mesh_cell(&triangulation, cell->level(), cell->index(), mesh_dofs);
           scratch.mesh_values->reinit(mesh_cell);
           (*scratch.mesh_values)[velocities]
             .get_function_values(*mesh_velocity, scratch.mesh_velocity);
@@ -348,12 +354,7 @@ namespace grainflow
                                                    scratch.face_old_velocity);
               if (mesh_velocity != nullptr)
               {
-                scratch.mesh_face_values->reinit(
-                  typename DoFHandler<dim>::active_cell_iterator(&triangulation,
-                                                                 cell->level(),
-                                                                 cell->index(),
-                                                                 mesh_dofs),
-                  f);
+                scratch.mesh_face_values->reinit(mesh_cell, f);
                 (*scratch.mesh_face_values)[velocities].get_function_values(
                   *mesh_velocity,
                   scratch.face_mesh_velocity);
