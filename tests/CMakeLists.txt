@@ -94,9 +94,10 @@ set_tests_properties(output_files PROPERTIES LABELS regression)
 # Transport T1-T6 (VALIDATION.md).
 grainflow_gtest(transport_tests transport/test_transport.cc
   transport/test_density_segregation.cc transport/test_coupled_chute.cc
+  transport/test_kinetic_stress.cc transport/test_diffusion_models.cc
   common/transport_case.cc common/prescribed_flow_cases.cc
   common/run_case.cc)
-foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute)
+foreach(_case T1 T2 T3 T4 T5 T6 CoupledChute K1 K2 FlatPressure SolidBody)
   add_test(NAME transport_${_case}
     COMMAND transport_tests --gtest_filter=${_case}*)
   set_tests_properties(transport_${_case} PROPERTIES

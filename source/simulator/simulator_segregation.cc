@@ -53,18 +53,32 @@ namespace grainflow
 
       // What is active and why (DESIGN: the log says at start what runs).
       pcout << "  segregation: " << segregation->closure->summary() << '\n'
-            << "  diffusion: "
-            << (segregation->closure->carries_diffusion()
-                  ? std::string("the closure's own")
-                : segregation->diffusion ? segregation->diffusion->summary()
-                                         : std::string("none"))
+            << "  diffusion: " << segregation->diffusion_summary()
+            << (segregation->diffusivity_varies()
+                  ? "; reassembled at every step (it follows phi)"
+                  : std::string())
             << '\n'
-            << "  kinetic stress: "
-            << (segregation->kinetic_stress
-                  ? segregation->kinetic_stress->summary()
-                  : std::string("not computed (the closure does not read it)"))
-            << '\n'
-            << "  transport: discontinuous Q" << transport_parameters.degree
+            << "  kinetic stress: ";
+      if (!segregation->kinetic_stress)
+        pcout << "not computed (nothing active reads it"
+              << (segregation->unread_kinetic_stress.empty()
+                    ? std::string(")")
+                    : "; the model '" + segregation->unread_kinetic_stress
+                        + "' is set but not built)")
+              << '\n';
+      else
+      {
+        pcout << segregation->kinetic_stress->summary();
+        if (transport->kinetic_stress_follows_concentration())
+          pcout << "; recomputed when max|phi - phi at its last evaluation| > "
+                << transport_parameters.closure_refresh_tolerance
+                << " (rho_b and d_mix in it follow phi)";
+        else
+          pcout << "; recomputed only with the flow (it does not depend on "
+                   "phi)";
+        pcout << '\n';
+      }
+      pcout << "  transport: discontinuous Q" << transport_parameters.degree
             << ", " << transport->n_dofs() << " DoFs, Courant number "
             << transport_parameters.courant_number << ", limiter "
             << (transport_parameters.limiter ? "on" : "off") << '\n'
@@ -390,6 +404,7 @@ namespace grainflow
             << stats.diffusion_iterations << " CG iterations, "
             << stats.preconditioner_builds << " AMG builds), "
             << stats.kinetic_stress_updates << " kinetic-stress evaluations, "
+            << stats.diffusion_assemblies << " diffusion assemblies, "
             << stats.limited_cells << " limited cells" << std::endl;
     }
 

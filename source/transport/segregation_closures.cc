@@ -2,6 +2,7 @@
 
 #include <grainflow/core/input_error.h>
 #include <grainflow/transport/segregation_closure.h>
+#include <grainflow/transport/weight_direction.h>
 
 #include <cmath>
 #include <sstream>
@@ -14,33 +15,6 @@ namespace grainflow
     {
       using dealii::Tensor;
       using dealii::Patterns::Double;
-
-      /// e: the unit vector along -grad p ("up" through the flowing layer),
-      /// opposite to gravity where the pressure is flat.
-      template <int dim>
-      Tensor<1, dim>
-      upward(const SegregationPoint<dim> &point, const Tensor<1, dim> &gravity)
-      {
-        const double norm = point.flow.pressure_gradient.norm();
-        if (norm > 0.)
-          return -point.flow.pressure_gradient / norm;
-        return -gravity / gravity.norm();
-      }
-
-      /// The part of g along grad p, the direction in which the contact
-      /// network carries the weight: g cos(theta) into a chute (seed 003
-      /// (2.12b), seed 000 g_y); all of g where the pressure is flat.
-      template <int dim>
-      Tensor<1, dim>
-      normal_gravity(const SegregationPoint<dim> &point,
-                     const Tensor<1, dim>        &gravity)
-      {
-        const double norm = point.flow.pressure_gradient.norm();
-        if (norm == 0.)
-          return gravity;
-        const Tensor<1, dim> n = point.flow.pressure_gradient / norm;
-        return (gravity * n) * n;
-      }
 
       template <typename T>
       std::string
@@ -110,7 +84,7 @@ namespace grainflow
             : q(non_negative(prm, "Segregation velocity", "Gravity partition"))
             , shear_rate_scaling(
                 non_negative(prm, "Shear-rate scaling", "Gravity partition"))
-            , gravity(context.gravity)
+            , weight(context.mixture, context.gravity)
         {
         }
 
@@ -136,7 +110,7 @@ namespace grainflow
             = shear_rate_scaling > 0.
                 ? shear_rate_scaling * point.flow.shear_rate * point.diameter
                 : q;
-          return rate * upward(point, gravity);
+          return rate * weight.upward(point.flow.pressure_gradient);
         }
 
         std::string
@@ -149,9 +123,9 @@ namespace grainflow
         }
 
       private:
-        const double         q;
-        const double         shear_rate_scaling;
-        const Tensor<1, dim> gravity;
+        const double               q;
+        const double               shear_rate_scaling;
+        const WeightDirection<dim> weight;
       };
 
 
@@ -171,7 +145,7 @@ namespace grainflow
             , fluid_density(
                 non_negative(prm, "Fluid density", "Inertial number"))
             , regularisation(context.viscosity.regularisation)
-            , gravity(context.gravity)
+            , weight(context.mixture, context.gravity)
         {
           for (const auto &species : context.mixture.species)
             require_input(species.density > fluid_density,
@@ -202,9 +176,9 @@ namespace grainflow
           const double I
             = point.flow.shear_rate * point.diameter * std::sqrt(rho_p / p);
           const double reduced_gravity
-            = gravity.norm() * (rho_p - fluid_density) / rho_p;
+            = weight.gravity_vector().norm() * (rho_p - fluid_density) / rho_p;
           return A * I * std::sqrt(reduced_gravity * point.diameter)
-                 * upward(point, gravity);
+                 * weight.upward(point.flow.pressure_gradient);
         }
 
         std::string
@@ -219,7 +193,7 @@ namespace grainflow
         const double fluid_density;
         /// p as eta and I see it (R1)-(R2)
         const rheology::Regularisation regularisation;
-        const Tensor<1, dim>           gravity;
+        const WeightDirection<dim>     weight;
       };
 
 
@@ -242,22 +216,141 @@ namespace grainflow
 
 
       /**
-       * S3 (seed 003 (2.11)-(2.12), (5.2)-(5.3)): for the large species
-       *   F = (psi_c - psi_k)/(rho c_D) grad sigma_k + (phi - psi_c)/c_D g
-       *       - (d/c_D) grad phi,
-       * psi_c - psi_k = (b_c - b_k) phi phi_S, phi - psi_c = -b_c phi phi_S.
+       * The species momentum balance of seed 003 (2.8)-(2.10) with the
+       * species' own densities (PHYSICS.md S3, "Unequal densities"): for
+       * species 0 (phi = phi_0, phi_1 = 1 - phi, rho_i = rho_p,i,
+       * rho_mix = phi rho_0 + phi_1 rho_1, f the solids fraction),
+       *
+       *   f rho_0 phi (v_0 - v) = (psi_c - psi_k) dsigma_k/dn / c_D
+       *                          + (f rho_0 phi - psi_c f rho_mix) g_n / c_D
+       *                          - f rho_mix d dphi/dn / c_D,
+       *
+       * psi_{c,k} = phi + b_{c,k} phi phi_1 (seed 003 (5.2)-(5.3)). The
+       * gravity term splits into the contact-partition part
+       * -b_c f rho_mix phi phi_1 g_n (seed 003's, over its c_D) and the
+       * buoyancy part f (rho_0 - rho_1) phi phi_1 g_n, over a drag c_B of
+       * its own (a modelling choice; c_B = c_D is the single-drag result):
+       * seed 003's c_D was fitted to kinetic-stress fluxes of
+       * equal-density grains and moves 3.1x denser grains some 100 times
+       * faster than the DEM does (PHYSICS.md S3, "Drag").
+       *
+       * v is the mass-averaged velocity (the balance sums to
+       * sum_i rho^i (v^i - v) = 0); grainflow transports phi with the
+       * divergence-free, volume-averaged u, relative to which the flux is
+       * F = phi phi_1 (v_0 - v_1) = (rho_mix / rho_1) phi (v_0 - v). So
+       *
+       *   F = phi phi_1 V - D grad phi,
+       *   V = rho_mix/(rho_0 rho_1) [ (b_c - b_k) grad sigma_k / (f c_D)
+       *        + ((rho_0 - rho_1)/c_B - b_c rho_mix / c_D) g_n ],
+       *   D = rho_mix^2/(rho_0 rho_1) d / c_D.
+       *
+       * The diffusion is seed 003's -rho d dphi/dn, which keeps the two
+       * species' fluxes opposite; seed 001's -d d(rho_i)/dn differs from it
+       * by rho_mix/rho_p,i and does not. Limits: equal densities give seed
+       * 003 (2.11)-(2.12) exactly; equal sizes with g_n = 0 give seed 001
+       * (12) with (R_c - R_k) phi = psi_c - psi_k, times the frame factor
+       * rho_mix/rho_1 (and its diffusion times rho_mix/rho_0).
        */
       template <int dim>
-      class KineticStressPartition : public SegregationClosure<dim>
+      class SpeciesMomentumBalance : public SegregationClosure<dim>
+      {
+      public:
+        struct Coefficients
+        {
+          double b_c, b_k, c_D, d;
+          /// 1/c_B; 0: no buoyancy term (S4, seed 001's balance)
+          double buoyancy_mobility;
+        };
+
+        SpeciesMomentumBalance(const Coefficients            &coefficients,
+                               const SegregationContext<dim> &context,
+                               const std::string             &name)
+            : k(coefficients)
+            , rho_0(context.mixture.species[0].density)
+            , rho_1(context.mixture.species[1].density)
+            , weight(context.mixture, context.gravity)
+            , name(name)
+        {
+        }
+
+        Tensor<1, dim>
+        velocity_scale(const SegregationPoint<dim> &point) const override
+        {
+          const double rho_mix = point.particle_density;
+          const double f       = point.bulk_density / rho_mix;
+          return rho_mix / (rho_0 * rho_1)
+                 * ((k.b_c - k.b_k) / (f * k.c_D)
+                      * point.kinetic_stress_gradient
+                    + ((rho_0 - rho_1) * k.buoyancy_mobility
+                       - k.b_c * rho_mix / k.c_D)
+                        * weight.normal_gravity(point.flow.pressure_gradient));
+        }
+        bool
+        carries_diffusion() const override
+        {
+          return true;
+        }
+        double
+        diffusivity(const SegregationPoint<dim> &point) const override
+        {
+          const double rho_mix = point.particle_density;
+          return rho_mix * rho_mix / (rho_0 * rho_1) * k.d / k.c_D;
+        }
+        bool
+        diffusivity_varies() const override
+        {
+          return rho_0 != rho_1;
+        }
+        bool
+        needs_kinetic_stress() const override
+        {
+          return true;
+        }
+        std::string
+        summary() const override
+        {
+          std::string s = name + ", b_c = " + str(k.b_c)
+                          + ", b_k = " + str(k.b_k) + ", c_D = " + str(k.c_D)
+                          + " 1/s, d = " + str(k.d) + " m^2/s^2";
+          if (rho_0 == rho_1)
+            return s + ", equal densities: D = d/c_D = " + str(k.d / k.c_D)
+                   + " m^2/s";
+          s += "; densities " + str(rho_0) + ", " + str(rho_1) + " kg/m^3: ";
+          s += k.buoyancy_mobility > 0.
+                 ? "buoyancy over c_B = " + str(1. / k.buoyancy_mobility)
+                     + " 1/s"
+                 : std::string("no buoyancy term");
+          return s
+                 + ", flux in the volume-averaged frame (factor "
+                   "rho_mix/rho_1), "
+                   "D = rho_mix^2/(rho_0 rho_1) d/c_D";
+        }
+
+      private:
+        const Coefficients         k;
+        const double               rho_0, rho_1;
+        const WeightDirection<dim> weight;
+        const std::string          name;
+      };
+
+
+
+      /**
+       * S3 (seed 003 (2.11)-(2.12), (5.2)-(5.3)) for species of any sizes
+       * and densities: the species momentum balance with its parameters as
+       * seed 003 gives them, and the density drag c_B of the buoyancy term
+       * (needed when the densities differ).
+       */
+      template <int dim>
+      class KineticStressPartition : public SpeciesMomentumBalance<dim>
       {
       public:
         KineticStressPartition(dealii::ParameterHandler      &prm,
                                const SegregationContext<dim> &context)
-            : b_c(partition_coefficient(prm, "b_c"))
-            , b_k(partition_coefficient(prm, "b_k"))
-            , c_D(positive(prm, "c_D", "Kinetic stress partition"))
-            , d(non_negative(prm, "d", "Kinetic stress partition"))
-            , gravity(context.gravity)
+            : SpeciesMomentumBalance<dim>(read(prm, context),
+                                          context,
+                                          "kinetic-stress partition S3 "
+                                          "(seed 003)")
         {
         }
 
@@ -284,71 +377,63 @@ namespace grainflow
                             Double(),
                             "Diffusion coefficient d, m^2/s^2; D = d/c_D "
                             "(seed 003 Table 4).");
-        }
-
-        Tensor<1, dim>
-        velocity_scale(const SegregationPoint<dim> &point) const override
-        {
-          return (b_c - b_k) / (point.bulk_density * c_D)
-                   * point.kinetic_stress_gradient
-                 - b_c / c_D * normal_gravity(point, gravity);
-        }
-        bool
-        carries_diffusion() const override
-        {
-          return true;
-        }
-        double
-        diffusivity(const SegregationPoint<dim> &) const override
-        {
-          return d / c_D;
-        }
-        bool
-        needs_kinetic_stress() const override
-        {
-          return true;
-        }
-        std::string
-        summary() const override
-        {
-          return "kinetic-stress partition S3 (seed 003), b_c = " + str(b_c)
-                 + ", b_k = " + str(b_k) + ", c_D = " + str(c_D)
-                 + " 1/s, D = d/c_D = " + str(d / c_D) + " m^2/s";
+          prm.declare_entry("Density drag",
+                            "0",
+                            Double(),
+                            "c_B, 1/s: the drag of the buoyancy term (rho_0 - "
+                            "rho_1) phi phi_1 g_n / c_B (PHYSICS.md S3, "
+                            "\"Unequal densities\"); needed, and positive, "
+                            "when the densities differ; 0 otherwise.");
         }
 
       private:
-        const double         b_c, b_k, c_D, d;
-        const Tensor<1, dim> gravity;
+        static typename SpeciesMomentumBalance<dim>::Coefficients
+        read(dealii::ParameterHandler &prm, const SegregationContext<dim> &c)
+        {
+          const std::string section = "Kinetic stress partition";
+          typename SpeciesMomentumBalance<dim>::Coefficients k;
+          k.b_c = partition_coefficient(prm, "b_c");
+          k.b_k = partition_coefficient(prm, "b_k");
+          k.c_D = positive(prm, "c_D", section);
+          k.d   = non_negative(prm, "d", section);
+          const double density_drag
+            = non_negative(prm, "Density drag", section);
+          const auto &species = c.mixture.species;
+          if (species[0].density != species[1].density)
+            require_input(density_drag > 0.,
+                          "Segregation/" + section + "/Density drag",
+                          "the particle densities differ ("
+                            + str(species[0].density) + ", "
+                            + str(species[1].density)
+                            + " kg/m^3): the buoyancy term needs its drag c_B "
+                              "> 0 (measured in the DEM, doc/transport.md)");
+          k.buoyancy_mobility = density_drag > 0. ? 1. / density_drag : 0.;
+          return k;
+        }
       };
 
 
 
       /**
-       * S4 (seed 001 (12), (16)): the light species moves up the kinetic
-       * stress gradient, F_l = B/(c_D rho_p,l f) phi_l (1 - phi_l) grad
-       * sigma_k - (d/c_D) grad phi_l. The tracked species 0 is either.
+       * S4 (seed 001 (12), (16)): the species momentum balance for a density
+       * difference along the kinetic stress gradient, R_c,l - R_k,l = B
+       * phi_d for the light species (b_c - b_k = B when species 0 is the
+       * light one, -B when it is the heavy one) and no buoyancy term, as in
+       * seed 001's vertical chute where gravity has no component across the
+       * flow. Against seed 001 (16), the flux carries the frame factor and
+       * seed 003's diffusion form (SpeciesMomentumBalance).
        */
       template <int dim>
-      class KineticStressDensity : public SegregationClosure<dim>
+      class KineticStressDensity : public SpeciesMomentumBalance<dim>
       {
       public:
         KineticStressDensity(dealii::ParameterHandler      &prm,
                              const SegregationContext<dim> &context)
-            : B(positive(prm, "B", "Kinetic stress density"))
-            , c_D(positive(prm, "c_D", "Kinetic stress density"))
-            , d(non_negative(prm, "d", "Kinetic stress density"))
+            : SpeciesMomentumBalance<dim>(read(prm, context),
+                                          context,
+                                          "kinetic-stress density S4 (seed "
+                                          "001 (12))")
         {
-          const auto &species = context.mixture.species;
-          require_input(species[0].density != species[1].density,
-                        "Mixture/Particle densities",
-                        "the density closure S4 needs two different particle "
-                        "densities");
-          const bool tracked_is_light = species[0].density < species[1].density;
-          const double light_density
-            = std::min(species[0].density, species[1].density);
-          coefficient
-            = (tracked_is_light ? 1. : -1.) * B
-              / (c_D * light_density * context.mixture.solids_fraction);
         }
 
         static void
@@ -370,36 +455,31 @@ namespace grainflow
                             "001: 0.2 mm^2/s).");
         }
 
-        Tensor<1, dim>
-        velocity_scale(const SegregationPoint<dim> &point) const override
-        {
-          return coefficient * point.kinetic_stress_gradient;
-        }
-        bool
-        carries_diffusion() const override
-        {
-          return true;
-        }
-        double
-        diffusivity(const SegregationPoint<dim> &) const override
-        {
-          return d / c_D;
-        }
-        bool
-        needs_kinetic_stress() const override
-        {
-          return true;
-        }
-        std::string
-        summary() const override
-        {
-          return "kinetic-stress density S4 (seed 001 (16)), q = B/c_D = "
-                 + str(B / c_D) + " s, D = d/c_D = " + str(d / c_D) + " m^2/s";
-        }
-
       private:
-        const double B, c_D, d;
-        double       coefficient;
+        static typename SpeciesMomentumBalance<dim>::Coefficients
+        read(dealii::ParameterHandler &prm, const SegregationContext<dim> &c)
+        {
+          const std::string section = "Kinetic stress density";
+          const auto       &species = c.mixture.species;
+          require_input(species[0].density != species[1].density,
+                        "Mixture/Particle densities",
+                        "the density closure S4 needs two different particle "
+                        "densities");
+          const double B = positive(prm, "B", section);
+          require_input(B <= 1.,
+                        "Segregation/" + section + "/B",
+                        "psi = phi + B phi (1 - phi) leaves [0, 1] for B > 1; "
+                        "got B = "
+                          + str(B));
+          const bool tracked_is_light = species[0].density < species[1].density;
+          typename SpeciesMomentumBalance<dim>::Coefficients k;
+          k.b_c               = 0.;
+          k.b_k               = tracked_is_light ? -B : B;
+          k.c_D               = positive(prm, "c_D", section);
+          k.d                 = non_negative(prm, "d", section);
+          k.buoyancy_mobility = 0.;
+          return k;
+        }
       };
 
 
@@ -421,7 +501,7 @@ namespace grainflow
             , effective_temperature(
                 positive(prm, "Effective temperature", "Buoyancy drag"))
             , viscosity(context.viscosity)
-            , gravity(context.gravity)
+            , weight(context.mixture, context.gravity)
             , mass_difference(
                 dealii::numbers::PI / 6.
                 * (context.mixture.species[0].density
@@ -447,7 +527,9 @@ namespace grainflow
         Tensor<1, dim>
         velocity_scale(const SegregationPoint<dim> &point) const override
         {
-          return mass_difference * normal_gravity(point, gravity) / drag(point);
+          return mass_difference
+                 * weight.normal_gravity(point.flow.pressure_gradient)
+                 / drag(point);
         }
         bool
         carries_diffusion() const override
@@ -489,7 +571,7 @@ namespace grainflow
         const double                      c;
         const double                      effective_temperature;
         const rheology::MixtureViscosity &viscosity;
-        const Tensor<1, dim>              gravity;
+        const WeightDirection<dim>        weight;
         const double                      mass_difference;
       };
 

@@ -2,6 +2,7 @@
 
 #include <grainflow/core/input_error.h>
 #include <grainflow/transport/segregation_closure.h>
+#include <grainflow/transport/weight_direction.h>
 
 #include <cmath>
 #include <sstream>
@@ -157,6 +158,76 @@ namespace grainflow
 
 
 
+      /**
+       * D = D_ref sigma_k / sigma_k,ref: seed 003's D = d/c_D (Table 4,
+       * fitted in the flowing layer) carried in proportion to the local
+       * kinetic stress, so that it vanishes where the grains are not
+       * agitated (a bed turning as a solid body, PHYSICS.md section 2,
+       * "Diffusion models"). d in seed 003 (2.11) is, like <v'v'>, a
+       * squared velocity of the grains' random motion; this model takes it
+       * proportional to the local sigma_k / rho_b at fixed rho_b.
+       */
+      template <int dim>
+      class KineticStressDiffusion : public DiffusionModel<dim>
+      {
+      public:
+        KineticStressDiffusion(dealii::ParameterHandler &prm,
+                               const SegregationContext<dim> &)
+            : reference_diffusivity(checked(prm,
+                                            "Reference diffusivity",
+                                            diffusion_path + "/Kinetic stress",
+                                            false))
+            , reference_kinetic_stress(
+                checked(prm,
+                        "Reference kinetic stress",
+                        diffusion_path + "/Kinetic stress",
+                        true))
+        {
+        }
+        static void
+        declare(dealii::ParameterHandler &prm)
+        {
+          prm.declare_entry("Reference diffusivity",
+                            "2e-6",
+                            Double(),
+                            "D_ref, m^2/s: D where sigma_k = sigma_k,ref "
+                            "(seed 003 Table 4: d/c_D = 1.26e-5/6.3).");
+          prm.declare_entry("Reference kinetic stress",
+                            "1",
+                            Double(),
+                            "sigma_k,ref, Pa: the kinetic stress at which D = "
+                            "D_ref (where the seed's d was fitted).");
+        }
+        double
+        diffusivity(const SegregationPoint<dim> &point) const override
+        {
+          return reference_diffusivity * std::max(point.kinetic_stress, 0.)
+                 / reference_kinetic_stress;
+        }
+        bool
+        varies() const override
+        {
+          return true;
+        }
+        bool
+        needs_kinetic_stress() const override
+        {
+          return true;
+        }
+        std::string
+        summary() const override
+        {
+          return "D = " + str(reference_diffusivity) + " m^2/s * sigma_k / "
+                 + str(reference_kinetic_stress)
+                 + " Pa (vanishes without agitation)";
+        }
+
+      private:
+        const double reference_diffusivity, reference_kinetic_stress;
+      };
+
+
+
       /// K1: <v'v'> = (p / rho_p) a_k I^n_k, I from (R2).
       template <int dim>
       class LocalKineticStress : public KineticStressModel<dim>
@@ -212,7 +283,7 @@ namespace grainflow
         GeometricKineticStress(dealii::ParameterHandler      &prm,
                                const SegregationContext<dim> &context)
             : xi_v(checked(prm, "xi_v", kinetic_path + "/Geometric", false))
-            , up(-context.gravity / context.gravity.norm())
+            , weight(context.mixture, context.gravity)
         {
         }
         static void
@@ -238,8 +309,7 @@ namespace grainflow
         Tensor<1, dim>
         accumulation_direction(const Tensor<1, dim> &grad_p) const override
         {
-          const double norm = grad_p.norm();
-          return norm > 0. ? Tensor<1, dim>(-grad_p / norm) : up;
+          return weight.upward(grad_p);
         }
         std::string
         summary() const override
@@ -248,8 +318,8 @@ namespace grainflow
         }
 
       private:
-        const double         xi_v;
-        const Tensor<1, dim> up;
+        const double               xi_v;
+        const WeightDirection<dim> weight;
       };
 
       /// K3: sigma_k(x, y) given as a function expression.
@@ -328,9 +398,9 @@ namespace grainflow
     double
     SegregationModel<dim>::diffusivity(const SegregationPoint<dim> &point) const
     {
-      if (closure->carries_diffusion())
-        return closure->diffusivity(point);
-      return diffusion ? diffusion->diffusivity(point) : 0.;
+      if (diffusion)
+        return diffusion->diffusivity(point);
+      return closure->carries_diffusion() ? closure->diffusivity(point) : 0.;
     }
 
 
@@ -339,9 +409,33 @@ namespace grainflow
     bool
     SegregationModel<dim>::diffusivity_varies() const
     {
-      if (closure->carries_diffusion())
-        return closure->diffusivity_varies();
-      return diffusion && diffusion->varies();
+      if (diffusion)
+        return diffusion->varies();
+      return closure->carries_diffusion() && closure->diffusivity_varies();
+    }
+
+
+
+    template <int dim>
+    bool
+    SegregationModel<dim>::needs_kinetic_stress() const
+    {
+      return closure->needs_kinetic_stress()
+             || (diffusion && diffusion->needs_kinetic_stress());
+    }
+
+
+
+    template <int dim>
+    std::string
+    SegregationModel<dim>::diffusion_summary() const
+    {
+      if (diffusion)
+        return diffusion->summary()
+               + (closure->carries_diffusion()
+                    ? " (in place of the closure's own)"
+                    : "");
+      return closure->carries_diffusion() ? "the closure's own" : "none";
     }
 
 
@@ -366,7 +460,8 @@ namespace grainflow
                         Patterns::Selection(
                           "closure|" + DiffusionModelRegistry<dim>::pattern()),
                         "'closure': the closure's own D (S3-S5), none for S1 "
-                        "and S2. "
+                        "and S2; any other model replaces the closure's own "
+                        "D. "
                           + DiffusionModelRegistry<dim>::descriptions());
       DiffusionModelRegistry<dim>::declare_all(prm);
       prm.leave_subsection();
@@ -402,13 +497,6 @@ namespace grainflow
 
       prm.enter_subsection("Diffusion");
       const std::string diffusion = prm.get("Model");
-      require_input(!(model.closure->carries_diffusion()
-                      && diffusion != "closure"),
-                    diffusion_path + "/Model",
-                    "'" + diffusion
-                      + "' would add a second diffusion term "
-                        "to the one the closure '"
-                      + closure + "' carries; set it to 'closure'");
       if (diffusion != "closure")
         model.diffusion
           = DiffusionModelRegistry<dim>::create(diffusion,
@@ -417,19 +505,23 @@ namespace grainflow
                                                 context);
       prm.leave_subsection();
 
+      // sigma_k is built only if something active reads it
       prm.enter_subsection("Kinetic stress");
       const std::string kinetic = prm.get("Model");
-      if (kinetic != "none")
+      if (kinetic != "none" && model.needs_kinetic_stress())
         model.kinetic_stress
           = KineticStressRegistry<dim>::create(kinetic,
                                                kinetic_path + "/Model",
                                                prm,
                                                context);
+      else if (kinetic != "none")
+        model.unread_kinetic_stress = kinetic;
       prm.leave_subsection();
-      require_input(!(model.closure->needs_kinetic_stress()
-                      && !model.kinetic_stress),
+      require_input(!(model.needs_kinetic_stress() && !model.kinetic_stress),
                     kinetic_path + "/Model",
-                    "the closure '" + closure
+                    (model.closure->needs_kinetic_stress()
+                       ? "the closure '" + closure
+                       : "the diffusion model '" + diffusion)
                       + "' reads the kinetic stress sigma_k; choose local, "
                         "geometric or prescribed");
       prm.leave_subsection();
@@ -450,6 +542,10 @@ namespace grainflow
         add_model<Diffusion, ShearRateDiffusion<2>>(
           "shear rate",
           "D = C gdot d_mix^2 (Fan et al. 2014).");
+        add_model<Diffusion, KineticStressDiffusion<2>>(
+          "kinetic stress",
+          "D = D_ref sigma_k / sigma_k,ref (seed 003's d/c_D scaled by the "
+          "local kinetic stress); needs a kinetic stress model.");
         using Kinetic = KineticStressRegistry<2>;
         add_model<Kinetic, LocalKineticStress<2>>(
           "local",

@@ -91,10 +91,11 @@ namespace grainflow
       using Iterator = typename DoFHandler<dim>::active_cell_iterator;
       TimerOutput::Scope scope(timer, "transport: diffusion assembly");
 
-      const auto diffusivity_at
-        = [&](const double c, const FlowPointState<dim> &flow)
+      const auto diffusivity_at = [&](const double               c,
+                                      const FlowPointState<dim> &flow,
+                                      const double               sigma_k)
       {
-        const double D = model.diffusivity(make_point(c, flow, 0., {}));
+        const double D = model.diffusivity(make_point(c, flow, sigma_k, {}));
         if (!(D >= 0. && std::isfinite(D)))
           throw NumericalFailure("transport: the diffusivity is "
                                  + std::to_string(D) + " at a point");
@@ -111,12 +112,17 @@ namespace grainflow
           {
             fe_values.reinit(cell);
             fe_values.get_function_values(ghosted_phi, values);
-            const auto &flow = flow_cache[cell->active_cell_index()].volume;
+            const auto  index = cell->active_cell_index();
+            const auto &flow  = flow_cache[index].volume;
             for (unsigned int q = 0; q < values.size(); ++q)
-              max_diffusivity
-                = std::max(max_diffusivity, diffusivity_at(values[q], flow[q]));
+              max_diffusivity = std::max(
+                max_diffusivity,
+                diffusivity_at(values[q],
+                               flow[q],
+                               kinetic_stress_cache[index].volume[q]));
           }
       }
+      ++stats.diffusion_assemblies;
       diffusion_active
         = Utilities::MPI::max(max_diffusivity, communicator) > 0.;
       if (!diffusion_active)
@@ -147,9 +153,11 @@ namespace grainflow
         scratch.phi.resize(cell_quadrature.size());
         scratch.fe_values.get_function_values(ghosted_phi, scratch.phi);
         const auto &flow = flow_cache[cell->active_cell_index()].volume;
+        const auto &sigma_k
+          = kinetic_stress_cache[cell->active_cell_index()].volume;
         for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
         {
-          const double D   = diffusivity_at(scratch.phi[q], flow[q]);
+          const double D = diffusivity_at(scratch.phi[q], flow[q], sigma_k[q]);
           const double JxW = scratch.fe_values.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
             for (unsigned int j = 0; j < n; ++j)
@@ -200,10 +208,14 @@ namespace grainflow
         face.stiffness.reinit(m, m);
         for (unsigned int q = 0; q < n_q; ++q)
         {
-          const double D_minus
-            = diffusivity_at(scratch.phi_minus[q], flow_minus[q]);
-          const double D_plus
-            = diffusivity_at(scratch.phi_plus[q], flow_plus[q]);
+          const double D_minus = diffusivity_at(
+            scratch.phi_minus[q],
+            flow_minus[q],
+            kinetic_stress_cache[cell->active_cell_index()].faces[f][q]);
+          const double D_plus = diffusivity_at(
+            scratch.phi_plus[q],
+            flow_plus[q],
+            kinetic_stress_cache[ncell->active_cell_index()].faces[nf][q]);
           const double D = 0.5 * (D_minus + D_plus);
           const double penalty
             = (degree + 1.) * (degree + 1.) * std::max(D_minus, D_plus) / h;

@@ -425,8 +425,8 @@ namespace grainflow
     void
     TransportSolver<dim>::advance(const double time, const double time_step)
     {
-      // A D that follows phi (through d_mix or the local viscosity) is
-      // frozen over the step.
+      // A D that follows phi (through d_mix, sigma_k or the local viscosity)
+      // is frozen over the step.
       if (model.diffusivity_varies() && stats.time_steps > 0)
         assemble_diffusion();
       if (diffusion_active)
@@ -434,6 +434,17 @@ namespace grainflow
       else
         explicit_step(time, time_step);
       ++stats.time_steps;
+
+      // sigma_k = rho_b <v'v'> follows phi between flow solves too (the
+      // kinematic drum and one-way runs have only the first)
+      if (have_flow && kinetic_stress_follows_concentration())
+      {
+        LA::MPI::Vector &change = work[0];
+        change                  = phi;
+        change -= phi_at_kinetic_stress;
+        if (change.linfty_norm() > parameters.closure_refresh_tolerance)
+          update_kinetic_stress();
+      }
     }
 
 

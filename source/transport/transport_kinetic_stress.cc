@@ -84,8 +84,13 @@ namespace grainflow
       LA::MPI::Vector rhs(owned_dofs, communicator);
 
       // K2 (PHYSICS.md section 3, seed 004): n . grad w = (xi_v^2 / 2) d gdot^2
-      // with w = <v'v'> = 0 where n enters the domain (the static base).
-      // Upwind DG: -int w n.grad v + int_faces w^up (n.nu) [v] = int s v.
+      // with w = <v'v'> = 0 where n enters the domain (the static base), in
+      // the advective (non-conservative) form PHYSICS.md states: w grows by
+      // the source along each line of n, whether or not the lines spread
+      // (div n != 0 where the isobars curve). Upwind DG: on each cell
+      //   int_K (n . grad w) v + int_{inflow faces} |n . nu| (w - w_up) v
+      //     = int_K s v,
+      // with w_up = 0 on the inflow boundary.
       const auto cell_worker =
         [&](const Iterator &cell, UpwindScratch<dim> &scratch, UpwindCopy &copy)
       {
@@ -107,15 +112,16 @@ namespace grainflow
           const double JxW    = scratch.fe_values.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
           {
-            copy.rhs(i) += source * scratch.fe_values.shape_value(i, q) * JxW;
+            const double v = scratch.fe_values.shape_value(i, q);
+            copy.rhs(i) += source * v * JxW;
             for (unsigned int j = 0; j < n; ++j)
               copy.matrix(i, j)
-                -= scratch.fe_values.shape_value(j, q)
-                   * (direction * scratch.fe_values.shape_grad(i, q)) * JxW;
+                += (direction * scratch.fe_values.shape_grad(j, q)) * v * JxW;
           }
         }
       };
 
+      // inflow boundary (n . nu < 0): |n . nu| (w - 0) v
       const auto boundary_worker = [&](const Iterator     &cell,
                                        const unsigned int  f,
                                        UpwindScratch<dim> &scratch,
@@ -125,19 +131,20 @@ namespace grainflow
         const auto &flow = flow_cache[cell->active_cell_index()].faces[f];
         for (unsigned int q = 0; q < face_quadrature.size(); ++q)
         {
-          const double outflow
-            = kinetic.accumulation_direction(flow[q].pressure_gradient)
+          const double inflow
+            = -kinetic.accumulation_direction(flow[q].pressure_gradient)
               * scratch.fe_face_values.normal_vector(q);
-          if (outflow > 0.)
+          if (inflow > 0.)
             for (unsigned int i = 0; i < n; ++i)
               for (unsigned int j = 0; j < n; ++j)
-                copy.matrix(i, j) += outflow
+                copy.matrix(i, j) += inflow
                                      * scratch.fe_face_values.shape_value(j, q)
                                      * scratch.fe_face_values.shape_value(i, q)
                                      * scratch.fe_face_values.JxW(q);
         }
       };
 
+      // interior faces: the downwind cell gets |n . nu| (w_down - w_up) v_down
       const auto face_worker = [&](const Iterator     &cell,
                                    const unsigned int  f,
                                    const unsigned int  sf,
@@ -163,12 +170,20 @@ namespace grainflow
                                 * (flow_minus[q].pressure_gradient
                                    + flow_plus[q].pressure_gradient))
                               * fiv.normal(q);
-          const bool upwind_is_minus = flux > 0.;
+          // shape_value(true, ...) is the first cell's: it is upwind when n
+          // leaves it
+          const bool upwind_is_first = flux > 0.;
           for (unsigned int i = 0; i < m; ++i)
+          {
+            const double v_down = fiv.shape_value(!upwind_is_first, i, q);
+            if (v_down == 0.)
+              continue;
             for (unsigned int j = 0; j < m; ++j)
-              face.matrix(i, j) += flux * fiv.shape_value(upwind_is_minus, j, q)
-                                   * fiv.jump_in_shape_values(i, q)
-                                   * fiv.JxW(q);
+              face.matrix(i, j) += std::abs(flux)
+                                   * (fiv.shape_value(!upwind_is_first, j, q)
+                                      - fiv.shape_value(upwind_is_first, j, q))
+                                   * v_down * fiv.JxW(q);
+          }
         }
       };
 
@@ -299,6 +314,21 @@ namespace grainflow
         }
       if (kinetic != nullptr)
         ++stats.kinetic_stress_updates;
+      phi_at_kinetic_stress = phi;
+    }
+
+
+
+    template <int dim>
+    bool
+    TransportSolver<dim>::kinetic_stress_follows_concentration() const
+    {
+      const KineticStressModel<dim> *kinetic = model.kinetic_stress.get();
+      const auto                    &species = mixture.species;
+      return kinetic != nullptr
+             && kinetic->kind() != KineticStressModel<dim>::Kind::prescribed
+             && (species[0].diameter != species[1].diameter
+                 || species[0].density != species[1].density);
     }
 
 
@@ -307,5 +337,7 @@ namespace grainflow
     TransportSolver<2>::solve_geometric_fluctuations(LA::MPI::Vector &);
     template void
     TransportSolver<2>::update_kinetic_stress();
+    template bool
+    TransportSolver<2>::kinetic_stress_follows_concentration() const;
   } // namespace transport
 } // namespace grainflow

@@ -41,6 +41,15 @@ namespace grainflow
                         Patterns::Double(0.),
                         "Re-solve the flow when max|phi - phi at the last "
                         "flow solve| exceeds this (0: at every step).");
+      prm.declare_entry("Closure refresh tolerance",
+                        "0.005",
+                        Patterns::Double(0.),
+                        "Recompute the kinetic stress sigma_k = rho_b <v'v'> "
+                        "of K1 and K2, which follows phi through rho_b and "
+                        "d_mix, when max|phi - phi at its last evaluation| "
+                        "exceeds this, whether or not the flow is re-solved "
+                        "(0: after every step). A D that follows phi is "
+                        "reassembled at every step.");
       prm.declare_entry("Initial concentration",
                         "",
                         Patterns::Anything(),
@@ -60,14 +69,15 @@ namespace grainflow
     {
       prm.enter_subsection("Transport");
       TransportParameters p;
-      p.degree                = prm.get_integer("Degree");
-      p.courant_number        = prm.get_double("Courant number");
-      p.limiter               = prm.get_bool("Limiter");
-      p.diffusion_tolerance   = prm.get_double("Diffusion tolerance");
-      p.two_way_coupling      = prm.get_bool("Two-way coupling");
-      p.reflow_tolerance      = prm.get_double("Reflow tolerance");
-      p.initial_concentration = prm.get("Initial concentration");
-      p.n_bins                = prm.get_integer("Bins");
+      p.degree                    = prm.get_integer("Degree");
+      p.courant_number            = prm.get_double("Courant number");
+      p.limiter                   = prm.get_bool("Limiter");
+      p.diffusion_tolerance       = prm.get_double("Diffusion tolerance");
+      p.two_way_coupling          = prm.get_bool("Two-way coupling");
+      p.reflow_tolerance          = prm.get_double("Reflow tolerance");
+      p.closure_refresh_tolerance = prm.get_double("Closure refresh tolerance");
+      p.initial_concentration     = prm.get("Initial concentration");
+      p.n_bins                    = prm.get_integer("Bins");
       prm.leave_subsection();
       return p;
     }

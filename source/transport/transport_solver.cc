@@ -11,6 +11,7 @@
 #include <grainflow/transport/transport_solver.h>
 
 #include <limits>
+#include <set>
 
 namespace grainflow
 {
@@ -18,44 +19,67 @@ namespace grainflow
   {
     namespace
     {
+      /// the tensor-product points of the 1D rules `rules[d]` in direction d
+      template <int dim>
+      void
+      add_tensor_points(const std::vector<const dealii::Quadrature<1> *> &rules,
+                        std::vector<dealii::Point<dim>> &points)
+      {
+        unsigned int n_points = 1;
+        for (const auto *rule : rules)
+          n_points *= rule->size();
+        for (unsigned int k = 0; k < n_points; ++k)
+        {
+          dealii::Point<dim> p;
+          unsigned int       index = k;
+          for (unsigned int e = 0; e < dim; ++e)
+          {
+            p[e] = rules[e]->point(index % rules[e]->size())[0];
+            index /= rules[e]->size();
+          }
+          points.push_back(p);
+        }
+      }
+
       /**
-       * The points where the Zhang-Shu limiter enforces 0 <= phi <= 1: for
-       * each direction d, Gauss-Lobatto in d times Gauss (the face
-       * quadrature) in the others. Their union contains every face
-       * quadrature point, which is what the proof of the averages staying
-       * in bounds needs (Zhang & Shu 2010, section 3.1).
+       * The points where the Zhang-Shu limiter enforces 0 <= phi <= 1:
+       * - for each direction d, Gauss-Lobatto in d times Gauss (the face
+       *   quadrature) in the others; their union contains every face
+       *   quadrature point, which is what the proof of the averages staying
+       *   in bounds needs (Zhang & Shu 2010, section 3.1);
+       * - the points the output evaluates phi at: the equidistant grid of
+       *   each cell's patch subdivisions (2, the flow's degree, and the
+       *   transport degree), corners included, so that every value written
+       *   lies in [0, 1] too. More points only make the scaling stricter;
+       *   the averages, hence mass and the proof, are untouched.
        */
       template <int dim>
       dealii::Quadrature<dim>
       make_limiter_points(const unsigned int degree)
       {
         using namespace dealii;
-        const QGauss<1> gauss(degree + 1);
         if (degree == 0)
           return QGauss<dim>(1);
+        const QGauss<1>         gauss(degree + 1);
         const QGaussLobatto<1>  lobatto(degree + 1);
         std::vector<Point<dim>> points;
         for (unsigned int d = 0; d < dim; ++d)
         {
           std::vector<const Quadrature<1> *> rules(dim, &gauss);
-          rules[d]              = &lobatto;
-          unsigned int n_points = 1;
-          for (const auto *rule : rules)
-            n_points *= rule->size();
-          for (unsigned int k = 0; k < n_points; ++k)
-          {
-            Point<dim>   p;
-            unsigned int index = k;
-            for (unsigned int e = 0; e < dim; ++e)
-            {
-              p[e] = rules[e]->point(index % rules[e]->size())[0];
-              index /= rules[e]->size();
-            }
-            points.push_back(p);
-          }
+          rules[d] = &lobatto;
+          add_tensor_points<dim>(rules, points);
+        }
+        for (const unsigned int subdivisions :
+             std::set<unsigned int>{2u, std::max(2u, degree)})
+        {
+          const QIterated<1> grid(QTrapezoid<1>(), subdivisions);
+          add_tensor_points<dim>(std::vector<const Quadrature<1> *>(dim, &grid),
+                                 points);
         }
         return Quadrature<dim>(points);
       }
+
+
 
       /// d_mix and rho_mix (R3)-(R4) of a binary mixture at phi_0 = c;
       /// c is clamped to [0, 1] only here, where it sets material properties.
@@ -147,6 +171,7 @@ namespace grainflow
       phi.reinit(owned_dofs, communicator);
       ghosted_phi.reinit(owned_dofs, relevant_dofs, communicator);
       kinetic_stress_field.reinit(owned_dofs, relevant_dofs, communicator);
+      phi_at_kinetic_stress.reinit(owned_dofs, communicator);
 
       ones.reinit(owned_dofs, communicator);
       ones = 1.;

@@ -1,10 +1,13 @@
 #include <deal.II/base/function.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
 
 #include "common/prescribed_flow_cases.h"
 #include "common/transport_case.h"
 
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace grainflow
@@ -14,7 +17,35 @@ namespace grainflow
     namespace
     {
       const dealii::Tensor<1, 2> down({0., -1.});
-    }
+
+      /// min and max of phi at the points DataOut evaluates with 2
+      /// subdivisions per cell (the VTU and HDF5 output)
+      std::pair<double, double>
+      output_point_bounds(const TransportCase &c)
+      {
+        const auto         &dofs = c.solver->dof_handler();
+        dealii::FEValues<2> values(c.mapping,
+                                   dofs.get_fe(),
+                                   dealii::QIterated<2>(dealii::QTrapezoid<1>(),
+                                                        2),
+                                   dealii::update_values);
+        std::vector<double> phi(values.n_quadrature_points);
+        double lower = std::numeric_limits<double>::max(), upper = -lower;
+        for (const auto &cell : dofs.active_cell_iterators())
+          if (cell->is_locally_owned())
+          {
+            values.reinit(cell);
+            values.get_function_values(c.solver->solution(), phi);
+            for (const double v : phi)
+            {
+              lower = std::min(lower, v);
+              upper = std::max(upper, v);
+            }
+          }
+        return {dealii::Utilities::MPI::min(lower, MPI_COMM_WORLD),
+                dealii::Utilities::MPI::max(upper, MPI_COMM_WORLD)};
+      }
+    } // namespace
 
     std::string
     gravity_partition_parameters(const double       q,
@@ -136,7 +167,8 @@ namespace grainflow
                                                           : phi_0;
           s.l1_error += std::abs(values[k] - exact) * h / n_samples;
         }
-        std::tie(s.min, s.max) = c.solver->bounds();
+        std::tie(s.min, s.max)               = c.solver->bounds();
+        std::tie(s.output_min, s.output_max) = output_point_bounds(c);
         s.mass_drift = std::abs(c.solver->total_mass() - mass_0) / mass_0;
         snapshots.push_back(s);
       }

@@ -40,11 +40,14 @@ namespace grainflow
     /// T2 (VALIDATION.md) at one time.
     struct T2Snapshot
     {
-      double       time;
-      double       top_front, exact_top_front;       ///< phi = (1 + phi_0)/2
-      double       bottom_front, exact_bottom_front; ///< phi = phi_0/2
-      double       l1_error; ///< of phi(z) against the exact piecewise constant
-      double       min, max;
+      double time;
+      double top_front, exact_top_front;       ///< phi = (1 + phi_0)/2
+      double bottom_front, exact_bottom_front; ///< phi = phi_0/2
+      double l1_error; ///< of phi(z) against the exact piecewise constant
+      double min, max; ///< over the limiter's points (bounds())
+      /// over the points the VTU output writes (each cell's corners, edge
+      /// midpoints and centre: 2 subdivisions), evaluated here
+      double       output_min, output_max;
       double       mass_drift; ///< |M - M_0| / M_0
       unsigned int steps;      ///< since t = 0
     };

@@ -117,6 +117,28 @@ namespace grainflow
 
 
 
+    FunctionWithGradient::FunctionWithGradient(Value value, Gradient gradient)
+        : value_function(std::move(value))
+        , gradient_function(std::move(gradient))
+    {
+    }
+
+    double
+    FunctionWithGradient::value(const dealii::Point<2> &p,
+                                const unsigned int) const
+    {
+      return value_function(p);
+    }
+
+    dealii::Tensor<1, 2>
+    FunctionWithGradient::gradient(const dealii::Point<2> &p,
+                                   const unsigned int) const
+    {
+      return gradient_function ? gradient_function(p) : dealii::Tensor<1, 2>();
+    }
+
+
+
     void
     make_periodic_strip(dealii::parallel::distributed::Triangulation<2> &tria,
                         const double                                     height,

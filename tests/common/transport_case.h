@@ -85,6 +85,27 @@ namespace grainflow
       const double Pe, h, C;
     };
 
+    /// A scalar function given by its value and (optionally; zero if not)
+    /// its gradient, for prescribed pressures, whose gradient the
+    /// closures read.
+    class FunctionWithGradient : public dealii::Function<2>
+    {
+    public:
+      using Value = std::function<double(const dealii::Point<2> &)>;
+      using Gradient
+        = std::function<dealii::Tensor<1, 2>(const dealii::Point<2> &)>;
+      FunctionWithGradient(Value value, Gradient gradient = nullptr);
+      double
+      value(const dealii::Point<2> &p, const unsigned int = 0) const override;
+      dealii::Tensor<1, 2>
+      gradient(const dealii::Point<2> &p,
+               const unsigned int = 0) const override;
+
+    private:
+      Value    value_function;
+      Gradient gradient_function;
+    };
+
     /// The strip [0, height/n] x [y0, y0 + height] of n cells, periodic in x.
     void
     make_periodic_strip(dealii::parallel::distributed::Triangulation<2> &tria,

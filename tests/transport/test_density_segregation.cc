@@ -19,7 +19,8 @@ using grainflow::testing::TransportCase;
 namespace
 {
   // Seed 001 vertical chute (VALIDATION.md T5): walls at y = +-W/2.
-  const double W = 0.05, f = 0.6, rho_light = 2520., q = 1e-3, D = 2e-7;
+  const double W = 0.05, f = 0.6, rho_light = 2520., rho_dense = 7800.;
+  const double q = 1e-3, D = 2e-7;
   const double A = 3.6e-2, B_prime = 250.;
 
   double
@@ -30,34 +31,53 @@ namespace
 
   /**
    * Reference: cell-centred finite volumes for (16) in 1D,
-   *   d phi/dt + d/dy [ q/(rho_l f) phi (1 - phi) sigma_k' - D phi' ] = 0,
-   * central face values, zero flux at the walls, classical RK4. Returns the
-   * cell averages at each time in `times`.
+   *   d phi/dt + d/dy [ a(phi) q/(rho_l f) phi (1 - phi) sigma_k'
+   *                     - b(phi) D phi' ] = 0,
+   * central face values, zero flux at the walls, classical RK4. Seed 001
+   * (16) has a = b = 1. The species balance grainflow solves (PHYSICS.md
+   * S3, "Unequal densities") has the frame factor a = rho_mix/rho_d (the
+   * flux relative to the volume-averaged velocity, which is the one that
+   * vanishes between the walls) and seed 003's diffusion form,
+   * b = rho_mix^2/(rho_l rho_d), rho_mix = phi rho_l + (1 - phi) rho_d.
+   * Returns the cell averages at each time in `times`.
    */
   std::vector<std::vector<double>>
-  method_of_lines(const unsigned int n, const std::vector<double> &times)
+  method_of_lines(const unsigned int         n,
+                  const std::vector<double> &times,
+                  const bool                 frame_and_diffusion_form = true)
   {
     const double        dy = W / n;
     std::vector<double> face_gradient(n + 1);
     for (unsigned int j = 0; j <= n; ++j)
       face_gradient[j] = kinetic_stress_gradient(-W / 2 + j * dy);
     const double coefficient = q / (rho_light * f);
-    const auto   rate
+    const auto   factors     = [&](const double c)
+    {
+      const double rho_mix = c * rho_light + (1. - c) * rho_dense;
+      return frame_and_diffusion_form
+               ? std::make_pair(rho_mix / rho_dense,
+                                rho_mix * rho_mix / (rho_light * rho_dense))
+               : std::make_pair(1., 1.);
+    };
+    const auto rate
       = [&](const std::vector<double> &phi, std::vector<double> &k)
     {
       std::vector<double> flux(n + 1, 0.);
       for (unsigned int j = 1; j < n; ++j)
       {
-        const double c = 0.5 * (phi[j - 1] + phi[j]);
-        flux[j]        = coefficient * c * (1. - c) * face_gradient[j]
-                  - D * (phi[j] - phi[j - 1]) / dy;
+        const double c    = 0.5 * (phi[j - 1] + phi[j]);
+        const auto [a, b] = factors(c);
+        flux[j]           = a * coefficient * c * (1. - c) * face_gradient[j]
+                  - b * D * (phi[j] - phi[j - 1]) / dy;
       }
       for (unsigned int j = 0; j < n; ++j)
         k[j] = -(flux[j + 1] - flux[j]) / dy;
     };
     // explicit stability: 4 D / dy^2 and the advective rate, with margin
-    const double        max_speed = coefficient * std::abs(face_gradient[n]);
-    const double        dt_limit  = 1. / (2. * D / (dy * dy) + max_speed / dy);
+    // (a <= 1, b <= rho_d / rho_l)
+    const double max_speed = coefficient * std::abs(face_gradient[n]);
+    const double dt_limit
+      = 1. / (2. * rho_dense / rho_light * D / (dy * dy) + max_speed / dy);
     std::vector<double> phi(n, 0.5), k1(n), k2(n), k3(n), k4(n), tmp(n);
     std::vector<std::vector<double>> result;
     double                           t = 0.;
@@ -215,6 +235,19 @@ TEST(T5, SeedOneVerticalChuteAgainstMethodOfLines)
   // than a tenth of the tolerance
   const auto reference = method_of_lines(2000, times);
   const auto coarse    = method_of_lines(1000, times);
+  // what the frame factor and the diffusion form change against seed 001's
+  // (16) as printed (for doc/transport.md)
+  const auto literal = method_of_lines(1000, times, false);
+  for (unsigned int k = 0; k < times.size(); ++k)
+  {
+    double change = 0.;
+    for (unsigned int j = 0; j < 1000; ++j)
+      change = std::max(change, std::abs(coarse[k][j] - literal[k][j]));
+    std::cout << "T5 t = " << times[k]
+              << " s: max |phi_l - phi_l of seed 001 (16) as printed| "
+              << change << ", at the wall " << coarse[k][0] << " against "
+              << literal[k][0] << std::endl;
+  }
   for (unsigned int k = 0; k < times.size(); ++k)
   {
     double change = 0.;
@@ -267,5 +300,39 @@ TEST(T5, SeedOneVerticalChuteAgainstMethodOfLines)
       EXPECT_GT(wall, 0.9);
       EXPECT_LT(centre, 0.5);
     }
+  }
+}
+
+
+
+TEST(FlatPressure, GravityClosuresDoNotSegregateAcrossTheVerticalChute)
+{
+  // In the vertical chute the pressure is p_w everywhere (VALIDATION.md
+  // F2): the solved grad p is discretisation noise, and S1 and S2, whose
+  // flux points along -grad p, must take e = -g/|g| (along the flow, where
+  // phi is uniform), so that no flux crosses the chute and phi stays 1/2.
+  for (const std::string closure :
+       {grainflow::testing::set_entry("Segregation/Closure",
+                                      "gravity partition")
+          + grainflow::testing::set_entry(
+            "Segregation/Gravity partition/Segregation velocity",
+            "0.01"),
+        grainflow::testing::set_entry("Segregation/Closure",
+                                      "inertial number")})
+  {
+    const auto s
+      = grainflow::testing::make_case(
+          "prm/density_segregation_vertical_chute.prm",
+          closure + grainflow::testing::set_entry("Time stepping/End time", "2")
+            + grainflow::testing::set_entry("Mixture/Particle diameters",
+                                            "3e-3, 2e-3"))
+          ->run();
+    double deviation = 0.;
+    for (const double b : s.segregation.back().bins)
+      deviation = std::max(deviation, std::abs(b - 0.5));
+    std::cout << "vertical chute, " << s.n_transport_steps
+              << " transport steps: max |phi - 1/2| over the slabs "
+              << deviation << std::endl;
+    EXPECT_LT(deviation, 1e-10);
   }
 }

@@ -115,12 +115,16 @@ TEST(T2, InviscidShocks)
                 << s.top_front << " (exact " << s.exact_top_front
                 << ") bottom front " << s.bottom_front << " (exact "
                 << s.exact_bottom_front << ") L1 error " << s.l1_error
-                << " min " << s.min << " max " << s.max << " mass drift "
-                << s.mass_drift << std::endl;
+                << " min " << s.min << " max " << s.max
+                << ", at the output points " << s.output_min << ", "
+                << s.output_max << ", mass drift " << s.mass_drift << std::endl;
       EXPECT_LT(std::abs(s.top_front - s.exact_top_front), 2. / n);
       EXPECT_LT(std::abs(s.bottom_front - s.exact_bottom_front), 2. / n);
       EXPECT_GT(s.min, -1e-12);
       EXPECT_LT(s.max, 1. + 1e-12);
+      // every value written lies in [0, 1] too
+      EXPECT_GT(s.output_min, -1e-12);
+      EXPECT_LT(s.output_max, 1. + 1e-12);
       EXPECT_LT(s.mass_drift, 1e-12);
     }
 }

@@ -60,7 +60,9 @@ namespace grainflow
       velocity_scale(const SegregationPoint<dim> &point) const = 0;
 
       /// S3-S5 carry their own diffusion (PHYSICS.md section 2: "do not add
-      /// it twice"); the others return false and leave it to a DiffusionModel.
+      /// it twice"); the others return false and leave it to a
+      /// DiffusionModel. A DiffusionModel chosen beside S3-S5 replaces
+      /// theirs.
       virtual bool
       carries_diffusion() const
       {
@@ -94,7 +96,8 @@ namespace grainflow
     using SegregationClosureRegistry
       = Registry<SegregationClosure<dim>, const SegregationContext<dim> &>;
 
-    /// Diffusivity D of (T1) for closures that do not carry their own.
+    /// Diffusivity D of (T1): for closures that do not carry their own, or
+    /// in place of a closure's own.
     template <int dim>
     class DiffusionModel
     {
@@ -105,6 +108,12 @@ namespace grainflow
       /// false if D is the same everywhere and at all times
       virtual bool
       varies() const = 0;
+      /// True if diffusivity reads the kinetic stress.
+      virtual bool
+      needs_kinetic_stress() const
+      {
+        return false;
+      }
       virtual std::string
       summary() const = 0;
     };
@@ -156,7 +165,8 @@ namespace grainflow
       }
 
       /// K2: the unit "upward" direction n = -grad p / |grad p| along which
-      /// the fluctuations accumulate (opposite to gravity where grad p = 0)
+      /// the fluctuations accumulate (WeightDirection: opposite to gravity
+      /// where the pressure is flat)
       virtual dealii::Tensor<1, dim>
       accumulation_direction(
         const dealii::Tensor<1, dim> &pressure_gradient) const
@@ -179,10 +189,22 @@ namespace grainflow
     struct SegregationModel
     {
       std::unique_ptr<SegregationClosure<dim>> closure;
-      std::unique_ptr<DiffusionModel<dim>>     diffusion;
+      /// null: the closure's own D (or none)
+      std::unique_ptr<DiffusionModel<dim>> diffusion;
+      /// null when nothing active reads sigma_k
       std::unique_ptr<KineticStressModel<dim>> kinetic_stress;
+      /// a kinetic stress model the file names that nothing reads (so it is
+      /// not built); empty otherwise
+      std::string unread_kinetic_stress;
 
-      /// D at a point: the closure's own or the diffusion model's.
+      /// True if the closure or the diffusion model reads sigma_k.
+      bool
+      needs_kinetic_stress() const;
+      /// One line for the run log: which D is active and why.
+      std::string
+      diffusion_summary() const;
+
+      /// D at a point: the diffusion model's, else the closure's own.
       double
       diffusivity(const SegregationPoint<dim> &point) const;
       /// true if D can change in space or time
@@ -192,8 +214,8 @@ namespace grainflow
       static void
       declare_parameters(dealii::ParameterHandler &prm);
       /// Reads "Segregation" and checks the combination: a closure that
-      /// reads sigma_k needs a kinetic stress model; diffusion is not added
-      /// twice.
+      /// reads sigma_k needs a kinetic stress model; a diffusion model
+      /// replaces the closure's own D, so diffusion is never added twice.
       static SegregationModel
       parse_parameters(dealii::ParameterHandler      &prm,
                        const SegregationContext<dim> &context);

@@ -26,6 +26,9 @@ namespace grainflow
       bool two_way_coupling;
       /// re-solve the flow when max|phi - phi at the last flow solve| exceeds
       double reflow_tolerance;
+      /// recompute sigma_k (K1, K2) when max|phi - phi at its last
+      /// evaluation| exceeds this: rho_b and d_mix in it follow phi
+      double closure_refresh_tolerance;
       /// phi_0(x, y) of species 0; empty: the Mixture's initial value
       std::string initial_concentration;
       /// slabs across the layer (y) for S(t)

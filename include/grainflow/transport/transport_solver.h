@@ -38,6 +38,7 @@ namespace grainflow
       unsigned int diffusion_iterations   = 0;
       unsigned int preconditioner_builds  = 0;
       unsigned int kinetic_stress_updates = 0;
+      unsigned int diffusion_assemblies   = 0;
       unsigned int limited_cells          = 0;
     };
 
@@ -129,9 +130,15 @@ namespace grainflow
       advance(const double time, const double time_step);
 
       /// Recompute sigma_k from the current phi and the cached flow (the
-      /// density in sigma_k = rho_b <v'v'> follows phi).
+      /// density in sigma_k = rho_b <v'v'> follows phi). advance() calls it
+      /// when phi has moved by more than the Closure refresh tolerance.
       void
       update_kinetic_stress();
+
+      /// True if sigma_k changes with phi: a K1 or K2 model and species that
+      /// differ in diameter or density (through d_mix and rho_b).
+      bool
+      kinetic_stress_follows_concentration() const;
 
       /// integral of phi
       double
@@ -309,7 +316,9 @@ namespace grainflow
       std::vector<CellFlow>               flow_cache;
       std::vector<CellKineticStress>      kinetic_stress_cache;
       /// K1/K2: sigma_k as a discontinuous field on `dofs` (ghosted)
-      LA::MPI::Vector       kinetic_stress_field;
+      LA::MPI::Vector kinetic_stress_field;
+      /// phi when sigma_k was last evaluated
+      LA::MPI::Vector       phi_at_kinetic_stress;
       LA::MPI::SparseMatrix geometric_matrix;
       bool                  have_flow = false;
 
