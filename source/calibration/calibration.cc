@@ -180,6 +180,9 @@ namespace grainflow
         std::vector<double> z, f, u, sigma_xz, sigma_zz, sigma_k;
         std::vector<double> phi, psi_k, psi_c, flux; // tracked species
         std::vector<double> d_mix, rho_mix;
+        /// the material densities of the tracked species and of the other
+        /// one (binary mixtures)
+        double rho_tracked = 0., rho_other = 0.;
         /// the dense bed less the excluded depth at its ends
         std::vector<unsigned int> bulk;
 
@@ -307,6 +310,9 @@ namespace grainflow
             profile.rho_mix[k] += phi[k] * species[s].material.density;
           }
         }
+        profile.rho_tracked = species[p.tracked_species].material.density;
+        profile.rho_other
+          = species[species.size() - 1 - p.tracked_species].material.density;
         select_bulk(profile, p, largest_diameter(run));
         return profile;
       }
@@ -317,6 +323,8 @@ namespace grainflow
       {
         bool   late;
         double phi, phi_gradient, kinetic_stress_gradient, gravity, flux;
+        /// rho_mix and the densities of the tracked and the other species
+        double rho_mix, rho_tracked, rho_other;
       };
 
       /// the gravity component across the bed
@@ -337,7 +345,10 @@ namespace grainflow
                 w.derivative(w.phi, k),
                 w.derivative(w.sigma_k, k) / (w.f[k] * w.rho_mix[k]),
                 normal_gravity(run.parameters),
-                w.flux[k]};
+                w.flux[k],
+                w.rho_mix[k],
+                w.rho_tracked,
+                w.rho_other};
       }
 
       /// the fit, or an empty fit that says why it could not be made
@@ -372,6 +383,8 @@ namespace grainflow
             {"b_c", {{"Segregation", "Kinetic stress partition"}, "b_c"}},
             {"c_D", {{"Segregation", "Kinetic stress partition"}, "c_D"}},
             {"d", {{"Segregation", "Kinetic stress partition"}, "d"}},
+            {"c_B",
+             {{"Segregation", "Kinetic stress partition"}, "Density drag"}},
             {"a_k", {{"Segregation", "Kinetic stress", "Local"}, "a_k"}},
             {"n_k", {{"Segregation", "Kinetic stress", "Local"}, "n_k"}},
             {"xi_v", {{"Segregation", "Kinetic stress", "Geometric"}, "xi_v"}},
@@ -390,6 +403,7 @@ namespace grainflow
                                                  "f_min",
                                                  "a_k",
                                                  "xi_v",
+                                                 "c_B",
                                                  "c_D",
                                                  "d",
                                                  "D"};
@@ -603,7 +617,37 @@ namespace grainflow
         if (b_k.constants.empty() || b_c.constants.empty())
           throw std::runtime_error("needs b_k and b_c");
         const double bk = b_k.constants[0].value, bc = b_c.constants[0].value;
-        Samples      late;
+        const bool   equal_densities
+          = std::all_of(flux_data.begin(),
+                        flux_data.end(),
+                        [](const FluxDatum &d)
+                        {
+                          return d.rho_tracked == d.rho_other;
+                        });
+        if (!equal_densities)
+        {
+          // the species balance with the species' own densities (PHYSICS.md
+          // S3, "Unequal densities"), in the DEM's volume-averaged frame
+          std::vector<SpeciesBalanceDatum> late, early;
+          for (const FluxDatum &datum : flux_data)
+          {
+            const double mixing  = datum.phi * (1. - datum.phi);
+            const double rho_mix = datum.rho_mix;
+            const double frame
+              = rho_mix / (datum.rho_tracked * datum.rho_other);
+            const SpeciesBalanceDatum balance{
+              frame * rho_mix * mixing
+                * ((bc - bk) * datum.kinetic_stress_gradient
+                   - bc * datum.gravity),
+              frame * (datum.rho_tracked - datum.rho_other) * mixing
+                * datum.gravity,
+              frame * rho_mix * datum.phi_gradient,
+              datum.flux};
+            (datum.late ? late : early).push_back(balance);
+          }
+          return fit_species_balance_flux(late, early);
+        }
+        Samples             late;
         std::vector<double> early_X, early_G, early_flux;
         for (const FluxDatum &datum : flux_data)
         {
@@ -647,7 +691,7 @@ namespace grainflow
                          }),
                      b_k,
                      b_c,
-                     fit("S3 c_D and d", segregation_flux),
+                     fit("S3 c_D, d (and c_B)", segregation_flux),
                      fit("D",
                          [&]
                          {

@@ -174,6 +174,51 @@ namespace grainflow
 
 
     ClosureFit
+    fit_species_balance_flux(const std::vector<SpeciesBalanceDatum> &late,
+                             const std::vector<SpeciesBalanceDatum> &early)
+    {
+      std::vector<double> G, minus_Xb, Xk;
+      for (const auto &datum : late)
+      {
+        G.push_back(datum.gradient);
+        minus_Xb.push_back(-datum.buoyancy_drive);
+        Xk.push_back(datum.kinetic_drive);
+      }
+      const LeastSquaresFit balance
+        = fit_linear({G, minus_Xb},
+                     Xk,
+                     "d and c_D/c_B (late-time balance, seed 003 6.2)");
+      const double        d = balance.values[0], r = balance.values[1];
+      std::vector<double> drive, flux;
+      for (const auto &datum : early)
+      {
+        drive.push_back(datum.kinetic_drive + r * datum.buoyancy_drive
+                        - d * datum.gradient);
+        flux.push_back(datum.flux);
+      }
+      const LeastSquaresFit inverse
+        = fit_linear({drive}, flux, "c_D (early-time fluxes, seed 003 6.1)");
+      // c_D = 1/slope, c_B = c_D/r, the errors of the slope and of r
+      // propagated to first order (independent: different windows)
+      LeastSquaresFit c_D = inverse;
+      c_D.values[0]       = 1. / inverse.values[0];
+      c_D.standard_errors[0]
+        = inverse.standard_errors[0] * c_D.values[0] * c_D.values[0];
+      LeastSquaresFit c_B = c_D;
+      c_B.values[0]       = c_D.values[0] / r;
+      c_B.standard_errors[0]
+        = std::abs(c_B.values[0])
+          * std::hypot(c_D.standard_errors[0] / c_D.values[0],
+                       balance.standard_errors[1] / r);
+      return {"species-balance segregation flux",
+              {constant("c_D", c_D, 0, "driving term", drive),
+               constant("d", balance, 0, "dphi/dz", G),
+               constant("c_B", c_B, 0, "driving term", drive)}};
+    }
+
+
+
+    ClosureFit
     fit_diffusivity(const Samples &data)
     {
       LeastSquaresFit fit

@@ -160,3 +160,27 @@ TEST(C1, SegregationFluxAndDiffusivity)
   EXPECT_NEAR(value(flux, "d"), d, 1e-8 * d);
   EXPECT_NEAR(value(fit_diffusivity(msd), "D"), 2e-6, 1e-14);
 }
+
+
+
+TEST(C1, SpeciesBalanceFluxWithADensityDrag)
+{
+  // the species balance with unequal densities: c_D = 96 1/s, d = 9e-4
+  // m^2/s^2, c_B = 1400 1/s; the late windows balance (X_k + (c_D/c_B) X_b
+  // = d G), the early ones carry F = (X_k - d G)/c_D + X_b/c_B
+  const double                     c_D = 96., d = 9e-4, c_B = 1400.;
+  std::vector<SpeciesBalanceDatum> late, early;
+  for (unsigned int i = 0; i < 40; ++i)
+  {
+    const double xb = -1e-2 * (1.5 + std::sin(0.3 * i));
+    const double xk = 2e-2 * std::cos(0.7 * i);
+    // late: G that balances the drives
+    late.push_back({xk, xb, (xk + c_D / c_B * xb) / d, 0.});
+    const double g = 3. * std::sin(1.1 * i);
+    early.push_back({xk, xb, g, (xk - d * g) / c_D + xb / c_B});
+  }
+  const ClosureFit flux = fit_species_balance_flux(late, early);
+  EXPECT_NEAR(value(flux, "c_D"), c_D, 1e-8 * c_D);
+  EXPECT_NEAR(value(flux, "d"), d, 1e-8 * d);
+  EXPECT_NEAR(value(flux, "c_B"), c_B, 1e-8 * c_B);
+}

@@ -81,6 +81,31 @@ namespace grainflow
                          const std::vector<double> &early_G,
                          const std::vector<double> &early_flux);
 
+    /// The driving terms of the species balance at one slab (PHYSICS.md S3,
+    /// "Unequal densities"), for the flux F = (X_k - d G)/c_D + X_b/c_B.
+    struct SpeciesBalanceDatum
+    {
+      /// rho_mix/(rho_0 rho_1) phi phi_1 [(b_c - b_k) dsigma_k/dz / f
+      /// - b_c rho_mix g_z]
+      double kinetic_drive;
+      /// rho_mix/(rho_0 rho_1) (rho_0 - rho_1) phi phi_1 g_z
+      double buoyancy_drive;
+      /// rho_mix^2/(rho_0 rho_1) dphi/dz
+      double gradient;
+      double flux;
+    };
+
+    /**
+     * The segregation-flux constants of the species balance with unequal
+     * densities, seed 003 sections 6.1-6.2 extended by the buoyancy term:
+     * the late-time balance X_k + r X_b = d G (zero flux) gives d and the
+     * ratio r = c_D/c_B, x = (G, -X_b), y = X_k; the early-time fluxes then
+     * give c_D, x = X_k + r X_b - d G, y = F; and c_B = c_D / r.
+     */
+    ClosureFit
+    fit_species_balance_flux(const std::vector<SpeciesBalanceDatum> &late,
+                             const std::vector<SpeciesBalanceDatum> &early);
+
     /// <dz^2> = 2 D lag + c (seed 002 App. D), x = lag, y = <dz^2>
     ClosureFit
     fit_diffusivity(const Samples &msd_of_lag);
