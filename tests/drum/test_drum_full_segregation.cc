@@ -53,6 +53,7 @@ TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
                "1",
                set_entry("Mixture/Particle diameters", "2e-3, 2e-3")
                  + set_entry("Segregation/Kinetic stress partition/b_k", "0")
+                 + set_entry("Segregation/Diffusion/Model", "closure")
                  + set_entry("Output/Sampling interval", "0.1"));
   double deviation = 0.;
   for (const auto &sample : s.segregation)
@@ -70,7 +71,10 @@ TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
 
 
 
-TEST(D2Full, LargeGrainsGoToThePeriphery)
+// D2 and D3 on the solved flow: smoke tests of the pattern's direction
+// (the 5 % margins are not an error estimate), mass and area; the
+// calibration issue holds them to the DEM.
+TEST(D2Full, SmokeLargeGrainsGoToThePeriphery)
 {
   const auto  s     = run_full("D2 full",
                           "prm/drum_size_segregation_full.prm",
@@ -92,7 +96,7 @@ TEST(D2Full, LargeGrainsGoToThePeriphery)
 
 
 
-TEST(D3Full, LargeDenserGrainsGoToTheCore)
+TEST(D3Full, SmokeLargeDenserGrainsGoToTheCore)
 {
   const auto  s     = run_full("D3 full",
                           "prm/drum_density_reversal_full.prm",
