@@ -482,7 +482,11 @@ namespace grainflow
             if (c.name == "f_max" || c.name == "f_min")
               out << "  # f(I) (R6): " << c.name << " = " << c.value << " +- "
                   << c.uncertainty << ", I in [" << c.lower << ", " << c.upper
-                  << "]\n";
+                  << "]; used with Solids fraction model = dilatancy "
+                     "(fully developed chutes)\n"
+                  << (c.value > 0. && c.value < 1. ? "  set " : "  # set ")
+                  << (c.name == "f_max" ? "Maximum" : "Minimum")
+                  << " solids fraction = " << c.value << '\n';
         out << "  set Solids fraction = " << result.mean_solids_fraction
             << '\n';
         move_to({});

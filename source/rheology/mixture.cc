@@ -1,6 +1,7 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/rheology/mixture.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -54,6 +55,22 @@ namespace grainflow
 
 
 
+    double
+    Mixture::local_solids_fraction(const double inertial_number) const
+    {
+      if (!dilatancy)
+        return solids_fraction;
+      if (!(inertial_number >= 0.) || !std::isfinite(inertial_number))
+        return minimum_solids_fraction;
+      return std::clamp(maximum_solids_fraction
+                          - (maximum_solids_fraction - minimum_solids_fraction)
+                              * inertial_number,
+                        minimum_solids_fraction,
+                        maximum_solids_fraction);
+    }
+
+
+
     void
     Mixture::declare_parameters(dealii::ParameterHandler &prm)
     {
@@ -65,6 +82,23 @@ namespace grainflow
                         "Solids fraction f of the mixture (volume of grains "
                         "per volume), constant in the incompressible momentum "
                         "equations (R8).");
+      prm.declare_entry("Solids fraction model",
+                        "constant",
+                        Patterns::Selection("constant|dilatancy"),
+                        "constant: the closures see the Solids fraction. "
+                        "dilatancy: they see f(I) = f_max - (f_max - f_min) I "
+                        "(R6, Pouliquen 2004; Da Cruz et al. 2005), and the "
+                        "transport conserves f phi (seed 001 (14)); the flow "
+                        "stays incompressible with the constant f.");
+      prm.declare_entry("Maximum solids fraction",
+                        "0.6093",
+                        Patterns::Double(0., 1.),
+                        "f_max of R6 (default: the C2 calibration of the "
+                        "glass beads, doc/calibration.md).");
+      prm.declare_entry("Minimum solids fraction",
+                        "0.446",
+                        Patterns::Double(0., 1.),
+                        "f_min of R6, reached at I = 1 (default: as above).");
       prm.declare_entry("Particle diameters",
                         "2e-3",
                         Patterns::List(Patterns::Double()),
@@ -91,7 +125,12 @@ namespace grainflow
       prm.enter_subsection("Mixture");
       Mixture mixture;
       mixture.solids_fraction = prm.get_double("Solids fraction");
-      const auto d            = Utilities::string_to_double(
+      mixture.dilatancy       = prm.get("Solids fraction model") == "dilatancy";
+      mixture.maximum_solids_fraction
+        = prm.get_double("Maximum solids fraction");
+      mixture.minimum_solids_fraction
+        = prm.get_double("Minimum solids fraction");
+      const auto d = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Particle diameters")));
       const auto rho = Utilities::string_to_double(
         Utilities::split_string_list(prm.get("Particle densities")));
@@ -102,6 +141,15 @@ namespace grainflow
       require_input(mixture.solids_fraction > 0.,
                     "Mixture/Solids fraction",
                     "the solids fraction must be positive");
+      if (mixture.dilatancy)
+        require_input(mixture.minimum_solids_fraction > 0.
+                        && mixture.minimum_solids_fraction
+                             < mixture.maximum_solids_fraction,
+                      "Mixture/Minimum solids fraction",
+                      "f(I) (R6) needs 0 < f_min < f_max, got f_min = "
+                        + std::to_string(mixture.minimum_solids_fraction)
+                        + ", f_max = "
+                        + std::to_string(mixture.maximum_solids_fraction));
       require_input(!d.empty(),
                     "Mixture/Particle diameters",
                     "at least one species is needed");

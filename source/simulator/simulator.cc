@@ -227,6 +227,19 @@ namespace grainflow
                     "Time stepping/Steady-state refinements",
                     "the scene prescribes the flow (kinematic mode): there "
                     "is no flow to take to a steady state");
+      // seed 001 (14) holds f fixed in time, and the transport's f phi is
+      // the species' mass only where div(f u) = 0: flows along the lines
+      // of constant f, as in the fully developed chutes; a prescribed
+      // (kinematic) flow or one with a free surface crosses them
+      require_input(!(transported && mixture.dilatancy)
+                      || !(the_scene->prescribed_flow()
+                           || free_surface_geometry),
+                    "Mixture/Solids fraction model",
+                    "dilatancy (R6) needs a flow along the lines of constant "
+                    "f(I) (the fully developed chutes); this scene's flow "
+                    "crosses them (a prescribed flow or a free surface), "
+                    "where the conserved f phi would not be the species' "
+                    "mass");
       if (transported)
       {
         require_input(mixture.species.size() == 2,

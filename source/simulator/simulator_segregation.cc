@@ -95,6 +95,14 @@ namespace grainflow
                     : "one-way (Transport/Two-way coupling = false)")
               << ", so the flow is solved "
               << (time_stepping.steady ? "once" : "once per flow step") << '\n';
+      if (mixture.dilatancy)
+        pcout << "  solids fraction: f(I) = " << mixture.maximum_solids_fraction
+              << " - "
+              << mixture.maximum_solids_fraction
+                   - mixture.minimum_solids_fraction
+              << " I (R6) in the closures and in the conserved f phi, taken "
+                 "with each flow solve; the flow keeps f = "
+              << mixture.solids_fraction << '\n';
       if (species[0].density == species[1].density)
         pcout << "  equal particle densities: rho_b does not follow phi\n";
       pcout << std::flush;
@@ -396,7 +404,8 @@ namespace grainflow
         pcout << "; alpha_f = " << summary.degree_of_segregation_fit.final_value
               << ", tau_s = " << summary.degree_of_segregation_fit.time_scale
               << " s";
-      pcout << "\n  mass of phi: relative change "
+      pcout << (mixture.dilatancy ? "\n  mass of f(I) phi: relative change "
+                                  : "\n  mass of phi: relative change ")
             << std::abs(summary.segregation.back().mass - mass_0) / mass_0
             << '\n'
             << "  transport work: " << stats.time_steps << " steps, "
@@ -405,6 +414,10 @@ namespace grainflow
             << stats.preconditioner_builds << " AMG builds), "
             << stats.kinetic_stress_updates << " kinetic-stress evaluations, "
             << stats.diffusion_assemblies << " diffusion assemblies, "
+            << (mixture.dilatancy
+                  ? std::to_string(stats.solids_fraction_updates)
+                      + " f(I) evaluations, "
+                  : std::string())
             << stats.limited_cells << " limited cells" << std::endl;
     }
 

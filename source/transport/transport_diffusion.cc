@@ -155,18 +155,23 @@ namespace grainflow
         const auto &flow = flow_cache[cell->active_cell_index()].volume;
         const auto &sigma_k
           = kinetic_stress_cache[cell->active_cell_index()].volume;
+        // omega-weighted (omega = f(I)/f, 1 for a constant f): the mass of
+        // omega d phi/dt and the flux omega D grad phi
         for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
         {
-          const double D = diffusivity_at(scratch.phi[q], flow[q], sigma_k[q]);
-          const double JxW = scratch.fe_values.JxW(q);
+          const double omega = weight(flow[q]);
+          const double D
+            = omega * diffusivity_at(scratch.phi[q], flow[q], sigma_k[q]);
+          const double mass_JxW = omega * scratch.fe_values.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
             for (unsigned int j = 0; j < n; ++j)
             {
               copy.mass(i, j) += scratch.fe_values.shape_value(i, q)
-                                 * scratch.fe_values.shape_value(j, q) * JxW;
+                                 * scratch.fe_values.shape_value(j, q)
+                                 * mass_JxW;
               copy.stiffness(i, j) += D * scratch.fe_values.shape_grad(i, q)
                                       * scratch.fe_values.shape_grad(j, q)
-                                      * JxW;
+                                      * scratch.fe_values.JxW(q);
             }
         }
       };
@@ -208,14 +213,18 @@ namespace grainflow
         face.stiffness.reinit(m, m);
         for (unsigned int q = 0; q < n_q; ++q)
         {
-          const double D_minus = diffusivity_at(
-            scratch.phi_minus[q],
-            flow_minus[q],
-            kinetic_stress_cache[cell->active_cell_index()].faces[f][q]);
-          const double D_plus = diffusivity_at(
-            scratch.phi_plus[q],
-            flow_plus[q],
-            kinetic_stress_cache[ncell->active_cell_index()].faces[nf][q]);
+          const double D_minus
+            = weight(flow_minus[q])
+              * diffusivity_at(
+                scratch.phi_minus[q],
+                flow_minus[q],
+                kinetic_stress_cache[cell->active_cell_index()].faces[f][q]);
+          const double D_plus
+            = weight(flow_plus[q])
+              * diffusivity_at(
+                scratch.phi_plus[q],
+                flow_plus[q],
+                kinetic_stress_cache[ncell->active_cell_index()].faces[nf][q]);
           const double D = 0.5 * (D_minus + D_plus);
           const double penalty
             = (degree + 1.) * (degree + 1.) * std::max(D_minus, D_plus) / h;

@@ -4,6 +4,7 @@
 #include <grainflow/transport/transport_solver.h>
 
 #include <algorithm>
+#include <limits>
 
 namespace grainflow
 {
@@ -29,6 +30,7 @@ namespace grainflow
         m.pressure          = 0.5 * (a.pressure + b.pressure);
         m.pressure_gradient = 0.5 * (a.pressure_gradient + b.pressure_gradient);
         m.divergence        = 0.5 * (a.divergence + b.divergence);
+        m.solids_fraction   = 0.5 * (a.solids_fraction + b.solids_fraction);
         return m;
       }
     } // namespace
@@ -90,8 +92,9 @@ namespace grainflow
                 {
                   const double un
                     = flow_here[q].velocity * ev.face.normal_vector(q);
-                  out[un > 0. ? 0 : 1]
-                    += (un > 0. ? ev.phi_minus[q] : -1.) * un * ev.face.JxW(q);
+                  out[un > 0. ? 0 : 1] += (un > 0. ? ev.phi_minus[q] : -1.) * un
+                                          * weight(flow_here[q])
+                                          * ev.face.JxW(q);
                 }
               }
         Utilities::MPI::sum(ArrayView<const double>(out, 2),
@@ -116,12 +119,12 @@ namespace grainflow
         ev.local                 = 0.;
         ev.mixed                 = 0.;
 
-        // Volume term: integral of F(phi) . grad v + (s + phi div u) v,
-        // with F = phi u + phi (1 - phi) V (T1). T1's div u = 0 makes
-        // div(phi u) = u . grad phi; the phi div u term keeps that for a
-        // discrete u whose divergence is not zero pointwise (a solved flow),
-        // so a uniform phi stays uniform. Its integral, the mass it would
-        // make, is taken back below in proportion to phi (1 - phi). Only
+        // Volume term: integral of omega [F(phi) . grad v + (s + phi div u)
+        // v], with F = phi u + phi (1 - phi) V (T1), omega = f(I)/f. T1's div u
+        // = 0 makes div(phi u) = u . grad phi; the phi div u term keeps that
+        // for a discrete u whose divergence is not zero pointwise (a solved
+        // flow), so a uniform phi stays uniform. Its integral, the mass it
+        // would make, is taken back below in proportion to phi (1 - phi). Only
         // with a free surface (mixture boundaries): the fixed, closed meshes
         // of the chutes keep the conservative form as it was.
         ev.cell.reinit(cell);
@@ -135,16 +138,19 @@ namespace grainflow
                                         flow[q],
                                         kinetic.volume[q],
                                         kinetic.volume_gradient[q]);
+          const double         omega = weight(flow[q]);
           const Tensor<1, dim> flux
-            = c * flow[q].velocity
-              + c * (1. - c) * closure.velocity_scale(point);
-          const double s
-            = (source == nullptr ? 0.
+            = omega
+              * (c * flow[q].velocity
+                 + c * (1. - c) * closure.velocity_scale(point));
+          const double s = omega
+                           * ((source == nullptr
+                                 ? 0.
                                  : source->value(ev.cell.quadrature_point(q)))
-              + (advective ? c * flow[q].divergence : 0.);
-          const double mixed = std::max(c * (1. - c), 0.);
-          balance[0]
-            += (advective ? c * flow[q].divergence : 0.) * ev.cell.JxW(q);
+                              + (advective ? c * flow[q].divergence : 0.));
+          const double mixed = omega * std::max(c * (1. - c), 0.);
+          balance[0] += (advective ? omega * c * flow[q].divergence : 0.)
+                        * ev.cell.JxW(q);
           balance[1] += mixed * ev.cell.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
           {
@@ -175,7 +181,7 @@ namespace grainflow
                 = flow_here[q].velocity * ev.face.normal_vector(q);
               const double flux = (un > 0. ? outflow_scale * ev.phi_minus[q]
                                            : inflow_concentration)
-                                  * un;
+                                  * un * weight(flow_here[q]);
               for (unsigned int i = 0; i < n; ++i)
                 ev.local(i)
                   -= flux * ev.face.shape_value(i, q) * ev.face.JxW(q);
@@ -216,10 +222,11 @@ namespace grainflow
             const double alpha
               = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
             const double numerical_flux
-              = 0.5
-                  * ((cm * un + cm * (1. - cm) * vm)
-                     + (cp * un + cp * (1. - cp) * vp))
-                + 0.5 * alpha * (cm - cp);
+              = weight(state)
+                * (0.5
+                     * ((cm * un + cm * (1. - cm) * vm)
+                        + (cp * un + cp * (1. - cp) * vp))
+                   + 0.5 * alpha * (cm - cp));
             for (unsigned int i = 0; i < n; ++i)
               ev.local(i)
                 -= numerical_flux * ev.face.shape_value(i, q) * ev.face.JxW(q);
@@ -254,7 +261,7 @@ namespace grainflow
     void
     TransportSolver<dim>::apply_inverse_mass(LA::MPI::Vector &rate) const
     {
-      apply_cell_blocks(inverse_mass, rate);
+      apply_cell_blocks(weighted_inverse_mass, rate);
     }
 
 
@@ -294,7 +301,8 @@ namespace grainflow
       // Zhang-Shu scaling: phi <- avg + theta (phi - avg) with the largest
       // theta in [0, 1] that puts every limiter point in [0, 1]. For
       // Lagrange elements the constant avg has all nodal values avg, and
-      // the cell integral is unchanged.
+      // the cell integral is unchanged (avg the omega-weighted average, so
+      // it is the integral of omega phi that is kept).
       const unsigned int n = fe.n_dofs_per_cell();
       FullMatrix<double> shape(limiter_points.size(), n);
       for (unsigned int k = 0; k < limiter_points.size(); ++k)
@@ -309,8 +317,8 @@ namespace grainflow
           cell->get_dof_indices(indices);
           for (unsigned int i = 0; i < n; ++i)
             local(i) = phi_owned(indices[i]);
-          const double average
-            = (local * shape_integrals[index]) / cell_volumes[index];
+          const double average = (local * weighted_shape_integrals[index])
+                                 / weighted_volumes[index];
           shape.vmult(values, local);
           const double lower = *std::min_element(values.begin(), values.end());
           const double upper = *std::max_element(values.begin(), values.end());
@@ -341,7 +349,10 @@ namespace grainflow
       using namespace dealii;
       // Zhang & Shu (2010): the averages stay in [0, 1] if
       //   dt sum_faces alpha_f |f| / |K| <= 2 w_1
-      // on every cell (w_1 the Gauss-Lobatto end weight).
+      // on every cell (w_1 the Gauss-Lobatto end weight). With a weight
+      // omega = f(I)/f the face rates are taken with the face's largest
+      // omega over the cell's smallest (a margin, not Zhang & Shu's proof,
+      // which is for omega = 1; the limiter keeps the points' bounds).
       const SegregationClosure<dim> &closure = *model.closure;
       FEFaceValues<dim>              fe_face_values(mapping,
                                        fe,
@@ -355,6 +366,9 @@ namespace grainflow
         {
           const auto &kinetic = kinetic_stress_cache[cell->active_cell_index()];
           double      sum     = 0.;
+          double      lightest = std::numeric_limits<double>::max();
+          for (const auto &state : flow_cache[cell->active_cell_index()].volume)
+            lightest = std::min(lightest, weight(state));
           for (const unsigned int f : cell->face_indices())
           {
             fe_face_values.reinit(cell, f);
@@ -369,14 +383,17 @@ namespace grainflow
                                             kinetic.faces[f][q],
                                             kinetic.faces_gradient[f][q]);
               alpha                        = std::max(alpha,
-                               std::abs(flow[q].velocity * normal)
-                                 + std::abs(closure.velocity_scale(point)
-                                            * normal));
+                               weight(flow[q])
+                                 * (std::abs(flow[q].velocity * normal)
+                                    + std::abs(closure.velocity_scale(point)
+                                               * normal)));
               length += fe_face_values.JxW(q);
             }
             sum += alpha * length;
           }
-          rate = std::max(rate, sum / cell_volumes[cell->active_cell_index()]);
+          rate = std::max(
+            rate,
+            sum / (lightest * cell_volumes[cell->active_cell_index()]));
         }
       rate = Utilities::MPI::max(rate, communicator);
       if (rate == 0.)

@@ -243,6 +243,97 @@ namespace grainflow
             shape_masses(indices[i]) = shape_integrals[index](i);
         }
       shape_masses.compress(VectorOperation::insert);
+      // omega = 1 until a flow gives f(I)
+      weighted_inverse_mass    = inverse_mass;
+      weighted_shape_integrals = shape_integrals;
+      weighted_volumes         = cell_volumes;
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::weight(const FlowPointState<dim> &flow) const
+    {
+      return flow.solids_fraction / mixture.solids_fraction;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::update_solids_fraction()
+    {
+      using namespace dealii;
+      // f at each cached point from I = gdot d_mix / sqrt(p / rho_mix) (R2)
+      // with the phi there (this cell's side on faces; the face fluxes
+      // average the two sides)
+      const auto set = [&](const double c, FlowPointState<dim> &state)
+      {
+        double d, rho;
+        binary_mixture_properties(mixture, c, d, rho);
+        const double I
+          = state.pressure > 0.
+              ? state.shear_rate * d / std::sqrt(state.pressure / rho)
+              : std::numeric_limits<double>::infinity();
+        state.solids_fraction = mixture.local_solids_fraction(I);
+      };
+      FEValues<dim>       fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_JxW_values);
+      FEFaceValues<dim>   fe_face_values(mapping,
+                                       fe,
+                                       face_quadrature,
+                                       update_values);
+      std::vector<double> values(cell_quadrature.size()),
+        face_values(face_quadrature.size());
+      const unsigned int                   n = fe.n_dofs_per_cell();
+      std::vector<types::global_dof_index> indices(n);
+      FullMatrix<double>                   local(n, n);
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (!cell->is_artificial())
+        {
+          CellFlow &data = flow_cache[cell->active_cell_index()];
+          fe_values.reinit(cell);
+          fe_values.get_function_values(ghosted_phi, values);
+          for (unsigned int q = 0; q < values.size(); ++q)
+            set(values[q], data.volume[q]);
+          for (const unsigned int f : cell->face_indices())
+          {
+            fe_face_values.reinit(cell, f);
+            fe_face_values.get_function_values(ghosted_phi, face_values);
+            for (unsigned int q = 0; q < face_values.size(); ++q)
+              set(face_values[q], data.faces[f][q]);
+          }
+          if (!mixture.dilatancy || !cell->is_locally_owned())
+            continue;
+          // the omega-weighted mass of this cell
+          const unsigned int index        = cell->active_cell_index();
+          local                           = 0.;
+          weighted_shape_integrals[index] = 0.;
+          weighted_volumes[index]         = 0.;
+          for (unsigned int q = 0; q < values.size(); ++q)
+          {
+            const double wJxW = weight(data.volume[q]) * fe_values.JxW(q);
+            weighted_volumes[index] += wJxW;
+            for (unsigned int i = 0; i < n; ++i)
+            {
+              weighted_shape_integrals[index](i)
+                += fe_values.shape_value(i, q) * wJxW;
+              for (unsigned int j = 0; j < n; ++j)
+                local(i, j) += fe_values.shape_value(i, q)
+                               * fe_values.shape_value(j, q) * wJxW;
+            }
+          }
+          weighted_inverse_mass[index].invert(local);
+          cell->get_dof_indices(indices);
+          for (unsigned int i = 0; i < n; ++i)
+            shape_masses(indices[i]) = weighted_shape_integrals[index](i);
+        }
+      if (mixture.dilatancy)
+        shape_masses.compress(VectorOperation::insert);
+      ++stats.solids_fraction_updates;
     }
 
 
@@ -339,6 +430,13 @@ namespace grainflow
         },
         phi);
       update_ghosts();
+      // what depends on phi is re-read (when a flow is there to read)
+      if (have_flow)
+      {
+        update_solids_fraction();
+        update_kinetic_stress();
+        assemble_diffusion();
+      }
     }
 
 
@@ -410,6 +508,7 @@ namespace grainflow
           }
         }
       have_flow = true;
+      update_solids_fraction();
       update_kinetic_stress();
       assemble_diffusion();
       preconditioner_a_dt = 0.;
@@ -441,7 +540,7 @@ namespace grainflow
                                 phi_value,
                                 point.diameter,
                                 point.particle_density);
-      point.bulk_density   = mixture.solids_fraction * point.particle_density;
+      point.bulk_density   = flow.solids_fraction * point.particle_density;
       point.kinetic_stress = sigma_k;
       point.kinetic_stress_gradient = grad_sigma_k;
       return point;
@@ -476,13 +575,34 @@ namespace grainflow
     double
     TransportSolver<dim>::total_mass() const
     {
-      double mass = 0.;
-      for_each_point(
-        [&](const auto &, const double phi_q, const double JxW)
+      using namespace dealii;
+      if (!(have_flow && mixture.dilatancy))
+      {
+        double mass = 0.;
+        for_each_point(
+          [&](const auto &, const double phi_q, const double JxW)
+          {
+            mass += phi_q * JxW;
+          });
+        return Utilities::MPI::sum(mass, communicator);
+      }
+      // the integral of omega phi, omega at the cached flow points
+      FEValues<dim>       fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_values | update_JxW_values);
+      std::vector<double> values(cell_quadrature.size());
+      double              mass = 0.;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
         {
-          mass += phi_q * JxW;
-        });
-      return dealii::Utilities::MPI::sum(mass, communicator);
+          fe_values.reinit(cell);
+          fe_values.get_function_values(ghosted_phi, values);
+          const auto &flow = flow_cache[cell->active_cell_index()].volume;
+          for (unsigned int q = 0; q < values.size(); ++q)
+            mass += weight(flow[q]) * values[q] * fe_values.JxW(q);
+        }
+      return Utilities::MPI::sum(mass, communicator);
     }
 
 

@@ -427,6 +427,91 @@ TEST(F1, PartiallyRegularisedLawGivesTheBagnoldFlow)
 
 
 
+namespace
+{
+  /// Jop's (R5) mu and dmu/dI for the glass beads of F1
+  const double jop_mu_s = 0.3819, jop_mu_2 = 0.6435, jop_I_0 = 0.279;
+  double
+  jop_friction(const double I)
+  {
+    return jop_mu_s + (jop_mu_2 - jop_mu_s) / (1. + jop_I_0 / I);
+  }
+  double
+  jop_slope(const double I)
+  {
+    return (jop_mu_2 - jop_mu_s) * jop_I_0 / ((jop_I_0 + I) * (jop_I_0 + I));
+  }
+  /// (R7): C(I) = 4 nu^2 - 4 nu + mu^2 (1 - nu/2)^2, nu = I mu'/mu
+  double
+  ill_posedness(const double I)
+  {
+    const double mu = jop_friction(I), nu = I * jop_slope(I) / mu;
+    return 4. * nu * nu - 4. * nu + mu * mu * (1. - nu / 2.) * (1. - nu / 2.);
+  }
+} // namespace
+
+
+
+// The low-I branch of the partially regularised law (Barker & Gray 2017):
+// below the lower well-posed bound I_1 of (R7), mu = sqrt(alpha/ln(A/I)),
+// alpha and A from mu and mu' continuous at I_1. At 20 deg, tan(theta) <
+// mu_s, Jop's chute does not flow; this one flows with mu(I_theta) =
+// tan(theta), I_theta = A exp(-alpha/tan^2(theta)) (about 1.6e-3), and the
+// Bagnold profile of F1 with that I_theta (the basal viscosity some 550
+// Pa s, far under the cap of 1e8). I_1, alpha and A are worked out here.
+TEST(F1, PartiallyRegularisedLawInItsLowInertialBranch)
+{
+  // I_1: C changes sign from positive (ill-posed) to negative in
+  // [1e-4, 0.1] for these constants; bisection to 1e-14
+  double a = 1e-4, b = 0.1;
+  ASSERT_GT(ill_posedness(a), 0.);
+  ASSERT_LT(ill_posedness(b), 0.);
+  while (b - a > 1e-14)
+  {
+    const double m                  = 0.5 * (a + b);
+    (ill_posedness(m) > 0. ? a : b) = m;
+  }
+  const double I_1  = 0.5 * (a + b);
+  const double mu_1 = jop_friction(I_1);
+  // mu^2 = alpha / L, L = ln(A/I): mu' = mu^3 / (2 alpha I), so at I_1
+  // alpha = mu_1^3 / (2 I_1 mu'_1) and L_1 = alpha / mu_1^2
+  const double alpha   = mu_1 * mu_1 * mu_1 / (2. * I_1 * jop_slope(I_1));
+  const double A       = I_1 * std::exp(alpha / (mu_1 * mu_1));
+  const double theta   = 20. * M_PI / 180.;
+  const double I_theta = A * std::exp(-alpha / std::pow(std::tan(theta), 2));
+  const double h = 0.04, d = 2e-3, f = 0.6, g = 9.81;
+  const auto   exact = [&](const double y)
+  {
+    return 2. / 3. * I_theta / d * std::sqrt(f * g * std::cos(theta))
+           * (std::pow(h, 1.5) - std::pow(h - y, 1.5));
+  };
+
+  auto sim
+    = make_case("prm/inclined_chute.prm",
+                set_entry("Rheology/Friction law", "partially regularised")
+                  + set_entry("Scene/Inclined chute/Inclination angle", "20"));
+  sim->run();
+  std::vector<dealii::Point<2>> points;
+  for (unsigned int k = 0; k <= 20; ++k)
+    points.emplace_back(0., h * k / 20.);
+  const auto values = sim->flow_solver().point_values(points);
+  double     error  = 0.;
+  for (unsigned int k = 0; k <= 20; ++k)
+    error
+      = std::max(error, std::abs(values[k].velocity[0] - exact(points[k][1])));
+  std::cout << "F1 low-I branch: I_1 = " << I_1 << ", alpha = " << alpha
+            << ", A = " << A << ", I_theta = " << I_theta << "; surface speed "
+            << values.back().velocity[0] << " m/s, exact " << exact(h)
+            << " m/s, max |u - exact| / surface speed " << error / exact(h)
+            << std::endl;
+  // the window of PHYSICS.md (R7) for the glass beads
+  EXPECT_NEAR(I_1, 0.0194, 5e-5);
+  // F1's tolerance for the surface speed (0.5 %)
+  EXPECT_LT(error, 5e-3 * exact(h));
+}
+
+
+
 // A moving confining wall. Without gravity: plane Couette flow, uniform shear,
 // which Q2 represents exactly (error at solver tolerance). With gravity: the
 // asymmetric channel flow whose wall stress tau_0 the exact solution finds by

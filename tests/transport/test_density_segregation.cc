@@ -9,7 +9,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 
@@ -39,17 +41,32 @@ namespace
    * flux relative to the volume-averaged velocity, which is the one that
    * vanishes between the walls) and seed 003's diffusion form,
    * b = rho_mix^2/(rho_l rho_d), rho_mix = phi rho_l + (1 - phi) rho_d.
-   * Returns the cell averages at each time in `times`.
+   *
+   * With a local solids fraction f_l(y) fixed in time (seed 001 (14)) and
+   * omega = f_l/f: S4's 1/(f_l rho_l) and the mass balance of f_l phi,
+   *   omega d phi/dt + d/dy [ a q/(rho_l f) phi (1 - phi) sigma_k'
+   *                           - omega b D phi' ] = 0,
+   * the segregation term's f_l cancelling against omega. `omega` empty:
+   * omega = 1. Returns the cell averages at each time in `times`.
    */
   std::vector<std::vector<double>>
   method_of_lines(const unsigned int         n,
                   const std::vector<double> &times,
-                  const bool                 frame_and_diffusion_form = true)
+                  const bool                 frame_and_diffusion_form = true,
+                  const std::function<double(double)> &omega          = {})
   {
     const double        dy = W / n;
     std::vector<double> face_gradient(n + 1);
+    std::vector<double> face_omega(n + 1, 1.), cell_omega(n, 1.);
     for (unsigned int j = 0; j <= n; ++j)
+    {
       face_gradient[j] = kinetic_stress_gradient(-W / 2 + j * dy);
+      if (omega)
+        face_omega[j] = omega(-W / 2 + j * dy);
+    }
+    if (omega)
+      for (unsigned int j = 0; j < n; ++j)
+        cell_omega[j] = omega(-W / 2 + (j + 0.5) * dy);
     const double coefficient = q / (rho_light * f);
     const auto   factors     = [&](const double c)
     {
@@ -68,16 +85,19 @@ namespace
         const double c    = 0.5 * (phi[j - 1] + phi[j]);
         const auto [a, b] = factors(c);
         flux[j]           = a * coefficient * c * (1. - c) * face_gradient[j]
-                  - b * D * (phi[j] - phi[j - 1]) / dy;
+                  - face_omega[j] * b * D * (phi[j] - phi[j - 1]) / dy;
       }
       for (unsigned int j = 0; j < n; ++j)
-        k[j] = -(flux[j + 1] - flux[j]) / dy;
+        k[j] = -(flux[j + 1] - flux[j]) / (dy * cell_omega[j]);
     };
     // explicit stability: 4 D / dy^2 and the advective rate, with margin
     // (a <= 1, b <= rho_d / rho_l)
     const double max_speed = coefficient * std::abs(face_gradient[n]);
+    const double lightest
+      = *std::min_element(cell_omega.begin(), cell_omega.end());
     const double dt_limit
-      = 1. / (2. * rho_dense / rho_light * D / (dy * dy) + max_speed / dy);
+      = lightest
+        / (2. * rho_dense / rho_light * D / (dy * dy) + max_speed / dy);
     std::vector<double> phi(n, 0.5), k1(n), k2(n), k3(n), k4(n), tmp(n);
     std::vector<std::vector<double>> result;
     double                           t = 0.;
@@ -104,6 +124,20 @@ namespace
       result.push_back(phi);
     }
     return result;
+  }
+
+  /// max |coarse_j - mean of the two fine cells in it|: how much a
+  /// reference moves when dy is halved
+  double
+  refinement_change(const std::vector<double> &coarse,
+                    const std::vector<double> &fine)
+  {
+    double change = 0.;
+    for (unsigned int j = 0; j < coarse.size(); ++j)
+      change
+        = std::max(change,
+                   std::abs(coarse[j] - 0.5 * (fine[2 * j] + fine[2 * j + 1])));
+    return change;
   }
 
   /**
@@ -250,13 +284,7 @@ TEST(T5, SeedOneVerticalChuteAgainstMethodOfLines)
   }
   for (unsigned int k = 0; k < times.size(); ++k)
   {
-    double change = 0.;
-    for (unsigned int j = 0; j < 1000; ++j)
-      change
-        = std::max(change,
-                   std::abs(
-                     coarse[k][j]
-                     - 0.5 * (reference[k][2 * j] + reference[k][2 * j + 1])));
+    const double change = refinement_change(coarse[k], reference[k]);
     std::cout << "T5 reference t = " << times[k]
               << " s: change under refinement " << change << std::endl;
     EXPECT_LT(change, 1e-4);
@@ -311,7 +339,7 @@ TEST(FlatPressure, GravityClosuresDoNotSegregateAcrossTheVerticalChute)
   // F2): the solved grad p is discretisation noise, and S1 and S2, whose
   // flux points along -grad p, must take e = -g/|g| (along the flow, where
   // phi is uniform), so that no flux crosses the chute and phi stays 1/2.
-  for (const std::string closure :
+  for (const std::string &closure :
        {grainflow::testing::set_entry("Segregation/Closure",
                                       "gravity partition")
           + grainflow::testing::set_entry(
@@ -334,5 +362,134 @@ TEST(FlatPressure, GravityClosuresDoNotSegregateAcrossTheVerticalChute)
               << " transport steps: max |phi - 1/2| over the slabs "
               << deviation << std::endl;
     EXPECT_LT(deviation, 1e-10);
+  }
+}
+
+
+
+namespace
+{
+  /**
+   * The dilatant vertical chute: T5 with f(I) = f_max - (f_max - f_min) I
+   * (R6), I = gdot d / sqrt(p / rho_mix) (R2), from a prescribed shear rate
+   * gdot = g_0 (1 + 6 (2y/W)^2) and a uniform wall pressure p_w, with
+   * rho_mix of the uniform mixture (phi = 1/2 when f is taken).
+   */
+  struct DilatantChute
+  {
+    const double f_max = 0.6093, f_min = 0.446, p_w = 100., g_0 = 5.;
+    const double d = 2e-3, rho_mix = 0.5 * (rho_light + rho_dense);
+
+    double
+    shear_rate(const double y) const
+    {
+      const double s = 2. * y / W;
+      return g_0 * (1. + 6. * s * s);
+    }
+    double
+    omega(const double y) const
+    {
+      const double I = shear_rate(y) * d / std::sqrt(p_w / rho_mix);
+      return std::clamp(f_max - (f_max - f_min) * I, f_min, f_max) / f;
+    }
+    std::string
+    parameters() const
+    {
+      std::ostringstream s;
+      s << std::setprecision(17) << t5_parameters(2)
+        << "subsection Mixture\n set Solids fraction model = dilatancy\n"
+        << " set Maximum solids fraction = " << f_max << "\n"
+        << " set Minimum solids fraction = " << f_min << "\nend\n";
+      return s.str();
+    }
+  };
+} // namespace
+
+
+
+TEST(T5, DilatantVerticalChuteConservesFPhiAgainstMethodOfLines)
+{
+  const DilatantChute       chute;
+  const std::vector<double> times = {100., 300.};
+  const auto                omega = [&](const double y)
+  {
+    return chute.omega(y);
+  };
+  const auto reference = method_of_lines(2000, times, true, omega);
+  const auto coarse    = method_of_lines(1000, times, true, omega);
+  const auto constant  = method_of_lines(1000, times);
+  for (unsigned int k = 0; k < times.size(); ++k)
+  {
+    const double change = refinement_change(coarse[k], reference[k]);
+    double       effect = 0.;
+    for (unsigned int j = 0; j < 1000; ++j)
+      effect = std::max(effect, std::abs(coarse[k][j] - constant[k][j]));
+    std::cout << "T5 dilatant reference t = " << times[k]
+              << " s: change under refinement " << change
+              << ", max |phi_l - phi_l at constant f| " << effect << " (omega "
+              << chute.omega(0.) << " at the centre, " << chute.omega(W / 2)
+              << " at the walls)" << std::endl;
+    EXPECT_LT(change, 1e-4);
+    // the case can tell f(I) from a constant f: they differ by far more
+    // than the tolerance below
+    EXPECT_GT(effect, 1e-2);
+  }
+
+  TransportCase c(
+    chute.parameters(),
+    [&](auto &tria)
+    {
+      make_periodic_strip(tria, W, 100, -W / 2);
+    },
+    dealii::Tensor<1, 2>({-9.81, 0.}));
+  std::ostringstream gdot;
+  gdot << std::setprecision(17) << chute.g_0 << "*(1 + 6*(2*y/" << W << ")^2)";
+  auto shear_rate = std::make_shared<dealii::FunctionParser<2>>(1);
+  shear_rate->initialize("x,y", gdot.str(), {});
+  c.solver->set_flow(grainflow::transport::PrescribedFlowField<2>(
+    nullptr,
+    shear_rate,
+    std::make_shared<dealii::Functions::ConstantFunction<2>>(chute.p_w)));
+  c.solver->set_concentration(dealii::Functions::ConstantFunction<2>(0.5));
+  // the integral of omega phi, worked out here: phi = 1/2 times the
+  // integral of omega across the strip (100 cells of height W/100, one
+  // cell long; Simpson on each cell, omega is quadratic in I)
+  double expected_mass = 0.;
+  for (unsigned int j = 0; j < 100; ++j)
+  {
+    const double y0 = -W / 2 + j * W / 100, h = W / 100;
+    expected_mass += 0.5 * h * (W / 100) / 6.
+                     * (chute.omega(y0) + 4. * chute.omega(y0 + h / 2)
+                        + chute.omega(y0 + h));
+  }
+  const double mass_0 = c.solver->total_mass();
+  std::cout << "T5 dilatant: integral of omega phi " << mass_0
+            << ", by Simpson here " << expected_mass << std::endl;
+  EXPECT_NEAR(mass_0, expected_mass, 1e-6 * expected_mass);
+  for (unsigned int k = 0; k < times.size(); ++k)
+  {
+    c.run_to(times[k]);
+    std::vector<dealii::Point<2>> centres;
+    const unsigned int            n_ref = reference[k].size();
+    for (unsigned int j = 0; j < n_ref; ++j)
+      centres.emplace_back(0.5 * W / 100, -W / 2 + (j + 0.5) * W / n_ref);
+    const auto values     = c.solver->point_values(centres);
+    double     difference = 0.;
+    for (unsigned int j = 0; j < n_ref; ++j)
+      difference = std::max(difference, std::abs(values[j] - reference[k][j]));
+    const auto   bounds = c.solver->bounds();
+    const double drift  = std::abs(c.solver->total_mass() - mass_0) / mass_0;
+    std::cout << "T5 dilatant t = " << times[k]
+              << " s: max |phi_l - reference| " << difference
+              << ", phi_l at the wall " << values[0] << ", at the centre "
+              << values[n_ref / 2] << ", drift of the integral of f phi "
+              << drift << ", bounds " << bounds.first << ' ' << bounds.second
+              << std::endl;
+    // the tolerance of T5 (its DG error is 3.4e-4 at 100 s)
+    EXPECT_LT(difference, 1e-3);
+    EXPECT_LT(drift, 1e-12);
+    // in [0, 1] to round-off, as T2
+    EXPECT_GE(bounds.first, -1e-12);
+    EXPECT_LE(bounds.second, 1. + 1e-12);
   }
 }

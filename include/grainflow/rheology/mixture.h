@@ -28,7 +28,18 @@ namespace grainflow
     {
       std::vector<Species> species;
       std::vector<double>  initial_concentrations;
-      double               solids_fraction;
+      /// f of the incompressible momentum equations (R8), constant
+      double solids_fraction;
+      /// dilatancy (R6): the closures and the conserved quantity f phi see
+      /// f(I) = f_max - (f_max - f_min) I, clipped to [f_min, f_max]
+      bool   dilatancy               = false;
+      double maximum_solids_fraction = 0.;
+      double minimum_solids_fraction = 0.;
+
+      /// the local f at inertial number I: solids_fraction, or R6 with
+      /// dilatancy (f_min where I is not finite, p <= 0)
+      double
+      local_solids_fraction(const double inertial_number) const;
 
       /// d_mix = sum_i phi_i d_i (R3).
       double

@@ -32,6 +32,9 @@ namespace grainflow
       /// flows, small but not zero for a solved Taylor-Hood one (its
       /// incompressibility holds against the pressure space only)
       double divergence = 0.;
+      /// the local solids fraction f the closures see (R6): not the flow
+      /// field's to give, the transport sets it from the mixture and phi
+      double solids_fraction = 0.;
     };
 
     /**

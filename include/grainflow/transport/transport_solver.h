@@ -33,13 +33,14 @@ namespace grainflow
     /// Counters for the run log and the benchmarks.
     struct TransportStatistics
     {
-      unsigned int time_steps             = 0;
-      unsigned int diffusion_solves       = 0;
-      unsigned int diffusion_iterations   = 0;
-      unsigned int preconditioner_builds  = 0;
-      unsigned int kinetic_stress_updates = 0;
-      unsigned int diffusion_assemblies   = 0;
-      unsigned int limited_cells          = 0;
+      unsigned int time_steps              = 0;
+      unsigned int diffusion_solves        = 0;
+      unsigned int diffusion_iterations    = 0;
+      unsigned int preconditioner_builds   = 0;
+      unsigned int kinetic_stress_updates  = 0;
+      unsigned int diffusion_assemblies    = 0;
+      unsigned int limited_cells           = 0;
+      unsigned int solids_fraction_updates = 0;
     };
 
     /**
@@ -61,6 +62,17 @@ namespace grainflow
      *
      * The flow enters through a FlowField, evaluated once per flow change
      * and cached at every quadrature point.
+     *
+     * With a dilatant mixture (R6) the equation is weighted by
+     * omega = f(I)/f, f(I) taken at the flow and phi of set_flow() and
+     * fixed until the next one (seed 001 (14) assumes df/dt = 0):
+     *
+     *   omega d phi/dt + div(omega (phi u + phi (1 - phi) V - D grad phi)) = 0,
+     *
+     * which conserves the integral of f phi. It is the species' mass balance
+     * only where the mixture's continuity div(f u) = 0 holds, i.e. where u
+     * runs along the lines of constant f (the fully developed chutes). With
+     * a constant f, omega = 1 exactly.
      *
      * The implementation is split: transport_solver.cc (setup, flow cache,
      * measures), transport_hyperbolic.cc (fluxes, limiter, SSP-RK3, time
@@ -140,7 +152,8 @@ namespace grainflow
       bool
       kinetic_stress_follows_concentration() const;
 
-      /// integral of phi
+      /// integral of omega phi (of phi for a constant f): the conserved
+      /// quantity f phi / f
       double
       total_mass() const;
       /// min and max of phi over the points the limiter controls
@@ -225,9 +238,17 @@ namespace grainflow
       assemble_hyperbolic_residual(const LA::MPI::Vector &ghosted_phi,
                                    const double           time,
                                    LA::MPI::Vector       &residual);
-      /// v <- M^{-1} v, block by block
+      /// v <- M_omega^{-1} v, block by block (M_omega the mass weighted by
+      /// omega = f(I)/f)
       void
       apply_inverse_mass(LA::MPI::Vector &v) const;
+      /// omega = f(I)/f at a cached flow point (1 for a constant f)
+      double
+      weight(const FlowPointState<dim> &flow) const;
+      /// f(I) at the cached flow points from the current phi, and the
+      /// omega-weighted mass blocks, shape integrals and cell volumes
+      void
+      update_solids_fraction();
       /// v <- B v for a block-diagonal B given cell by cell
       void
       apply_cell_blocks(const std::vector<dealii::FullMatrix<double>> &blocks,
@@ -313,8 +334,13 @@ namespace grainflow
       /// cell volume: the cell average is sum_j phi_j w_j / |K|
       std::vector<dealii::Vector<double>> shape_integrals;
       std::vector<double>                 cell_volumes;
-      std::vector<CellFlow>               flow_cache;
-      std::vector<CellKineticStress>      kinetic_stress_cache;
+      /// the same weighted by omega: what the time steppers and the limiter
+      /// conserve (equal to the above for a constant f)
+      std::vector<dealii::FullMatrix<double>> weighted_inverse_mass;
+      std::vector<dealii::Vector<double>>     weighted_shape_integrals;
+      std::vector<double>                     weighted_volumes;
+      std::vector<CellFlow>                   flow_cache;
+      std::vector<CellKineticStress>          kinetic_stress_cache;
       /// K1/K2: sigma_k as a discontinuous field on `dofs` (ghosted)
       LA::MPI::Vector kinetic_stress_field;
       /// phi when sigma_k was last evaluated
@@ -327,7 +353,7 @@ namespace grainflow
       LA::MPI::SparseMatrix                     diffusion_matrix;
       LA::MPI::SparseMatrix                     implicit_matrix;
       std::unique_ptr<LA::MPI::PreconditionAMG> implicit_preconditioner;
-      /// M 1: the integral of each shape function
+      /// M_omega 1: the omega-weighted integral of each shape function
       LA::MPI::Vector shape_masses;
       LA::MPI::Vector ones;
       double          preconditioner_a_dt = 0.;
