@@ -17,86 +17,6 @@ namespace grainflow
 {
   namespace simulator
   {
-    void
-    TimeSteppingParameters::declare_parameters(dealii::ParameterHandler &prm)
-    {
-      using namespace dealii;
-      prm.enter_subsection("Time stepping");
-      prm.declare_entry("Steady",
-                        "true",
-                        Patterns::Bool(),
-                        "Solve the steady equations (R8) once instead of "
-                        "stepping in time.");
-      prm.declare_entry("End time",
-                        "1",
-                        Patterns::Double(0.),
-                        "Final time of a transient run, in s.");
-      prm.declare_entry("Time step",
-                        "1e-3",
-                        Patterns::Double(0.),
-                        "Time step of BDF2, in s.");
-      prm.declare_entry("Maximum step halvings",
-                        "6",
-                        Patterns::Integer(0),
-                        "A step whose nonlinear solve fails is rejected "
-                        "(the flow and a moving mesh go back to the start "
-                        "of the step) and retried with half the step, at "
-                        "most this many times in a row; after four accepted "
-                        "steps the step doubles again, up to the time "
-                        "step. 0: a failed step ends the run.");
-      prm.declare_entry("Steady-state tolerance",
-                        "0",
-                        Patterns::Double(0.),
-                        "Stop a transient run early when max|u_new - u_old| / "
-                        "max|u| over a step falls below this (0: never).");
-      prm.declare_entry(
-        "Surface Courant number",
-        "0.5",
-        Patterns::Double(0., 1.),
-        "A free surface's step is explicit, and its upwinding stable for "
-        "Courant numbers dt |u . t| / L up to 1 (L a surface face's length): "
-        "each step is cut to this Courant number at the surface velocity "
-        "it starts from (FreeSurfaceMesh::surface_advection_rate). 0: no "
-        "limit.");
-      prm.declare_entry(
-        "Steady-state refinements",
-        "0",
-        Patterns::Integer(0),
-        "Mesh sequencing: each time the flow reaches the steady-state "
-        "tolerance, refine the mesh globally once and go on from that state "
-        "(the solution and its BDF2 history interpolated, a free surface "
-        "kept where it is), this many times; the run ends at the steady "
-        "state of the finest mesh or at the end time. Each level's steady "
-        "state is in the run's summary (a mesh convergence study in one "
-        "run, without a start-up on the finest mesh). Flow-only runs.");
-      prm.leave_subsection();
-    }
-
-
-
-    TimeSteppingParameters
-    TimeSteppingParameters::parse_parameters(dealii::ParameterHandler &prm)
-    {
-      prm.enter_subsection("Time stepping");
-      TimeSteppingParameters p;
-      p.steady                   = prm.get_bool("Steady");
-      p.end_time                 = prm.get_double("End time");
-      p.time_step                = prm.get_double("Time step");
-      p.max_step_halvings        = prm.get_integer("Maximum step halvings");
-      p.steady_state_tolerance   = prm.get_double("Steady-state tolerance");
-      p.steady_state_refinements = prm.get_integer("Steady-state refinements");
-      p.surface_courant_number   = prm.get_double("Surface Courant number");
-      prm.leave_subsection();
-      require_input(p.steady_state_refinements == 0
-                      || (!p.steady && p.steady_state_tolerance > 0.),
-                    "Time stepping/Steady-state refinements",
-                    "refining at the steady state needs a transient run "
-                    "(Steady = false) with a Steady-state tolerance > 0");
-      require_input(p.steady || p.time_step > 0.,
-                    "Time stepping/Time step",
-                    "the time step must be positive");
-      return p;
-    }
 
 
 
@@ -313,6 +233,7 @@ namespace grainflow
         io::create_directories(output_parameters.directory);
       MPI_Barrier(communicator);
 
+      time_control = std::make_unique<TimeControl>(time_stepping);
       // the transport first: with two-way coupling the flow reads d_mix and
       // rho_mix from it
       if (segregation)
@@ -358,6 +279,11 @@ namespace grainflow
         flow->setup();
         if (const auto u0 = the_scene->initial_velocity())
           flow->set_initial_velocity(*u0);
+        flow_stepper   = std::make_unique<FlowStepper<dim>>(*flow,
+                                                          free_surface.get(),
+                                                          *time_control,
+                                                          time_stepping,
+                                                          pcout);
         summary.n_dofs = flow->n_dofs();
         pcout << "  rheology: " << viscosity->description() << '\n'
               << "  flow: Taylor-Hood Q" << flow_parameters.pressure_degree + 1
@@ -393,15 +319,13 @@ namespace grainflow
           sample_free_surface(summary, 0., wall_clock.wall_time());
           pcout << std::endl;
         }
-        double       time = 0.;
         unsigned int step = 0;
         const double dt   = time_stepping.time_step;
-        while (time < time_stepping.end_time * (1. - 1e-12))
+        while (time_control->running())
         {
           LA::MPI::BlockVector previous(flow->solution());
-          const double         this_dt
-            = advance_flow(time_stepping.end_time - time, summary);
-          time += this_dt;
+          const double         this_dt = advance_flow(summary);
+          const double         time    = time_control->time();
           ++step;
 
           // the change per time step of the requested size, whatever the
@@ -443,6 +367,7 @@ namespace grainflow
                   << std::endl;
           }
         }
+        const double time = time_control->time();
         if (summary.mesh_stages.empty()
             || summary.mesh_stages.back().time != time)
           record_mesh_stage(summary, time, step, wall_clock.wall_time());
@@ -482,83 +407,36 @@ namespace grainflow
 
     template <int dim>
     double
-    Simulator<dim>::advance_flow(const double max_step, RunSummary &summary)
+    Simulator<dim>::advance_flow(RunSummary &summary)
     {
-      using namespace dealii;
-      if (flow_step_size == 0.)
-        flow_step_size = time_stepping.time_step;
+      typename FlowStepper<dim>::Hooks hooks;
       if (transport && free_surface)
-        transport->prepare_for_mesh_motion();
-      // the surface's stable step, at the velocity the step starts from
-      double surface_step = std::numeric_limits<double>::infinity();
-      if (free_surface && time_stepping.surface_courant_number > 0.)
-        surface_step
-          = time_stepping.surface_courant_number
-            / std::max(free_surface->surface_advection_rate(flow->dof_handler(),
-                                                            flow->solution()),
-                       std::numeric_limits<double>::min());
-      while (true)
       {
-        const double this_dt
-          = std::min({flow_step_size, max_step, surface_step});
-        try
+        hooks.before_motion = [&]()
         {
-          if (free_surface)
-          {
-            free_surface->advance(flow->dof_handler(),
-                                  flow->solution(),
-                                  this_dt);
-            flow->mesh_moved();
-            flow->set_mesh_velocity(free_surface->dof_handler(),
-                                    free_surface->mesh_velocity());
-          }
-          summary.solves.push_back(flow->solve_time_step(this_dt));
-        }
-        catch (const NumericalFailure &failure)
+          transport->prepare_for_mesh_motion();
+        };
+        // phi's cells follow the mesh to the middle of the step, where the
+        // transport takes it (FreeSurfaceMesh::mid_step_mapping);
+        // finish_ale_transport() carries it to the new mesh
+        hooks.after_step = [&]()
         {
-          // the flow solver has gone back to the start of the step; the
-          // mesh follows, and the step is retried with half the size
-          if (free_surface)
-          {
-            free_surface->undo_last_step();
-            flow->mesh_moved();
-          }
-          if (halvings >= time_stepping.max_step_halvings)
-          {
-            // the run ends here: keep the surface's history up to the
-            // failure (drum_flow.csv), which shows how it came about
-            if (free_surface)
-              write_free_surface_output(summary, false);
-            throw;
-          }
-          ++halvings;
-          ++summary.rejected_steps;
-          flow_step_size         = 0.5 * this_dt;
-          accepted_since_halving = 0;
-          pcout << "  step rejected (" << failure.what()
-                << "); retrying with dt = " << flow_step_size << " s"
-                << std::endl;
-          continue;
-        }
-        halvings = 0;
-        if (flow_step_size < time_stepping.time_step
-            && ++accepted_since_halving == 4)
-        {
-          flow_step_size
-            = std::min(2. * flow_step_size, time_stepping.time_step);
-          accepted_since_halving = 0;
-        }
-        ++summary.n_flow_solves;
-        if (free_surface && transport)
-        {
-          // phi's cells follow the mesh to the middle of the step, where
-          // the transport takes it (FreeSurfaceMesh::mid_step_mapping);
-          // finish_ale_transport() carries it to the new mesh
-          free_surface->mid_step_mapping(transport_mapping, MappingQ<dim>(2));
+          free_surface->mid_step_mapping(transport_mapping,
+                                         dealii::MappingQ<dim>(2));
           transport->mesh_moved();
-        }
-        return this_dt;
+        };
       }
+      // the run ends here: keep the surface's history up to the failure
+      // (drum_flow.csv), which shows how it came about
+      if (free_surface)
+        hooks.on_give_up = [&]()
+        {
+          write_free_surface_output(summary, false);
+        };
+      const double dt
+        = flow_stepper->advance(summary.solves, summary.rejected_steps, hooks);
+      ++summary.n_flow_solves;
+      return dt;
     }
 
 

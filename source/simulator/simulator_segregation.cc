@@ -134,22 +134,20 @@ namespace grainflow
           output.write_fields(*flow_field, *transport, time, index);
       };
 
-      // a steady flow, or one transient step of at most `time_step`;
-      // returns the step taken
+      // a steady flow, or one transient step (its size from the time
+      // control)
       LA::MPI::Vector phi_at_flow_solve;
-      const auto      solve_flow = [&](const double time_step)
+      const auto      solve_flow = [&]()
       {
-        double taken = time_step;
         if (time_stepping.steady)
         {
           summary.solves.push_back(flow->solve_steady());
           ++summary.n_flow_solves;
         }
         else
-          taken = advance_flow(time_step, summary);
+          advance_flow(summary);
         transport->set_flow(*flow_field);
         phi_at_flow_solve = transport->solution();
-        return taken;
       };
 
       const auto [y_min, y_max] = extent(triangulation, 1);
@@ -227,7 +225,7 @@ namespace grainflow
       };
 
       if (steady && flow)
-        solve_flow(0.);
+        solve_flow();
       else
         transport->set_flow(*flow_field);
       summary.initial_velocity_profile = velocity_profile();
@@ -251,7 +249,8 @@ namespace grainflow
         double advance_to = time_stepping.end_time;
         if (!steady)
         {
-          flow_time += solve_flow(time_stepping.end_time - time);
+          solve_flow();
+          flow_time  = time_control->time();
           advance_to = flow_time;
           pcout << "  flow step " << summary.n_flow_solves
                 << ", t = " << flow_time << " s: ";
@@ -285,7 +284,7 @@ namespace grainflow
             LA::MPI::Vector change(transport->solution());
             change -= phi_at_flow_solve;
             if (change.linfty_norm() > transport_parameters.reflow_tolerance)
-              solve_flow(0.);
+              solve_flow();
           }
         } while (time < advance_to * (1. - 1e-12));
         if (free_surface)

@@ -13,6 +13,8 @@
 #include <grainflow/io/flow_output.h>
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
+#include <grainflow/simulator/flow_stepper.h>
+#include <grainflow/simulator/time_control.h>
 #include <grainflow/transport/segregation_measures.h>
 #include <grainflow/transport/transport_solver.h>
 
@@ -26,29 +28,6 @@ namespace grainflow
 {
   namespace simulator
   {
-    /// Subsection "Time stepping".
-    struct TimeSteppingParameters
-    {
-      bool   steady;
-      double end_time;
-      double time_step;
-      /// a step whose nonlinear solve fails is retried with half the step,
-      /// at most this many times in a row
-      unsigned int max_step_halvings;
-      /// stop early when max|u_new - u_old| / max|u| per step drops below
-      double steady_state_tolerance;
-      /// mesh sequencing: global refinements, one at each steady state
-      unsigned int steady_state_refinements;
-      /// a free surface's steps are cut to dt |u . t| / L at most this
-      /// (0: no limit)
-      double surface_courant_number;
-
-      static void
-      declare_parameters(dealii::ParameterHandler &prm);
-      static TimeSteppingParameters
-      parse_parameters(dealii::ParameterHandler &prm);
-    };
-
     /// Declare every section a grainflow parameter file may contain.
     void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -150,17 +129,12 @@ namespace grainflow
       void
       run_segregation(RunSummary &summary, io::FlowOutput<dim> &output);
       /**
-       * One transient flow step of at most `max_step`. ALE: the surface and
-       * the mesh first move with the last velocity, the flow is then solved
-       * on the moved mesh, and phi follows the moved cells
-       * (TransportSolver::mesh_moved()). A step whose nonlinear solve fails
-       * goes back (flow and mesh) and is retried with half the step, at
-       * most Time stepping/Maximum step halvings times in a row; after four
-       * accepted steps a halved step size doubles again. The solve's
-       * statistics go into `summary`; returns the step taken.
+       * One transient flow step (FlowStepper), phi following the moved
+       * cells (TransportSolver::mesh_moved()); the solve's statistics go
+       * into `summary`; returns the step taken.
        */
       double
-      advance_flow(const double max_step, RunSummary &summary);
+      advance_flow(RunSummary &summary);
       /// mesh sequencing: refine every cell once and carry the flow (and a
       /// free surface's mesh) over
       void
@@ -232,10 +206,9 @@ namespace grainflow
       /// reinit, which dominated the transport step in the drum)
       dealii::MappingQCache<dim>                       transport_mapping;
       std::unique_ptr<transport::TransportSolver<dim>> transport;
-      /// advance_flow()'s next step size and how it got there
-      double       flow_step_size         = 0.;
-      unsigned int halvings               = 0;
-      unsigned int accepted_since_halving = 0;
+      /// the flow's clock and step size, and its try-and-roll-back step
+      std::unique_ptr<TimeControl>      time_control;
+      std::unique_ptr<FlowStepper<dim>> flow_stepper;
       /// made once the input is known good: a timer destroyed while an
       /// InputError unwinds would print a warning over the message
       std::unique_ptr<dealii::TimerOutput> timer;

@@ -1,0 +1,89 @@
+#include <grainflow/core/input_error.h>
+#include <grainflow/simulator/flow_stepper.h>
+
+#include <limits>
+
+namespace grainflow
+{
+  namespace simulator
+  {
+    template <int dim>
+    FlowStepper<dim>::FlowStepper(flow::FlowSolver<dim>        &flow,
+                                  flow::FreeSurfaceMesh        *free_surface,
+                                  TimeControl                  &time_control,
+                                  const TimeSteppingParameters &parameters,
+                                  dealii::ConditionalOStream   &pcout)
+        : flow(flow)
+        , free_surface(free_surface)
+        , time_control(time_control)
+        , parameters(parameters)
+        , pcout(pcout)
+    {
+    }
+
+
+
+    template <int dim>
+    double
+    FlowStepper<dim>::advance(
+      std::vector<flow::NonlinearSolveStatistics> &solves,
+      unsigned int                                &rejected,
+      const Hooks                                 &hooks)
+    {
+      if (free_surface && hooks.before_motion)
+        hooks.before_motion();
+      // the surface's stable step, at the velocity the step starts from
+      double surface_step = std::numeric_limits<double>::infinity();
+      if (free_surface && parameters.surface_courant_number > 0.)
+        surface_step
+          = parameters.surface_courant_number
+            / std::max(free_surface->surface_advection_rate(flow.dof_handler(),
+                                                            flow.solution()),
+                       std::numeric_limits<double>::min());
+      while (true)
+      {
+        const double dt = time_control.next_step(surface_step);
+        try
+        {
+          if (free_surface)
+          {
+            free_surface->advance(flow.dof_handler(), flow.solution(), dt);
+            flow.mesh_moved();
+            flow.set_mesh_velocity(free_surface->dof_handler(),
+                                   free_surface->mesh_velocity());
+          }
+          solves.push_back(flow.solve_time_step(dt));
+        }
+        catch (const NumericalFailure &failure)
+        {
+          // the flow solver has gone back to the start of the step; the
+          // mesh follows
+          if (free_surface)
+          {
+            free_surface->undo_last_step();
+            flow.mesh_moved();
+          }
+          if (!time_control.reject(dt))
+          {
+            if (hooks.on_give_up)
+              hooks.on_give_up();
+            throw;
+          }
+          ++rejected;
+          pcout << "  step rejected (" << failure.what()
+                << "); retrying with dt = "
+                << time_control.next_step(surface_step) << " s" << std::endl;
+          continue;
+        }
+        time_control.accept(dt);
+        if (hooks.after_step)
+          hooks.after_step();
+        return dt;
+      }
+    }
+
+
+
+    template class FlowStepper<2>;
+  } // namespace simulator
+} // namespace grainflow

@@ -1,0 +1,166 @@
+#include <grainflow/core/input_error.h>
+#include <grainflow/simulator/time_control.h>
+
+#include <algorithm>
+
+namespace grainflow
+{
+  namespace simulator
+  {
+    void
+    TimeSteppingParameters::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      using namespace dealii;
+      prm.enter_subsection("Time stepping");
+      prm.declare_entry("Steady",
+                        "true",
+                        Patterns::Bool(),
+                        "Solve the steady equations (R8) once instead of "
+                        "stepping in time.");
+      prm.declare_entry("End time",
+                        "1",
+                        Patterns::Double(0.),
+                        "Final time of a transient run, in s.");
+      prm.declare_entry("Time step",
+                        "1e-3",
+                        Patterns::Double(0.),
+                        "Time step of BDF2, in s.");
+      prm.declare_entry("Maximum step halvings",
+                        "6",
+                        Patterns::Integer(0),
+                        "A step whose nonlinear solve fails is rejected "
+                        "(the flow and a moving mesh go back to the start "
+                        "of the step) and retried with half the step, at "
+                        "most this many times in a row; after four accepted "
+                        "steps the step doubles again, up to the time "
+                        "step. 0: a failed step ends the run.");
+      prm.declare_entry("Steady-state tolerance",
+                        "0",
+                        Patterns::Double(0.),
+                        "Stop a transient run early when max|u_new - u_old| / "
+                        "max|u| over a step falls below this (0: never).");
+      prm.declare_entry(
+        "Surface Courant number",
+        "0.5",
+        Patterns::Double(0., 1.),
+        "A free surface's step is explicit, and its upwinding stable for "
+        "Courant numbers dt |u . t| / L up to 1 (L a surface face's length): "
+        "each step is cut to this Courant number at the surface velocity "
+        "it starts from (FreeSurfaceMesh::surface_advection_rate). 0: no "
+        "limit.");
+      prm.declare_entry(
+        "Steady-state refinements",
+        "0",
+        Patterns::Integer(0),
+        "Mesh sequencing: each time the flow reaches the steady-state "
+        "tolerance, refine the mesh globally once and go on from that state "
+        "(the solution and its BDF2 history interpolated, a free surface "
+        "kept where it is), this many times; the run ends at the steady "
+        "state of the finest mesh or at the end time. Each level's steady "
+        "state is in the run's summary (a mesh convergence study in one "
+        "run, without a start-up on the finest mesh). Flow-only runs.");
+      prm.leave_subsection();
+    }
+
+
+
+    TimeSteppingParameters
+    TimeSteppingParameters::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.enter_subsection("Time stepping");
+      TimeSteppingParameters p;
+      p.steady                   = prm.get_bool("Steady");
+      p.end_time                 = prm.get_double("End time");
+      p.time_step                = prm.get_double("Time step");
+      p.max_step_halvings        = prm.get_integer("Maximum step halvings");
+      p.steady_state_tolerance   = prm.get_double("Steady-state tolerance");
+      p.steady_state_refinements = prm.get_integer("Steady-state refinements");
+      p.surface_courant_number   = prm.get_double("Surface Courant number");
+      prm.leave_subsection();
+      require_input(p.steady_state_refinements == 0
+                      || (!p.steady && p.steady_state_tolerance > 0.),
+                    "Time stepping/Steady-state refinements",
+                    "refining at the steady state needs a transient run "
+                    "(Steady = false) with a Steady-state tolerance > 0");
+      require_input(p.steady || p.time_step > 0.,
+                    "Time stepping/Time step",
+                    "the time step must be positive");
+      return p;
+    }
+
+
+
+    TimeControl::TimeControl(const TimeSteppingParameters &parameters)
+        : parameters(parameters)
+        , step_size(parameters.time_step)
+    {
+    }
+
+
+
+    double
+    TimeControl::time() const
+    {
+      return current_time;
+    }
+
+
+
+    bool
+    TimeControl::running() const
+    {
+      return current_time < parameters.end_time * (1. - 1e-12);
+    }
+
+
+
+    double
+    TimeControl::remaining() const
+    {
+      return parameters.end_time - current_time;
+    }
+
+
+
+    double
+    TimeControl::next_step(const double limit) const
+    {
+      return std::min({step_size, limit, remaining()});
+    }
+
+
+
+    double
+    TimeControl::nominal_step() const
+    {
+      return parameters.time_step;
+    }
+
+
+
+    bool
+    TimeControl::reject(const double dt)
+    {
+      if (halvings >= parameters.max_step_halvings)
+        return false;
+      ++halvings;
+      step_size              = 0.5 * dt;
+      accepted_since_halving = 0;
+      return true;
+    }
+
+
+
+    void
+    TimeControl::accept(const double dt)
+    {
+      current_time += dt;
+      halvings = 0;
+      if (step_size < parameters.time_step && ++accepted_since_halving == 4)
+      {
+        step_size              = std::min(2. * step_size, parameters.time_step);
+        accepted_since_halving = 0;
+      }
+    }
+  } // namespace simulator
+} // namespace grainflow
