@@ -360,12 +360,27 @@ namespace grainflow
         older_solution      = old_solution;
       }
       old_solution = ghosted_solution;
+      // The first iterate extrapolates the last two steps, x^n + omega
+      // (x^n - x^(n-1)), whose distance from the solution is O(dt^2) where
+      // x^n's is O(dt): fewer iterations to the same tolerance. On a moving
+      // mesh the values belong to the moving nodes, as the BDF2 history's.
+      if (n_time_steps > 0)
+      {
+        const double         omega = time_step / previous_time_step;
+        LA::MPI::BlockVector previous(current_solution);
+        previous = older_solution;
+        current_solution.sadd(1. + omega, -omega, previous);
+        // the boundary values of the moved mesh (x^(n-1) has those of the
+        // mesh before, and the updates keep whatever the start has there)
+        solution_constraints.distribute(current_solution);
+        ghosted_solution = current_solution;
+      }
 
       NonlinearSolveStatistics stats;
-      // each step starts from the previous one, mostly within the Newton
-      // switch tolerance of its solution; where it is not (a surface that
-      // has to yield, as in the drum's first steps), Newton's steps from
-      // the capped plug viscosity stall and Picard's converge
+      // each step starts near its solution, mostly within the Newton
+      // switch tolerance of it; where it is not (a surface that has to
+      // yield, as in the drum's first steps), Newton's steps from the
+      // capped plug viscosity stall and Picard's converge
       try
       {
         solve_nonlinear(parameters.nonlinear_tolerance, true, stats);

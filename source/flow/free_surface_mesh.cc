@@ -117,9 +117,10 @@ namespace grainflow
 
     double
     FreeSurfaceMesh::advance(const dealii::Function<2> &velocity,
-                             const double               dt)
+                             const double               dt,
+                             const unsigned int         substeps)
     {
-      return advance(function_velocity(velocity), dt);
+      return advance(function_velocity(velocity), dt, substeps);
     }
 
 
@@ -160,9 +161,40 @@ namespace grainflow
     double
     FreeSurfaceMesh::advance(const dealii::DoFHandler<2> &flow_dofs,
                              const LA::MPI::BlockVector  &solution,
-                             const double                 dt)
+                             const double                 dt,
+                             const unsigned int           substeps)
     {
-      return advance(finite_element_velocity(flow_dofs, solution), dt);
+      return advance(finite_element_velocity(flow_dofs, solution),
+                     dt,
+                     substeps);
+    }
+
+
+
+    double
+    FreeSurfaceMesh::advance(const SurfaceVelocity &surface_velocity,
+                             const double           dt,
+                             const unsigned int     substeps)
+    {
+      held_flux = std::numeric_limits<double>::quiet_NaN();
+      if (substeps <= 1)
+        return single_step(surface_velocity, dt);
+      // the sub-steps' displacements add up to the step's
+      LA::MPI::Vector total(dofs.locally_owned_dofs(),
+                            triangulation.get_communicator());
+      double          largest = 0.;
+      for (unsigned int k = 0; k < substeps; ++k)
+      {
+        largest
+          = std::max(largest, single_step(surface_velocity, dt / substeps));
+        LA::MPI::Vector part(total);
+        part = last_displacement;
+        total += part;
+      }
+      last_displacement = total;
+      total /= dt;
+      velocity_of_mesh = total;
+      return largest;
     }
 
 
@@ -237,8 +269,8 @@ namespace grainflow
 
 
     double
-    FreeSurfaceMesh::advance(const SurfaceVelocity &surface_velocity,
-                             const double           dt)
+    FreeSurfaceMesh::single_step(const SurfaceVelocity &surface_velocity,
+                                 const double           dt)
     {
       const MPI_Comm     comm = triangulation.get_communicator();
       const unsigned int n    = triangulation.n_vertices();
@@ -439,9 +471,14 @@ namespace grainflow
         if (face.owned)
           owned_swept += 0.5 * (position[face.b] - position[face.a]).norm()
                          * (delta[face.a] + delta[face.b]);
-      const double shift = (dt * dealii::Utilities::MPI::sum(owned_flux, comm)
-                            - dealii::Utilities::MPI::sum(owned_swept, comm))
-                           / dealii::Utilities::MPI::sum(owned_length, comm);
+      // a sub-step after the first sweeps the flux of the step's start,
+      // where u was solved (and is divergence-free); held, the same nodal u
+      // on the moved surface has a net flux of the order of its motion
+      if (std::isnan(held_flux))
+        held_flux = dealii::Utilities::MPI::sum(owned_flux, comm);
+      const double shift
+        = (dt * held_flux - dealii::Utilities::MPI::sum(owned_swept, comm))
+          / dealii::Utilities::MPI::sum(owned_length, comm);
       for (unsigned int k = 0; k < n; ++k)
         if (on_surface[k])
           delta[k] += shift;

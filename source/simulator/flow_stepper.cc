@@ -1,6 +1,8 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/simulator/flow_stepper.h>
 
+#include <cmath>
+
 #include <limits>
 
 namespace grainflow
@@ -32,7 +34,8 @@ namespace grainflow
     {
       if (free_surface && hooks.before_motion)
         hooks.before_motion();
-      // the surface's stable step, at the velocity the step starts from
+      // the surface's stable step, at the velocity the step starts from:
+      // the flow's step is cut to it, or the surface sub-cycles within it
       double surface_step = std::numeric_limits<double>::infinity();
       if (free_surface && parameters.surface_courant_number > 0.)
         surface_step
@@ -40,14 +43,26 @@ namespace grainflow
             / std::max(free_surface->surface_advection_rate(flow.dof_handler(),
                                                             flow.solution()),
                        std::numeric_limits<double>::min());
+      const double flow_limit = parameters.surface_subcycling
+                                  ? std::numeric_limits<double>::infinity()
+                                  : surface_step;
       while (true)
       {
-        const double dt = time_control.next_step(surface_step);
+        const double       dt = time_control.next_step(flow_limit);
+        const unsigned int substeps
+          = std::isfinite(surface_step)
+              ? std::max(1u,
+                         static_cast<unsigned int>(
+                           std::ceil(dt / surface_step * (1. - 1e-12))))
+              : 1u;
         try
         {
           if (free_surface)
           {
-            free_surface->advance(flow.dof_handler(), flow.solution(), dt);
+            free_surface->advance(flow.dof_handler(),
+                                  flow.solution(),
+                                  dt,
+                                  substeps);
             flow.mesh_moved();
             flow.set_mesh_velocity(free_surface->dof_handler(),
                                    free_surface->mesh_velocity());
@@ -72,7 +87,7 @@ namespace grainflow
           ++rejected;
           pcout << "  step rejected (" << failure.what()
                 << "); retrying with dt = "
-                << time_control.next_step(surface_step) << " s" << std::endl;
+                << time_control.next_step(flow_limit) << " s" << std::endl;
           continue;
         }
         time_control.accept(dt);

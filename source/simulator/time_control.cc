@@ -46,8 +46,16 @@ namespace grainflow
         "A free surface's step is explicit, and its upwinding stable for "
         "Courant numbers dt |u . t| / L up to 1 (L a surface face's length): "
         "each step is cut to this Courant number at the surface velocity "
-        "it starts from (FreeSurfaceMesh::surface_advection_rate). 0: no "
-        "limit.");
+        "it starts from (FreeSurfaceMesh::surface_advection_rate), or "
+        "sub-cycled to it (Surface sub-cycling). 0: no limit.");
+      prm.declare_entry(
+        "Surface sub-cycling",
+        "false",
+        Patterns::Bool(),
+        "true: the flow's step is not cut for the free surface; the surface "
+        "moves in as many equal sub-steps as keep each within the Surface "
+        "Courant number, with the velocity the step starts from held (its "
+        "explicit step is cheap, the flow solve is not).");
       prm.declare_entry(
         "Steady-state refinements",
         "0",
@@ -76,6 +84,7 @@ namespace grainflow
       p.steady_state_tolerance   = prm.get_double("Steady-state tolerance");
       p.steady_state_refinements = prm.get_integer("Steady-state refinements");
       p.surface_courant_number   = prm.get_double("Surface Courant number");
+      p.surface_subcycling       = prm.get_bool("Surface sub-cycling");
       prm.leave_subsection();
       require_input(p.steady_state_refinements == 0
                       || (!p.steady && p.steady_state_tolerance > 0.),

@@ -94,16 +94,23 @@ namespace grainflow
                       const double                                     radius,
                       const double upwinding = 1.);
 
-      /// one explicit step of the kinematic condition with velocity u;
-      /// returns the largest vertex displacement
+      /// the kinematic condition with velocity u over `time_step`, in
+      /// `substeps` equal explicit steps (each stable up to the Courant
+      /// number 1 below) with u held; the mesh velocity and undo_last_step()
+      /// refer to the whole of it. Returns the largest vertex displacement
+      /// of a sub-step.
       double
-      advance(const dealii::Function<2> &velocity, const double time_step);
+      advance(const dealii::Function<2> &velocity,
+              const double               time_step,
+              const unsigned int         substeps = 1);
       /// the same with the velocity of a finite-element field: components
       /// 0 and 1 of `solution` (ghosted) on `flow_dofs`, at the vertices
+      /// (the values of the nodes, which move with the mesh)
       double
       advance(const dealii::DoFHandler<2> &flow_dofs,
               const LA::MPI::BlockVector  &solution,
-              const double                 time_step);
+              const double                 time_step,
+              const unsigned int           substeps = 1);
 
       /**
        * The largest |u . t| / L over the surface faces [1/s], u the
@@ -210,9 +217,18 @@ namespace grainflow
       for_each_surface_face(const SurfaceVelocity    &surface_velocity,
                             const SurfaceFaceVisitor &visit) const;
 
-      /// the step with the velocity on the surface faces
+      /// the sub-steps, and one of them, with the velocity on the surface
+      /// faces
       double
-      advance(const SurfaceVelocity &surface_velocity, const double time_step);
+      advance(const SurfaceVelocity &surface_velocity,
+              const double           time_step,
+              const unsigned int     substeps);
+      double
+      single_step(const SurfaceVelocity &surface_velocity,
+                  const double           time_step);
+      /// the net flux of u through the surface at the start of advance()'s
+      /// step, which its sub-steps sweep (NaN: not yet taken)
+      double held_flux = 0.;
 
       /// move every vertex by factor times last_displacement; returns the
       /// largest move

@@ -23,6 +23,8 @@ namespace grainflow
       /// a free surface's steps are cut to dt |u . t| / L at most this
       /// (0: no limit)
       double surface_courant_number;
+      /// the surface in sub-steps within that Courant number instead
+      bool surface_subcycling;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
