@@ -81,8 +81,15 @@ namespace grainflow
       pcout << "  transport: discontinuous Q" << transport_parameters.degree
             << ", " << transport->n_dofs() << " DoFs, Courant number "
             << transport_parameters.courant_number << ", limiter "
-            << (transport_parameters.limiter ? "on" : "off") << '\n'
-            << "  coupling: ";
+            << (transport_parameters.limiter ? "on" : "off");
+      pcout << (transport_parameters.time_integration
+                    == transport::TransportParameters::TimeIntegration::split
+                  ? "; where D > 0, Lie splitting: SSP-RK3 sub-steps, then "
+                    "backward-Euler diffusion every "
+                      + std::to_string(transport_parameters.splitting_interval)
+                      + " s (or the flow's step)"
+                  : "; where D > 0, IMEX ARS(2,3,2) at every step");
+      pcout << '\n' << "  coupling: ";
       if (follows)
         pcout << "two-way (d_mix, rho_mix follow phi); the flow is re-solved "
                  "when max|phi - phi at the last flow solve| > "
@@ -262,7 +269,7 @@ namespace grainflow
         do
         {
           const double dt
-            = std::min(transport->stable_time_step(), advance_to - time);
+            = std::min(transport->step_limit(), advance_to - time);
           transport->advance(time, dt);
           time += dt;
           ++step;

@@ -94,10 +94,10 @@ namespace grainflow
         cell->level(),
         cell->index(),
         &dofs);
-      FEValues<dim> fe_values(mapping,
-                              fe,
-                              reference_points,
-                              update_gradients | update_hessians);
+      FEValues<dim> &fe_values = pool.get(mapping,
+                                          fe,
+                                          reference_points,
+                                          update_gradients | update_hessians);
       fe_values.reinit(psi_cell);
       const unsigned int          n = reference_points.size();
       std::vector<Tensor<1, dim>> gradients(n);
@@ -146,10 +146,10 @@ namespace grainflow
         cell->level(),
         cell->index(),
         &flow.dof_handler());
-      FEValues<dim> fe_values(flow.mapping(),
-                              flow.finite_element(),
-                              reference_points,
-                              update_values | update_gradients);
+      FEValues<dim> &fe_values = pool.get(flow.mapping(),
+                                          flow.finite_element(),
+                                          reference_points,
+                                          update_values | update_gradients);
       fe_values.reinit(flow_cell);
       const unsigned int                   n = reference_points.size();
       std::vector<Tensor<1, dim>>          u(n), grad_p(n);
@@ -204,10 +204,10 @@ namespace grainflow
         cell->index(),
         &mesh_dofs);
       // shape values do not depend on the mapping: Q1 is enough
-      FEValues<dim> fe_values(StaticMappingQ1<dim>::mapping,
-                              mesh_dofs.get_fe(),
-                              reference_points,
-                              update_values);
+      FEValues<dim> &fe_values = pool.get(StaticMappingQ1<dim>::mapping,
+                                          mesh_dofs.get_fe(),
+                                          reference_points,
+                                          update_values);
       fe_values.reinit(mesh_cell);
       std::vector<Tensor<1, dim>> w(reference_points.size());
       fe_values[FEValuesExtractors::Vector(0)]

@@ -381,6 +381,36 @@ namespace grainflow
 
 
 
+    template <int dim>
+    void
+    TransportSolver<dim>::split_step(const double time, const double interval)
+    {
+      // Lie splitting of T1 over the interval: the hyperbolic part (phi u +
+      // phi (1 - phi) V) in SSP-RK3 sub-steps at the bound-preserving step,
+      // which keep the averages in [0, 1] for Courant numbers up to 1 (Zhang
+      // & Shu 2010), then (M + interval K) phi = M phi_H, which keeps the
+      // mass (solve_implicit). sigma_k, like D, is taken once per interval.
+      // First order in the interval, whose splitting error doc/transport.md
+      // measures against the IMEX steps.
+      const double end = time + interval;
+      double       t   = time;
+      while (end - t > 1e-12 * interval)
+      {
+        const double dt = std::min(stable_time_step(), end - t);
+        explicit_step(t, dt);
+        t += dt;
+        ++stats.time_steps;
+      }
+      LA::MPI::Vector &rhs = work[3];
+      mass_matrix.vmult(rhs, phi);
+      solve_implicit(interval, phi, rhs);
+      apply_limiter(phi);
+      update_ghosts();
+      refresh_kinetic_stress();
+    }
+
+
+
     template void
     TransportSolver<2>::assemble_diffusion();
     template void
@@ -389,5 +419,7 @@ namespace grainflow
                                        const LA::MPI::Vector &);
     template void
     TransportSolver<2>::imex_step(const double, const double);
+    template void
+    TransportSolver<2>::split_step(const double, const double);
   } // namespace transport
 } // namespace grainflow

@@ -439,6 +439,19 @@ namespace grainflow
 
 
     template <int dim>
+    double
+    TransportSolver<dim>::step_limit() const
+    {
+      if (diffusion_active
+          && parameters.time_integration
+               == TransportParameters::TimeIntegration::split)
+        return parameters.splitting_interval;
+      return stable_time_step();
+    }
+
+
+
+    template <int dim>
     void
     TransportSolver<dim>::advance(const double time, const double time_step)
     {
@@ -446,12 +459,26 @@ namespace grainflow
       // is frozen over the step.
       if (model.diffusivity_varies() && stats.time_steps > 0)
         assemble_diffusion();
-      if (diffusion_active)
-        imex_step(time, time_step);
-      else
+      if (!diffusion_active)
         explicit_step(time, time_step);
+      else if (parameters.time_integration
+               == TransportParameters::TimeIntegration::split)
+      {
+        split_step(time, time_step);
+        return;
+      }
+      else
+        imex_step(time, time_step);
       ++stats.time_steps;
+      refresh_kinetic_stress();
+    }
 
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::refresh_kinetic_stress()
+    {
       // sigma_k = rho_b <v'v'> follows phi between flow solves too (the
       // kinematic drum and one-way runs have only the first)
       if (have_flow && kinetic_stress_follows_concentration())
@@ -482,7 +509,11 @@ namespace grainflow
     TransportSolver<2>::stable_time_step() const;
     template void
     TransportSolver<2>::explicit_step(const double, const double);
+    template double
+    TransportSolver<2>::step_limit() const;
     template void
     TransportSolver<2>::advance(const double, const double);
+    template void
+    TransportSolver<2>::refresh_kinetic_stress();
   } // namespace transport
 } // namespace grainflow

@@ -78,9 +78,12 @@ namespace grainflow
       using Iterator = typename DoFHandler<dim>::active_cell_iterator;
       const KineticStressModel<dim> &kinetic = *model.kinetic_stress;
       const unsigned int             n       = fe.n_dofs_per_cell();
+      // the operator only with a new flow or mesh; the source every time
+      const bool assemble_operator = geometric_preconditioner == nullptr;
       if (geometric_matrix.m() == 0)
         reinit_flux_matrix(geometric_matrix);
-      geometric_matrix = 0.;
+      if (assemble_operator)
+        geometric_matrix = 0.;
       LA::MPI::Vector rhs(owned_dofs, communicator);
 
       // K2 (PHYSICS.md section 3, seed 004): n . grad w = (xi_v^2 / 2) d gdot^2
@@ -114,9 +117,10 @@ namespace grainflow
           {
             const double v = scratch.fe_values.shape_value(i, q);
             copy.rhs(i) += source * v * JxW;
-            for (unsigned int j = 0; j < n; ++j)
-              copy.matrix(i, j)
-                += (direction * scratch.fe_values.shape_grad(j, q)) * v * JxW;
+            if (assemble_operator)
+              for (unsigned int j = 0; j < n; ++j)
+                copy.matrix(i, j)
+                  += (direction * scratch.fe_values.shape_grad(j, q)) * v * JxW;
           }
         }
       };
@@ -191,6 +195,13 @@ namespace grainflow
       no_constraints.close();
       const auto copier = [&](const UpwindCopy &copy)
       {
+        if (!assemble_operator)
+        {
+          no_constraints.distribute_local_to_global(copy.rhs,
+                                                    copy.indices,
+                                                    rhs);
+          return;
+        }
         no_constraints.distribute_local_to_global(copy.matrix,
                                                   copy.rhs,
                                                   copy.indices,
@@ -208,21 +219,27 @@ namespace grainflow
                             copier,
                             scratch,
                             UpwindCopy(),
-                            MeshWorker::assemble_own_cells
-                              | MeshWorker::assemble_boundary_faces
-                              | MeshWorker::assemble_own_interior_faces_once
-                              | MeshWorker::assemble_ghost_faces_once,
+                            assemble_operator
+                              ? MeshWorker::assemble_own_cells
+                                  | MeshWorker::assemble_boundary_faces
+                                  | MeshWorker::assemble_own_interior_faces_once
+                                  | MeshWorker::assemble_ghost_faces_once
+                              : MeshWorker::assemble_own_cells,
                             boundary_worker,
                             face_worker);
-      geometric_matrix.compress(VectorOperation::add);
       rhs.compress(VectorOperation::add);
+      if (assemble_operator)
+      {
+        geometric_matrix.compress(VectorOperation::add);
+        geometric_preconditioner
+          = std::make_unique<LA::PreconditionIncompleteLU>();
+        geometric_preconditioner->initialize(geometric_matrix);
+      }
 
       LA::MPI::Vector              solution(owned_dofs, communicator);
       SolverControl                control(1000, 1e-12 * rhs.l2_norm());
       SolverGMRES<LA::MPI::Vector> gmres(control);
-      LA::PreconditionIncompleteLU ilu;
-      ilu.initialize(geometric_matrix);
-      gmres.solve(geometric_matrix, solution, rhs, ilu);
+      gmres.solve(geometric_matrix, solution, rhs, *geometric_preconditioner);
       w = solution;
     }
 

@@ -1,3 +1,4 @@
+#include <grainflow/core/input_error.h>
 #include <grainflow/transport/transport_parameters.h>
 
 namespace grainflow
@@ -31,6 +32,21 @@ namespace grainflow
                         Patterns::Double(0.),
                         "Relative tolerance of the implicit diffusion solves "
                         "(it bounds the mass error they make).");
+      prm.declare_entry(
+        "Time integration",
+        "IMEX",
+        Patterns::Selection("IMEX|split"),
+        "How diffusion is stepped with the hyperbolic part. IMEX: ARS(2,3,2) "
+        "at every step, diffusion implicit (steady states do not depend on "
+        "the step; Courant number up to about 0.3). split: Lie splitting "
+        "over the Splitting interval, the hyperbolic part in SSP-RK3 "
+        "sub-steps (bound preserving up to Courant number 1), then one "
+        "backward-Euler diffusion solve; first order in the interval.");
+      prm.declare_entry("Splitting interval",
+                        "0.01",
+                        Patterns::Double(0.),
+                        "The split scheme's interval [s], cut to the flow's "
+                        "step in a transient run.");
       prm.declare_entry("Two-way coupling",
                         "true",
                         Patterns::Bool(),
@@ -69,10 +85,17 @@ namespace grainflow
     {
       prm.enter_subsection("Transport");
       TransportParameters p;
-      p.degree                    = prm.get_integer("Degree");
-      p.courant_number            = prm.get_double("Courant number");
-      p.limiter                   = prm.get_bool("Limiter");
-      p.diffusion_tolerance       = prm.get_double("Diffusion tolerance");
+      p.degree              = prm.get_integer("Degree");
+      p.courant_number      = prm.get_double("Courant number");
+      p.limiter             = prm.get_bool("Limiter");
+      p.diffusion_tolerance = prm.get_double("Diffusion tolerance");
+      p.time_integration    = prm.get("Time integration") == "split"
+                                ? TransportParameters::TimeIntegration::split
+                                : TransportParameters::TimeIntegration::imex;
+      p.splitting_interval  = prm.get_double("Splitting interval");
+      require_input(p.splitting_interval > 0.,
+                    "Transport/Splitting interval",
+                    "must be positive");
       p.two_way_coupling          = prm.get_bool("Two-way coupling");
       p.reflow_tolerance          = prm.get_double("Reflow tolerance");
       p.closure_refresh_tolerance = prm.get_double("Closure refresh tolerance");

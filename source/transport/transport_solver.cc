@@ -163,6 +163,7 @@ namespace grainflow
     void
     TransportSolver<dim>::setup()
     {
+      geometric_preconditioner.reset();
       using namespace dealii;
       dofs.distribute_dofs(fe);
       vector_dofs.distribute_dofs(vector_fe);
@@ -362,6 +363,7 @@ namespace grainflow
     void
     TransportSolver<dim>::mesh_moved()
     {
+      geometric_preconditioner.reset();
       // The ALE form of (T1) for a basis that moves with the cells is
       // d/dt (M phi) = R(phi; u - w), w the mesh velocity: the change of
       // M over the step is applied here, R with u - w on the moved cells
@@ -471,7 +473,9 @@ namespace grainflow
     void
     TransportSolver<dim>::set_flow(const FlowField<dim> &flow)
     {
+      geometric_preconditioner.reset();
       using namespace dealii;
+      // the section times the cache alone: sigma_k and D have their own
       TimerOutput::Scope scope(timer, "transport: flow cache");
       const auto         reference_cell = ReferenceCells::get_hypercube<dim>();
       FEValues<dim>      fe_values(mapping,
@@ -509,6 +513,7 @@ namespace grainflow
         }
       have_flow = true;
       update_solids_fraction();
+      scope.stop();
       update_kinetic_stress();
       assemble_diffusion();
       preconditioner_a_dt = 0.;

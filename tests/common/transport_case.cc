@@ -68,7 +68,7 @@ namespace grainflow
       unsigned int steps = 0;
       while (time < end_time * (1. - 1e-14))
       {
-        const double dt = std::min(solver->stable_time_step(), end_time - time);
+        const double dt = std::min(solver->step_limit(), end_time - time);
         solver->advance(time, dt);
         time += dt;
         ++steps;
@@ -86,7 +86,7 @@ namespace grainflow
       while (time < max_time)
       {
         previous        = solver->solution();
-        const double dt = solver->stable_time_step();
+        const double dt = solver->step_limit();
         solver->advance(time, dt);
         time += dt;
         ++steps;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <sstream>
 
 using grainflow::testing::gravity_partition_parameters;
 using grainflow::testing::observed_order;
@@ -186,15 +187,17 @@ namespace
 
   /// L2 error at t = 1/4 on the periodic unit square with 2^level cells a
   /// side and the constant time step `dt`; the solution in `phi`.
+  /// `transport` is added to the parameters (a Transport subsection).
   double
   run_t3(const Manufactured         &m,
          const unsigned int          degree,
          const unsigned int          level,
          const double                dt,
-         grainflow::LA::MPI::Vector *phi = nullptr)
+         grainflow::LA::MPI::Vector *phi       = nullptr,
+         const std::string          &transport = "")
   {
     TransportCase c(
-      gravity_partition_parameters(m.q, m.D, degree),
+      gravity_partition_parameters(m.q, m.D, degree) + transport,
       [&](auto &tria)
       {
         dealii::GridGenerator::hyper_cube(tria, 0., 1., true);
@@ -218,7 +221,7 @@ namespace
     c.solver->set_source(&source);
     const double       end_time = 0.25;
     const unsigned int n_steps  = std::lround(end_time / dt);
-    EXPECT_LE(dt, c.solver->stable_time_step());
+    EXPECT_LE(dt, c.solver->step_limit());
     for (unsigned int k = 0; k < n_steps; ++k, c.time += dt)
       c.solver->advance(c.time, dt);
     exact.set_time(end_time);
@@ -282,4 +285,37 @@ TEST(T3, ManufacturedOrderInTime)
               << std::endl;
     EXPECT_GT(order, (D > 0. ? 2. : 3.) - 0.2);
   }
+}
+
+
+
+TEST(T3, SplitSchemeFirstOrderInItsInterval)
+{
+  // The same case with D > 0 in Lie splitting: SSP-RK3 sub-steps within
+  // each interval, one backward-Euler diffusion solve at its end. Lie
+  // splitting and backward Euler are both first order, so the difference
+  // from the small-step IMEX reference falls at least as the interval.
+  Manufactured m;
+  m.D     = 0.01;
+  m.omega = 4.;
+  grainflow::LA::MPI::Vector reference, phi;
+  const double               dt_0 = 0.25 / 16;
+  run_t3(m, 1, 4, dt_0 / 256, &reference);
+  std::vector<double> differences;
+  for (const double interval : {dt_0, dt_0 / 2, dt_0 / 4})
+  {
+    std::ostringstream split;
+    split << std::setprecision(17) << "subsection Transport\n"
+          << " set Time integration = split\n"
+          << " set Splitting interval = " << interval << "\nend\n";
+    run_t3(m, 1, 4, interval, &phi, split.str());
+    phi -= reference;
+    differences.push_back(phi.l2_norm());
+  }
+  const double order = observed_order(differences[1], differences[2]);
+  std::cout << "T3 split: differences " << differences[0] << ' '
+            << differences[1] << ' ' << differences[2] << " orders "
+            << observed_order(differences[0], differences[1]) << ' ' << order
+            << std::endl;
+  EXPECT_GT(order, 1. - 0.2);
 }

@@ -12,6 +12,7 @@
 
 #include <grainflow/core/linear_algebra.h>
 #include <grainflow/flow/flow_solver.h>
+#include <grainflow/transport/fe_values_pool.h>
 
 #include <memory>
 #include <vector>
@@ -117,6 +118,7 @@ namespace grainflow
       dealii::DoFHandler<dim>                      dofs;
       LA::MPI::Vector                              psi;
       std::shared_ptr<const dealii::Function<dim>> pressure;
+      mutable FEValuesPool<dim>                    pool;
     };
 
     /// The mu(I) flow computed by a FlowSolver on the same mesh.
@@ -135,6 +137,7 @@ namespace grainflow
 
     private:
       const flow::FlowSolver<dim> &flow;
+      mutable FEValuesPool<dim>    pool;
     };
 
     /**
@@ -165,6 +168,7 @@ namespace grainflow
       const FlowField<dim>          &flow;
       const dealii::DoFHandler<dim> &mesh_dofs;
       const LA::MPI::Vector         &mesh_velocity;
+      mutable FEValuesPool<dim>      pool;
     };
   } // namespace transport
 } // namespace grainflow

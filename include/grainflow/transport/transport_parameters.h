@@ -21,6 +21,19 @@ namespace grainflow
       bool limiter;
       /// relative tolerance of the implicit diffusion solves
       double diffusion_tolerance;
+      /// how diffusion and the hyperbolic part are stepped together
+      enum class TimeIntegration
+      {
+        /// IMEX ARS(2,3,2) at every step (steady states independent of
+        /// the step; the explicit part stable to a Courant number ~0.3)
+        imex,
+        /// Lie splitting: SSP-RK3 sub-steps of the hyperbolic part (bound
+        /// preserving up to a Courant number 1), then one backward-Euler
+        /// diffusion solve over the splitting interval
+        split
+      } time_integration;
+      /// the split scheme's interval [s]
+      double splitting_interval;
 
       /// Simulator coupling: d_mix(phi) and rho_mix(phi) enter the flow
       bool two_way_coupling;

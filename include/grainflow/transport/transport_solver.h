@@ -137,7 +137,14 @@ namespace grainflow
       double
       stable_time_step() const;
 
-      /// Advance from `time` to `time + time_step`.
+      /// The largest step advance() takes: stable_time_step() for IMEX
+      /// ARS(2,3,2), the splitting interval for the split scheme (which
+      /// sub-steps within it).
+      double
+      step_limit() const;
+
+      /// Advance from `time` to `time + time_step` (time_step <=
+      /// step_limit()).
       void
       advance(const double time, const double time_step);
 
@@ -265,6 +272,13 @@ namespace grainflow
       /// IMEX ARS(2,3,2): D > 0
       void
       imex_step(const double time, const double time_step);
+      /// Lie splitting: SSP-RK3 sub-steps over the interval, then backward
+      /// Euler for the diffusion (D > 0, Time integration = split)
+      void
+      split_step(const double time, const double interval);
+      /// sigma_k again if phi moved beyond the refresh tolerance
+      void
+      refresh_kinetic_stress();
 
       void
       assemble_diffusion();
@@ -346,7 +360,10 @@ namespace grainflow
       /// phi when sigma_k was last evaluated
       LA::MPI::Vector       phi_at_kinetic_stress;
       LA::MPI::SparseMatrix geometric_matrix;
-      bool                  have_flow = false;
+      /// K2's ILU, kept with its matrix while the flow and the mesh stay
+      /// (the matrix reads only n = -grad p/|grad p|; phi enters the source)
+      std::unique_ptr<LA::PreconditionIncompleteLU> geometric_preconditioner;
+      bool                                          have_flow = false;
 
       /// flux-sparsity matrices of the diffusion step: mass M, SIPG K
       LA::MPI::SparseMatrix                     mass_matrix;
