@@ -16,29 +16,20 @@ import os
 import re
 import subprocess
 import sys
-import tempfile
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from grainflow_bench import EXE, ROOT, block, write_benchmark  # noqa: E402
+from grainflow_bench import ROOT, run_dem, write_benchmark  # noqa: E402
 
 CASE = os.path.join(ROOT, "prm", "dem_periodic_chute.prm")
 
 
 def run(scale, end_time, threads=1):
-    out = tempfile.mkdtemp(prefix="grainflow-dem-bench-")
-    text = open(CASE).read()
-    for path, value in (("DEM/Chute/Length", 0.03 * scale), ("DEM/Chute/Width", 0.015 * scale),
-                        ("DEM/Time stepping/End time", end_time),
-                        ("DEM/Time stepping/Averaging start", end_time / 2),
-                        ("DEM/Time stepping/Threads", threads),
-                        ("DEM/Output/Directory", out)):
-        text += block(path, value)
-    prm = os.path.join(out, "case.prm")
-    open(prm, "w").write(text)
-    start = time.time()
-    log = subprocess.run([EXE, "dem", prm], capture_output=True, text=True, check=True).stdout
-    wall = time.time() - start
+    log, out, wall = run_dem("prm/dem_periodic_chute.prm",
+                             {"DEM/Chute/Length": 0.03 * scale,
+                              "DEM/Chute/Width": 0.015 * scale,
+                              "DEM/Time stepping/End time": end_time,
+                              "DEM/Time stepping/Averaging start": end_time / 2,
+                              "DEM/Time stepping/Threads": threads})
     return {"grains": int(re.search(r"(\d+) grains", log).group(1)),
             "steps": int(re.search(r"(\d+) steps in", log).group(1)),
             "loop": float(re.search(r"steps in ([0-9.e+-]+) s", log).group(1)),

@@ -22,10 +22,12 @@ def block(path, value):
     return text
 
 
-def run_case(prm, overrides, ranks=1, fields=False):
+def run_case(prm, overrides, ranks=1, fields=False, checkout=ROOT):
     """Returns (completed process, output directory, wall seconds). Field
-    output is off unless asked for, so that the timing is the solver's."""
-    with open(os.path.join(ROOT, prm)) as f:
+    output is off unless asked for, so that the timing is the solver's.
+    `checkout`: another built checkout of grainflow (the "before" of a
+    benchmark), whose own prm file and build/grainflow are run."""
+    with open(os.path.join(checkout, prm)) as f:
         text = f.read()
     out = tempfile.mkdtemp(prefix="grainflow-bench-")
     text += block("Output/Directory", out)
@@ -37,9 +39,25 @@ def run_case(prm, overrides, ranks=1, fields=False):
     path = os.path.join(out, "case.prm")
     with open(path, "w") as f:
         f.write(text)
-    cmd = (MPI if ranks == 2 else []) + [EXE, "run", path]
+    exe = os.path.join(checkout, "build", "grainflow")
+    cmd = (MPI if ranks == 2 else []) + [exe, "run", path]
     start = time.time()
     log = subprocess.run(cmd, capture_output=True, text=True)
+    return log, out, time.time() - start
+
+
+def run_dem(prm, overrides):
+    """`grainflow dem` on a prm of the repository with entries overridden
+    ({path: value}), output in a fresh temporary directory. Returns (log,
+    output directory, wall seconds); a failed run raises."""
+    out = tempfile.mkdtemp(prefix="grainflow-dem-bench-")
+    text = open(os.path.join(ROOT, prm)).read()
+    for path, value in list(overrides.items()) + [("DEM/Output/Directory", out)]:
+        text += block(path, value)
+    path = os.path.join(out, "case.prm")
+    open(path, "w").write(text)
+    start = time.time()
+    log = subprocess.run([EXE, "dem", path], capture_output=True, text=True, check=True).stdout
     return log, out, time.time() - start
 
 
