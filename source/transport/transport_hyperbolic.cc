@@ -39,6 +39,103 @@ namespace grainflow
 
     template <int dim>
     void
+    TransportSolver<dim>::compute_operator_geometry()
+    {
+      using namespace dealii;
+      const unsigned int n = fe.n_dofs_per_cell();
+      volume_shape.resize(cell_quadrature.size() * n);
+      for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+        for (unsigned int i = 0; i < n; ++i)
+          volume_shape[q * n + i] = fe.shape_value(i, cell_quadrature.point(q));
+
+      FEValues<dim>      fe_values(mapping,
+                              fe,
+                              cell_quadrature,
+                              update_gradients | update_quadrature_points
+                                | update_JxW_values);
+      FEFaceValues<dim>  fe_face_values(mapping,
+                                       fe,
+                                       face_quadrature,
+                                       update_values | update_JxW_values
+                                         | update_normal_vectors);
+      const unsigned int n_q = cell_quadrature.size();
+      const unsigned int n_f = face_quadrature.size();
+      operator_geometry.assign(triangulation.n_active_cells(), CellGeometry());
+      owned_cells.clear();
+      for (const auto &cell : dofs.active_cell_iterators())
+      {
+        if (cell->is_artificial())
+          continue;
+        if (cell->is_locally_owned())
+          owned_cells.push_back(cell->active_cell_index());
+        CellGeometry &g = operator_geometry[cell->active_cell_index()];
+        g.dof_indices.resize(n);
+        cell->get_dof_indices(g.dof_indices);
+        fe_values.reinit(cell);
+        g.JxW.resize(n_q);
+        g.points = fe_values.get_quadrature_points();
+        g.shape_grad_JxW.resize(n_q * n);
+        for (unsigned int q = 0; q < n_q; ++q)
+        {
+          g.JxW[q] = fe_values.JxW(q);
+          for (unsigned int i = 0; i < n; ++i)
+            g.shape_grad_JxW[q * n + i]
+              = fe_values.shape_grad(i, q) * fe_values.JxW(q);
+        }
+        for (const unsigned int f : cell->face_indices())
+        {
+          FaceGeometry &face = g.faces[f];
+          fe_face_values.reinit(cell, f);
+          face.shape.resize(n_f * n);
+          face.normals.resize(n_f);
+          face.JxW.resize(n_f);
+          for (unsigned int q = 0; q < n_f; ++q)
+          {
+            face.normals[q] = fe_face_values.normal_vector(q);
+            face.JxW[q]     = fe_face_values.JxW(q);
+            for (unsigned int i = 0; i < n; ++i)
+              face.shape[q * n + i] = fe_face_values.shape_value(i, q);
+          }
+          if (cell->at_boundary(f) && !cell->has_periodic_neighbor(f))
+          {
+            face.crossed = std::find(mixture_boundaries.begin(),
+                                     mixture_boundaries.end(),
+                                     cell->face(f)->boundary_id())
+                           != mixture_boundaries.end();
+            continue;
+          }
+          const auto neighbor = cell->neighbor_or_periodic_neighbor(f);
+          face.neighbor       = neighbor->active_cell_index();
+          face.neighbor_face  = cell->has_periodic_neighbor(f)
+                                  ? cell->periodic_neighbor_face_no(f)
+                                  : cell->neighbor_face_no(f);
+          face.neighbor_owned = neighbor->is_locally_owned();
+          face.computed_here
+            = cell->id() < neighbor->id()
+              || (cell->id() == neighbor->id() && f < face.neighbor_face);
+        }
+      }
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::gather_cell_values(const LA::MPI::Vector &phi_ghosted)
+    {
+      const unsigned int n = fe.n_dofs_per_cell();
+      cell_values.resize(operator_geometry.size() * n);
+      for (unsigned int k = 0; k < operator_geometry.size(); ++k)
+        for (unsigned int i = 0; i < operator_geometry[k].dof_indices.size();
+             ++i)
+          cell_values[k * n + i]
+            = phi_ghosted(operator_geometry[k].dof_indices[i]);
+    }
+
+
+
+    template <int dim>
+    void
     TransportSolver<dim>::assemble_hyperbolic_residual(
       const LA::MPI::Vector &phi_ghosted,
       const double           time,
@@ -48,15 +145,26 @@ namespace grainflow
       const SegregationClosure<dim> &closure = *model.closure;
       if (source != nullptr)
         source->set_time(time);
-      Evaluators &ev = *evaluators;
 
-      // Each owned cell computes its own residual from its values and its
-      // neighbours' (ghosted), so nothing is written to other ranks' dofs.
-      // A face shared by two owned cells is evaluated from both sides; the
-      // two fluxes are equal and opposite (the flux formula is symmetric),
-      // which is what conserves mass.
+      // Each face's flux is computed once and added to both sides' owned
+      // residuals; a face to another rank's cell is computed by both ranks
+      // from the same (ghosted) values, so each side gets the same flux.
+      // The flux formula is symmetric: the two sides' fluxes are equal and
+      // opposite, which is what conserves mass.
       const unsigned int n   = fe.n_dofs_per_cell();
-      const unsigned int n_q = face_quadrature.size();
+      const unsigned int n_q = cell_quadrature.size();
+      const unsigned int n_f = face_quadrature.size();
+      gather_cell_values(phi_ghosted);
+      cell_residual.assign(cell_values.size(), 0.);
+      const auto value_at
+        = [&](const unsigned int k, const double *shape, const unsigned int q)
+      {
+        const double *v   = &cell_values[k * n];
+        double        sum = 0.;
+        for (unsigned int i = 0; i < n; ++i)
+          sum += shape[q * n + i] * v[i];
+        return sum;
+      };
 
       // Boundaries the mixture crosses (set_mixture_boundaries): what
       // flows out leaves at its value inside; what flows in brings back what
@@ -67,36 +175,26 @@ namespace grainflow
       // shift puts back its volume. phi's mass is then kept exactly; a
       // uniform phi stays uniform up to Q_out / Q_in - 1 (the wall's and
       // div u_h's share of the surface's net flux).
-      const auto crossed = [&](const auto &cell, const unsigned int f)
-      {
-        return cell->at_boundary(f) && !cell->has_periodic_neighbor(f)
-               && std::find(mixture_boundaries.begin(),
-                            mixture_boundaries.end(),
-                            cell->face(f)->boundary_id())
-                    != mixture_boundaries.end();
-      };
-      double inflow_concentration = 0., outflow_scale = 1.;
-      if (!mixture_boundaries.empty())
+      const bool advective            = !mixture_boundaries.empty();
+      double     inflow_concentration = 0., outflow_scale = 1.;
+      if (advective)
       {
         double out[2] = {0., 0.}; // S_out, Q_in
-        for (const auto &cell : dofs.active_cell_iterators())
-          if (cell->is_locally_owned())
-            for (const unsigned int f : cell->face_indices())
-              if (crossed(cell, f))
-              {
-                ev.face.reinit(cell, f);
-                ev.face.get_function_values(phi_ghosted, ev.phi_minus);
-                const auto &flow_here
-                  = flow_cache[cell->active_cell_index()].faces[f];
-                for (unsigned int q = 0; q < n_q; ++q)
-                {
-                  const double un
-                    = flow_here[q].velocity * ev.face.normal_vector(q);
-                  out[un > 0. ? 0 : 1] += (un > 0. ? ev.phi_minus[q] : -1.) * un
-                                          * weight(flow_here[q])
-                                          * ev.face.JxW(q);
-                }
-              }
+        for (const unsigned int k : owned_cells)
+          for (unsigned int f = 0; f < 2 * dim; ++f)
+          {
+            const FaceGeometry &face = operator_geometry[k].faces[f];
+            if (!face.crossed)
+              continue;
+            const auto &flow_here = flow_cache[k].faces[f];
+            for (unsigned int q = 0; q < n_f; ++q)
+            {
+              const double un = flow_here[q].velocity * face.normals[q];
+              out[un > 0. ? 0 : 1]
+                += (un > 0. ? value_at(k, face.shape.data(), q) : -1.) * un
+                   * weight(flow_here[q]) * face.JxW[q];
+            }
+          }
         Utilities::MPI::sum(ArrayView<const double>(out, 2),
                             communicator,
                             ArrayView<double>(out, 2));
@@ -106,18 +204,74 @@ namespace grainflow
         // down to what returns, so the balance and the bounds both hold
         inflow_concentration = out[1] > 0. ? std::min(1., out[0] / out[1]) : 0.;
         outflow_scale        = out[0] > out[1] ? out[1] / out[0] : 1.;
+        cell_mixed.assign(cell_values.size(), 0.);
       }
 
-      // integral of phi div u_h and of phi (1 - phi)
-      double     balance[2] = {0., 0.};
-      const bool advective  = !mixture_boundaries.empty();
-      for (const auto &cell : dofs.active_cell_iterators())
+      // Face pass, interior and periodic faces: local Lax-Friedrichs flux
+      //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
+      // alpha >= |dF/dphi . n| = |u.n + (1 - 2 phi) V.n|, with the flow
+      // state averaged over the two sides, out of the side that computes
+      // it (which may be a ghost cell)
+      face_fluxes.resize(operator_geometry.size() * 2 * dim * n_f);
+      const auto compute_face_flux
+        = [&](const unsigned int k, const unsigned int f)
       {
-        if (!cell->is_locally_owned())
-          continue;
-        const unsigned int index = cell->active_cell_index();
-        ev.local                 = 0.;
-        ev.mixed                 = 0.;
+        const FaceGeometry &face   = operator_geometry[k].faces[f];
+        const unsigned int  k_plus = face.neighbor;
+        const unsigned int  f_plus = face.neighbor_face;
+        const FaceGeometry &other  = operator_geometry[k_plus].faces[f_plus];
+        const auto         &flow_minus = flow_cache[k].faces[f];
+        const auto         &flow_plus  = flow_cache[k_plus].faces[f_plus];
+        const auto         &ks_minus   = kinetic_stress_cache[k];
+        const auto         &ks_plus    = kinetic_stress_cache[k_plus];
+        double             *flux       = &face_fluxes[(k * 2 * dim + f) * n_f];
+        for (unsigned int q = 0; q < n_f; ++q)
+        {
+          const Tensor<1, dim> &normal = face.normals[q];
+          const auto            state  = average(flow_minus[q], flow_plus[q]);
+          const double          sigma
+            = 0.5 * (ks_minus.faces[f][q] + ks_plus.faces[f_plus][q]);
+          const Tensor<1, dim> grad_sigma
+            = 0.5
+              * (ks_minus.faces_gradient[f][q]
+                 + ks_plus.faces_gradient[f_plus][q]);
+          const double cm = value_at(k, face.shape.data(), q);
+          const double cp = value_at(k_plus, other.shape.data(), q);
+          const double un = state.velocity * normal;
+          const double vm
+            = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
+              * normal;
+          const double vp
+            = closure.velocity_scale(make_point(cp, state, sigma, grad_sigma))
+              * normal;
+          const double alpha
+            = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
+          flux[q] = weight(state)
+                    * (0.5
+                         * ((cm * un + cm * (1. - cm) * vm)
+                            + (cp * un + cp * (1. - cp) * vp))
+                       + 0.5 * alpha * (cm - cp))
+                    * face.JxW[q];
+        }
+      };
+      for (const unsigned int k : owned_cells)
+        for (unsigned int f = 0; f < 2 * dim; ++f)
+        {
+          const FaceGeometry &face = operator_geometry[k].faces[f];
+          if (face.neighbor == numbers::invalid_unsigned_int)
+            continue;
+          if (face.computed_here)
+            compute_face_flux(k, f);
+          else if (!face.neighbor_owned)
+            compute_face_flux(face.neighbor, face.neighbor_face);
+        }
+
+      // integral of phi div u_h and of phi (1 - phi)
+      double balance[2] = {0., 0.};
+      for (const unsigned int k : owned_cells)
+      {
+        const CellGeometry &g     = operator_geometry[k];
+        double             *local = &cell_residual[k * n];
 
         // Volume term: integral of omega [F(phi) . grad v + (s + phi div u)
         // v], with F = phi u + phi (1 - phi) V (T1), omega = f(I)/f. T1's div u
@@ -127,13 +281,11 @@ namespace grainflow
         // would make, is taken back below in proportion to phi (1 - phi). Only
         // with a free surface (mixture boundaries): the fixed, closed meshes
         // of the chutes keep the conservative form as it was.
-        ev.cell.reinit(cell);
-        ev.cell.get_function_values(phi_ghosted, ev.phi);
-        const auto &flow    = flow_cache[index].volume;
-        const auto &kinetic = kinetic_stress_cache[index];
-        for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+        const auto &flow    = flow_cache[k].volume;
+        const auto &kinetic = kinetic_stress_cache[k];
+        for (unsigned int q = 0; q < n_q; ++q)
         {
-          const double         c     = ev.phi[q];
+          const double         c     = value_at(k, volume_shape.data(), q);
           const auto           point = make_point(c,
                                         flow[q],
                                         kinetic.volume[q],
@@ -143,103 +295,70 @@ namespace grainflow
             = omega
               * (c * flow[q].velocity
                  + c * (1. - c) * closure.velocity_scale(point));
-          const double s = omega
-                           * ((source == nullptr
-                                 ? 0.
-                                 : source->value(ev.cell.quadrature_point(q)))
-                              + (advective ? c * flow[q].divergence : 0.));
-          const double mixed = omega * std::max(c * (1. - c), 0.);
-          balance[0] += (advective ? omega * c * flow[q].divergence : 0.)
-                        * ev.cell.JxW(q);
-          balance[1] += mixed * ev.cell.JxW(q);
+          const double s
+            = omega
+              * ((source == nullptr ? 0. : source->value(g.points[q]))
+                 + (advective ? c * flow[q].divergence : 0.));
           for (unsigned int i = 0; i < n; ++i)
+            local[i] += flux * g.shape_grad_JxW[q * n + i]
+                        + s * volume_shape[q * n + i] * g.JxW[q];
+          if (advective)
           {
-            ev.local(i) += (flux * ev.cell.shape_grad(i, q)
-                            + s * ev.cell.shape_value(i, q))
-                           * ev.cell.JxW(q);
-            ev.mixed(i) += mixed * ev.cell.shape_value(i, q) * ev.cell.JxW(q);
+            const double mixed = omega * std::max(c * (1. - c), 0.);
+            balance[0] += omega * c * flow[q].divergence * g.JxW[q];
+            balance[1] += mixed * g.JxW[q];
+            for (unsigned int i = 0; i < n; ++i)
+              cell_mixed[k * n + i]
+                += mixed * volume_shape[q * n + i] * g.JxW[q];
           }
         }
 
-        // Interior and periodic faces: local Lax-Friedrichs flux
-        //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
-        // alpha >= |dF/dphi . n| = |u.n + (1 - 2 phi) V.n|, with the flow
-        // state averaged over the two sides. Boundaries the mixture crosses:
+        // Interior and periodic faces: the fluxes of the face pass below,
+        // added in the cell's face order. Boundaries the mixture crosses:
         // phi- u.n. Walls: zero total normal flux, no term at all.
-        for (const unsigned int f : cell->face_indices())
+        for (unsigned int f = 0; f < 2 * dim; ++f)
         {
-          if (cell->at_boundary(f) && !cell->has_periodic_neighbor(f))
+          const FaceGeometry &face = g.faces[f];
+          if (face.crossed)
           {
-            if (!crossed(cell, f))
-              continue;
-            ev.face.reinit(cell, f);
-            ev.face.get_function_values(phi_ghosted, ev.phi_minus);
-            const auto &flow_here = flow_cache[index].faces[f];
-            for (unsigned int q = 0; q < n_q; ++q)
+            const auto &flow_here = flow_cache[k].faces[f];
+            for (unsigned int q = 0; q < n_f; ++q)
             {
-              const double un
-                = flow_here[q].velocity * ev.face.normal_vector(q);
-              const double flux = (un > 0. ? outflow_scale * ev.phi_minus[q]
-                                           : inflow_concentration)
-                                  * un * weight(flow_here[q]);
+              const double un = flow_here[q].velocity * face.normals[q];
+              const double flux
+                = (un > 0. ? outflow_scale * value_at(k, face.shape.data(), q)
+                           : inflow_concentration)
+                  * un * weight(flow_here[q]) * face.JxW[q];
               for (unsigned int i = 0; i < n; ++i)
-                ev.local(i)
-                  -= flux * ev.face.shape_value(i, q) * ev.face.JxW(q);
+                local[i] -= flux * face.shape[q * n + i];
             }
             continue;
           }
-          const auto         neighbor = cell->neighbor_or_periodic_neighbor(f);
-          const unsigned int nf       = cell->has_periodic_neighbor(f)
-                                          ? cell->periodic_neighbor_face_no(f)
-                                          : cell->neighbor_face_no(f);
-          ev.face.reinit(cell, f);
-          ev.neighbor_face.reinit(neighbor, nf);
-          ev.face.get_function_values(phi_ghosted, ev.phi_minus);
-          ev.neighbor_face.get_function_values(phi_ghosted, ev.phi_plus);
-          const auto &flow_minus = flow_cache[index].faces[f];
-          const auto &flow_plus
-            = flow_cache[neighbor->active_cell_index()].faces[nf];
-          const auto &ks_plus
-            = kinetic_stress_cache[neighbor->active_cell_index()];
-          for (unsigned int q = 0; q < n_q; ++q)
-          {
-            const Tensor<1, dim> &normal = ev.face.normal_vector(q);
-            const auto            state  = average(flow_minus[q], flow_plus[q]);
-            const double          sigma
-              = 0.5 * (kinetic.faces[f][q] + ks_plus.faces[nf][q]);
-            const Tensor<1, dim> grad_sigma
-              = 0.5
-                * (kinetic.faces_gradient[f][q]
-                   + ks_plus.faces_gradient[nf][q]);
-            const double cm = ev.phi_minus[q], cp = ev.phi_plus[q];
-            const double un = state.velocity * normal;
-            const double vm
-              = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
-                * normal;
-            const double vp
-              = closure.velocity_scale(make_point(cp, state, sigma, grad_sigma))
-                * normal;
-            const double alpha
-              = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
-            const double numerical_flux
-              = weight(state)
-                * (0.5
-                     * ((cm * un + cm * (1. - cm) * vm)
-                        + (cp * un + cp * (1. - cp) * vp))
-                   + 0.5 * alpha * (cm - cp));
+          if (face.neighbor == numbers::invalid_unsigned_int)
+            continue;
+          // the flux out of this cell, or minus the flux out of the other
+          const double *flux
+            = face.computed_here
+                ? &face_fluxes[(k * 2 * dim + f) * n_f]
+                : &face_fluxes[(face.neighbor * 2 * dim + face.neighbor_face)
+                               * n_f];
+          const double sign = face.computed_here ? -1. : 1.;
+          for (unsigned int q = 0; q < n_f; ++q)
             for (unsigned int i = 0; i < n; ++i)
-              ev.local(i)
-                -= numerical_flux * ev.face.shape_value(i, q) * ev.face.JxW(q);
-          }
-        }
-        cell->get_dof_indices(ev.indices);
-        for (unsigned int i = 0; i < n; ++i)
-        {
-          residual(ev.indices[i])      = ev.local(i);
-          mixed_moments(ev.indices[i]) = ev.mixed(i);
+              local[i] += sign * flux[q] * face.shape[q * n + i];
         }
       }
+      for (const unsigned int k : owned_cells)
+        for (unsigned int i = 0; i < n; ++i)
+        {
+          const auto dof = operator_geometry[k].dof_indices[i];
+          residual(dof)  = cell_residual[k * n + i];
+          if (advective)
+            mixed_moments(dof) = cell_mixed[k * n + i];
+        }
       residual.compress(VectorOperation::insert);
+      if (!advective)
+        return;
       mixed_moments.compress(VectorOperation::insert);
 
       // The mass the phi div u_h term made, integral of phi div u_h, taken
@@ -273,19 +392,17 @@ namespace grainflow
       LA::MPI::Vector                               &rate) const
     {
       using namespace dealii;
-      const unsigned int                   n = fe.n_dofs_per_cell();
-      std::vector<types::global_dof_index> indices(n);
-      Vector<double>                       local(n), result(n);
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
-        {
-          cell->get_dof_indices(indices);
-          for (unsigned int i = 0; i < n; ++i)
-            local(i) = rate(indices[i]);
-          blocks[cell->active_cell_index()].vmult(result, local);
-          for (unsigned int i = 0; i < n; ++i)
-            rate(indices[i]) = result(i);
-        }
+      const unsigned int n = fe.n_dofs_per_cell();
+      Vector<double>     local(n), result(n);
+      for (const unsigned int k : owned_cells)
+      {
+        const auto &indices = operator_geometry[k].dof_indices;
+        for (unsigned int i = 0; i < n; ++i)
+          local(i) = rate(indices[i]);
+        blocks[k].vmult(result, local);
+        for (unsigned int i = 0; i < n; ++i)
+          rate(indices[i]) = result(i);
+      }
       rate.compress(VectorOperation::insert);
     }
 
@@ -304,39 +421,32 @@ namespace grainflow
       // the cell integral is unchanged (avg the omega-weighted average, so
       // it is the integral of omega phi that is kept).
       const unsigned int n = fe.n_dofs_per_cell();
-      FullMatrix<double> shape(limiter_points.size(), n);
-      for (unsigned int k = 0; k < limiter_points.size(); ++k)
-        for (unsigned int j = 0; j < n; ++j)
-          shape(k, j) = fe.shape_value(j, limiter_points.point(k));
-      std::vector<types::global_dof_index> indices(n);
-      Vector<double> local(n), values(limiter_points.size());
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
+      Vector<double>     local(n), values(limiter_points.size());
+      for (const unsigned int k : owned_cells)
+      {
+        const auto &indices = operator_geometry[k].dof_indices;
+        for (unsigned int i = 0; i < n; ++i)
+          local(i) = phi_owned(indices[i]);
+        const double average
+          = (local * weighted_shape_integrals[k]) / weighted_volumes[k];
+        limiter_shape_values.vmult(values, local);
+        const double lower = *std::min_element(values.begin(), values.end());
+        const double upper = *std::max_element(values.begin(), values.end());
+        double       theta = 1.;
+        if (lower < 0.)
+          theta
+            = std::min(theta, average > 0. ? average / (average - lower) : 0.);
+        if (upper > 1.)
+          theta
+            = std::min(theta,
+                       average < 1. ? (1. - average) / (upper - average) : 0.);
+        if (theta < 1.)
         {
-          const unsigned int index = cell->active_cell_index();
-          cell->get_dof_indices(indices);
+          ++stats.limited_cells;
           for (unsigned int i = 0; i < n; ++i)
-            local(i) = phi_owned(indices[i]);
-          const double average = (local * weighted_shape_integrals[index])
-                                 / weighted_volumes[index];
-          shape.vmult(values, local);
-          const double lower = *std::min_element(values.begin(), values.end());
-          const double upper = *std::max_element(values.begin(), values.end());
-          double       theta = 1.;
-          if (lower < 0.)
-            theta = std::min(theta,
-                             average > 0. ? average / (average - lower) : 0.);
-          if (upper > 1.)
-            theta = std::min(theta,
-                             average < 1. ? (1. - average) / (upper - average)
-                                          : 0.);
-          if (theta < 1.)
-          {
-            ++stats.limited_cells;
-            for (unsigned int i = 0; i < n; ++i)
-              phi_owned(indices[i]) = average + theta * (local(i) - average);
-          }
+            phi_owned(indices[i]) = average + theta * (local(i) - average);
         }
+      }
       phi_owned.compress(VectorOperation::insert);
     }
 
@@ -354,47 +464,42 @@ namespace grainflow
       // omega over the cell's smallest (a margin, not Zhang & Shu's proof,
       // which is for omega = 1; the limiter keeps the points' bounds).
       const SegregationClosure<dim> &closure = *model.closure;
-      FEFaceValues<dim>              fe_face_values(mapping,
-                                       fe,
-                                       face_quadrature,
-                                       update_values | update_JxW_values
-                                         | update_normal_vectors);
-      std::vector<double>            values(face_quadrature.size());
-      double                         rate = 0.;
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (cell->is_locally_owned())
+      const unsigned int             n       = fe.n_dofs_per_cell();
+      double                         rate    = 0.;
+      for (const unsigned int k : owned_cells)
+      {
+        const auto &kinetic  = kinetic_stress_cache[k];
+        const auto &indices  = operator_geometry[k].dof_indices;
+        double      sum      = 0.;
+        double      lightest = std::numeric_limits<double>::max();
+        for (const auto &state : flow_cache[k].volume)
+          lightest = std::min(lightest, weight(state));
+        for (unsigned int f = 0; f < 2 * dim; ++f)
         {
-          const auto &kinetic = kinetic_stress_cache[cell->active_cell_index()];
-          double      sum     = 0.;
-          double      lightest = std::numeric_limits<double>::max();
-          for (const auto &state : flow_cache[cell->active_cell_index()].volume)
-            lightest = std::min(lightest, weight(state));
-          for (const unsigned int f : cell->face_indices())
+          const FaceGeometry &face  = operator_geometry[k].faces[f];
+          const auto         &flow  = flow_cache[k].faces[f];
+          double              alpha = 0., length = 0.;
+          for (unsigned int q = 0; q < face.JxW.size(); ++q)
           {
-            fe_face_values.reinit(cell, f);
-            fe_face_values.get_function_values(ghosted_phi, values);
-            const auto &flow  = flow_cache[cell->active_cell_index()].faces[f];
-            double      alpha = 0., length = 0.;
-            for (unsigned int q = 0; q < values.size(); ++q)
-            {
-              const Tensor<1, dim> &normal = fe_face_values.normal_vector(q);
-              const auto            point  = make_point(values[q],
-                                            flow[q],
-                                            kinetic.faces[f][q],
-                                            kinetic.faces_gradient[f][q]);
-              alpha                        = std::max(alpha,
-                               weight(flow[q])
-                                 * (std::abs(flow[q].velocity * normal)
-                                    + std::abs(closure.velocity_scale(point)
-                                               * normal)));
-              length += fe_face_values.JxW(q);
-            }
-            sum += alpha * length;
+            double value = 0.;
+            for (unsigned int i = 0; i < n; ++i)
+              value += face.shape[q * n + i] * ghosted_phi(indices[i]);
+            const Tensor<1, dim> &normal = face.normals[q];
+            const auto            point  = make_point(value,
+                                          flow[q],
+                                          kinetic.faces[f][q],
+                                          kinetic.faces_gradient[f][q]);
+            alpha                        = std::max(alpha,
+                             weight(flow[q])
+                               * (std::abs(flow[q].velocity * normal)
+                                  + std::abs(closure.velocity_scale(point)
+                                             * normal)));
+            length += face.JxW[q];
           }
-          rate = std::max(
-            rate,
-            sum / (lightest * cell_volumes[cell->active_cell_index()]));
+          sum += alpha * length;
         }
+        rate = std::max(rate, sum / (lightest * cell_volumes[k]));
+      }
       rate = Utilities::MPI::max(rate, communicator);
       if (rate == 0.)
         return std::numeric_limits<double>::infinity();
@@ -493,6 +598,10 @@ namespace grainflow
 
 
 
+    template void
+    TransportSolver<2>::compute_operator_geometry();
+    template void
+    TransportSolver<2>::gather_cell_values(const LA::MPI::Vector &);
     template void
     TransportSolver<2>::assemble_hyperbolic_residual(const LA::MPI::Vector &,
                                                      const double,

@@ -236,9 +236,14 @@ namespace grainflow
         geometric_preconditioner->initialize(geometric_matrix);
       }
 
-      LA::MPI::Vector              solution(owned_dofs, communicator);
-      SolverControl                control(1000, 1e-12 * rhs.l2_norm());
-      SolverGMRES<LA::MPI::Vector> gmres(control);
+      LA::MPI::Vector solution(owned_dofs, communicator);
+      SolverControl   control(1000, 1e-12 * rhs.l2_norm());
+      // right preconditioning: the residual the test reads is b - A w itself,
+      // not its image under the (block-)ILU, which on several ranks is far
+      // from A^-1 and let the left-preconditioned iteration stop early
+      SolverGMRES<LA::MPI::Vector> gmres(
+        control,
+        SolverGMRES<LA::MPI::Vector>::AdditionalData(30, true));
       gmres.solve(geometric_matrix, solution, rhs, *geometric_preconditioner);
       w = solution;
     }

@@ -132,34 +132,6 @@ namespace grainflow
 
 
     template <int dim>
-    TransportSolver<dim>::Evaluators::Evaluators(
-      const dealii::Mapping<dim>        &mapping,
-      const dealii::FiniteElement<dim>  &fe,
-      const dealii::Quadrature<dim>     &cell_quadrature,
-      const dealii::Quadrature<dim - 1> &face_quadrature)
-        : cell(mapping,
-               fe,
-               cell_quadrature,
-               dealii::update_values | dealii::update_gradients
-                 | dealii::update_quadrature_points | dealii::update_JxW_values)
-        , face(mapping,
-               fe,
-               face_quadrature,
-               dealii::update_values | dealii::update_JxW_values
-                 | dealii::update_normal_vectors)
-        , neighbor_face(mapping, fe, face_quadrature, dealii::update_values)
-        , phi(cell_quadrature.size())
-        , phi_minus(face_quadrature.size())
-        , phi_plus(face_quadrature.size())
-        , local(fe.n_dofs_per_cell())
-        , mixed(fe.n_dofs_per_cell())
-        , indices(fe.n_dofs_per_cell())
-    {
-    }
-
-
-
-    template <int dim>
     void
     TransportSolver<dim>::setup()
     {
@@ -186,10 +158,6 @@ namespace grainflow
         for (unsigned int j = 0; j < n; ++j)
           limiter_shape_values(k, j)
             = fe.shape_value(j, limiter_points.point(k));
-      evaluators = std::make_unique<Evaluators>(mapping,
-                                                fe,
-                                                cell_quadrature,
-                                                face_quadrature);
 
       flow_cache.assign(triangulation.n_active_cells(), CellFlow());
       kinetic_stress_cache.assign(triangulation.n_active_cells(),
@@ -204,6 +172,7 @@ namespace grainflow
     TransportSolver<dim>::compute_cell_geometry()
     {
       using namespace dealii;
+      compute_operator_geometry();
       // The mass matrix of discontinuous elements is block diagonal: keep
       // each owned cell's block and its inverse.
       cell_mass.assign(triangulation.n_active_cells(), FullMatrix<double>());
@@ -345,6 +314,8 @@ namespace grainflow
       const std::vector<dealii::types::boundary_id> &boundaries)
     {
       mixture_boundaries = boundaries;
+      if (!operator_geometry.empty())
+        compute_operator_geometry();
     }
 
 

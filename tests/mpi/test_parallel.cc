@@ -98,15 +98,11 @@ TEST(TransportParallel, SegregatingChuteOnTwoRanksEqualsOneRank)
   ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
     << "run this test with mpirun -np 2";
   const std::string prm = "prm/size_segregation_chute.prm";
-  // sigma_k's refresh between flow solves is off here: with it on, the two
-  // runs part after about 150 steps (S by 7e-6, one transport step and one
-  // flow solve more on 2 ranks), a threshold decision that flips on
-  // round-off; not yet found which (doc/transport.md, "Limits")
-  const std::string overrides
-    = set_entry("Time stepping/End time", "0.5")
-      + set_entry("Transport/Closure refresh tolerance", "1e9");
-  const auto p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
-  const auto s = make_case(prm, overrides, MPI_COMM_SELF)->run();
+  // sigma_k refreshed between flow solves too (its K2 solve on 2 ranks
+  // needs the true residual in GMRES's stopping test: doc/transport.md)
+  const std::string overrides = set_entry("Time stepping/End time", "0.5");
+  const auto        p = make_case(prm, overrides, MPI_COMM_WORLD)->run();
+  const auto        s = make_case(prm, overrides, MPI_COMM_SELF)->run();
   EXPECT_EQ(p.n_transport_steps, s.n_transport_steps);
   EXPECT_EQ(p.n_flow_solves, s.n_flow_solves);
   const auto &a = p.segregation.back(), &b = s.segregation.back();

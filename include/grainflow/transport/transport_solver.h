@@ -378,23 +378,55 @@ namespace grainflow
       /// stage and work vectors of the time steppers, allocated once
       std::vector<LA::MPI::Vector> work;
 
-      /// finite element evaluators and scratch arrays of the explicit
-      /// operator, built once in setup()
-      struct Evaluators
+      /// What the explicit operator reads of a cell face, kept between
+      /// mesh motions.
+      struct FaceGeometry
       {
-        Evaluators(const dealii::Mapping<dim>        &mapping,
-                   const dealii::FiniteElement<dim>  &fe,
-                   const dealii::Quadrature<dim>     &cell_quadrature,
-                   const dealii::Quadrature<dim - 1> &face_quadrature);
-        dealii::FEValues<dim>                        cell;
-        dealii::FEFaceValues<dim>                    face;
-        dealii::FEFaceValues<dim>                    neighbor_face;
-        std::vector<double>                          phi, phi_minus, phi_plus;
-        dealii::Vector<double>                       local, mixed;
-        std::vector<dealii::types::global_dof_index> indices;
+        /// active cell index across the face (interior or periodic), or
+        /// invalid at a boundary
+        unsigned int neighbor      = dealii::numbers::invalid_unsigned_int;
+        unsigned int neighbor_face = 0;
+        /// a boundary the mixture crosses (set_mixture_boundaries)
+        bool crossed = false;
+        /// the side an interior face's flux is computed from, the same on
+        /// every rank (the smaller CellId): each face once, and the same
+        /// bits on one rank as on several
+        bool computed_here  = false;
+        bool neighbor_owned = false;
+        /// N_i at the face's points, [q * n + i]
+        std::vector<double>                 shape;
+        std::vector<dealii::Tensor<1, dim>> normals;
+        std::vector<double>                 JxW;
       };
-      std::unique_ptr<Evaluators> evaluators;
-      bool                        diffusion_active = false;
+      /// ... and of a cell: its DoFs, its points' weights and the
+      /// gradients of its shape functions there
+      struct CellGeometry
+      {
+        std::vector<dealii::types::global_dof_index> dof_indices;
+        std::vector<double>                          JxW;
+        /// grad N_i (x_q) JxW_q, [q * n + i]
+        std::vector<dealii::Tensor<1, dim>> shape_grad_JxW;
+        std::vector<dealii::Point<dim>>     points;
+        std::array<FaceGeometry, 2 * dim>   faces;
+      };
+      /// the operator's geometry of every owned and ghost cell
+      void
+      compute_operator_geometry();
+      /// phi's DoF values by cell, [active cell index * n + i], owned and
+      /// ghost cells
+      void
+      gather_cell_values(const LA::MPI::Vector &phi_ghosted);
+      std::vector<CellGeometry> operator_geometry;
+      /// active cell indices of the owned cells, in iteration order
+      std::vector<unsigned int> owned_cells;
+      /// N_i at the cell quadrature points, [q * n + i] (the same on every
+      /// cell: the values of a Lagrange basis do not depend on the mapping)
+      std::vector<double> volume_shape;
+      std::vector<double> cell_values, cell_residual, cell_mixed;
+      /// the numerical flux times JxW at each face point, out of the side
+      /// that computes it, [(cell * 2 dim + face) * n_q + q]
+      std::vector<double> face_fluxes;
+      bool                diffusion_active = false;
 
       std::vector<dealii::types::boundary_id> mixture_boundaries;
       dealii::Function<dim>                  *source = nullptr;
