@@ -1,10 +1,6 @@
 #include <deal.II/base/utilities.h>
-#include <deal.II/fe/fe_interface_values.h>
-#include <deal.II/fe/fe_values.h>
-#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
-#include <deal.II/meshworker/mesh_loop.h>
 
 #include <grainflow/core/input_error.h>
 #include <grainflow/transport/transport_solver.h>
@@ -15,57 +11,6 @@ namespace grainflow
   {
     namespace
     {
-      template <int dim>
-      struct DiffusionScratch
-      {
-        DiffusionScratch(const dealii::Mapping<dim>        &mapping,
-                         const dealii::FiniteElement<dim>  &fe,
-                         const dealii::Quadrature<dim>     &cell_quadrature,
-                         const dealii::Quadrature<dim - 1> &face_quadrature)
-            : fe_values(mapping,
-                        fe,
-                        cell_quadrature,
-                        dealii::update_values | dealii::update_gradients
-                          | dealii::update_JxW_values)
-            , fe_interface_values(mapping,
-                                  fe,
-                                  face_quadrature,
-                                  dealii::update_values
-                                    | dealii::update_gradients
-                                    | dealii::update_JxW_values
-                                    | dealii::update_normal_vectors)
-        {
-        }
-
-        DiffusionScratch(const DiffusionScratch &other)
-            : fe_values(other.fe_values.get_mapping(),
-                        other.fe_values.get_fe(),
-                        other.fe_values.get_quadrature(),
-                        other.fe_values.get_update_flags())
-            , fe_interface_values(other.fe_interface_values.get_mapping(),
-                                  other.fe_interface_values.get_fe(),
-                                  other.fe_interface_values.get_quadrature(),
-                                  other.fe_interface_values.get_update_flags())
-        {
-        }
-
-        dealii::FEValues<dim>          fe_values;
-        dealii::FEInterfaceValues<dim> fe_interface_values;
-        std::vector<double>            phi, phi_minus, phi_plus;
-      };
-
-      struct MatrixCopy
-      {
-        std::vector<dealii::types::global_dof_index> indices;
-        dealii::FullMatrix<double>                   mass, stiffness;
-        struct Face
-        {
-          std::vector<dealii::types::global_dof_index> indices;
-          dealii::FullMatrix<double>                   stiffness;
-        };
-        std::vector<Face> faces;
-      };
-
       /**
        * ARS(2,3,2) of Ascher, Ruuth & Spiteri (Appl. Numer. Math. 25, 1997):
        * second order, L-stable implicit part, and the same abscissae
@@ -88,7 +33,6 @@ namespace grainflow
     TransportSolver<dim>::assemble_diffusion()
     {
       using namespace dealii;
-      using Iterator = typename DoFHandler<dim>::active_cell_iterator;
       TimerOutput::Scope scope(timer, "transport: diffusion assembly");
 
       const auto diffusivity_at = [&](const double               c,
@@ -103,25 +47,18 @@ namespace grainflow
       };
 
       // D = 0 everywhere (T2): no implicit step at all.
+      const unsigned int n   = fe.n_dofs_per_cell();
+      const unsigned int n_q = cell_quadrature.size();
+      const unsigned int n_f = face_quadrature.size();
+      gather_cell_values(ghosted_phi);
       double max_diffusivity = 0.;
-      {
-        FEValues<dim> fe_values(mapping, fe, cell_quadrature, update_values);
-        std::vector<double> values(cell_quadrature.size());
-        for (const auto &cell : dofs.active_cell_iterators())
-          if (cell->is_locally_owned())
-          {
-            fe_values.reinit(cell);
-            fe_values.get_function_values(ghosted_phi, values);
-            const auto  index = cell->active_cell_index();
-            const auto &flow  = flow_cache[index].volume;
-            for (unsigned int q = 0; q < values.size(); ++q)
-              max_diffusivity = std::max(
-                max_diffusivity,
-                diffusivity_at(values[q],
-                               flow[q],
-                               kinetic_stress_cache[index].volume[q]));
-          }
-      }
+      for (const unsigned int k : owned_cells)
+        for (unsigned int q = 0; q < n_q; ++q)
+          max_diffusivity
+            = std::max(max_diffusivity,
+                       diffusivity_at(cell_value(k, q),
+                                      flow_cache[k].volume[q],
+                                      kinetic_stress_cache[k].volume[q]));
       ++stats.diffusion_assemblies;
       diffusion_active
         = Utilities::MPI::max(max_diffusivity, communicator) > 0.;
@@ -137,147 +74,101 @@ namespace grainflow
       mass_matrix      = 0.;
       diffusion_matrix = 0.;
 
-      const unsigned int n      = fe.n_dofs_per_cell();
       const double       degree = fe.degree;
-
-      const auto cell_worker = [&](const Iterator        &cell,
-                                   DiffusionScratch<dim> &scratch,
-                                   MatrixCopy            &copy)
+      FullMatrix<double> mass(n, n), stiffness(n, n), face_matrix(2 * n, 2 * n);
+      std::vector<types::global_dof_index> face_indices(2 * n);
+      std::vector<double>                  jump(2 * n), flux(2 * n);
+      for (const unsigned int k : owned_cells)
       {
-        scratch.fe_values.reinit(cell);
-        copy.indices.resize(n);
-        cell->get_dof_indices(copy.indices);
-        copy.mass.reinit(n, n);
-        copy.stiffness.reinit(n, n);
-        copy.faces.clear();
-        scratch.phi.resize(cell_quadrature.size());
-        scratch.fe_values.get_function_values(ghosted_phi, scratch.phi);
-        const auto &flow = flow_cache[cell->active_cell_index()].volume;
-        const auto &sigma_k
-          = kinetic_stress_cache[cell->active_cell_index()].volume;
+        const CellGeometry &g = operator_geometry[k];
         // omega-weighted (omega = f(I)/f, 1 for a constant f): the mass of
         // omega d phi/dt and the flux omega D grad phi
-        for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+        mass      = 0.;
+        stiffness = 0.;
+        for (unsigned int q = 0; q < n_q; ++q)
         {
-          const double omega = weight(flow[q]);
-          const double D
-            = omega * diffusivity_at(scratch.phi[q], flow[q], sigma_k[q]);
-          const double mass_JxW = omega * scratch.fe_values.JxW(q);
+          const auto  &flow  = flow_cache[k].volume[q];
+          const double omega = weight(flow);
+          const double D     = omega
+                           * diffusivity_at(cell_value(k, q),
+                                            flow,
+                                            kinetic_stress_cache[k].volume[q]);
+          const double *N  = &volume_shape[q * n];
+          const auto   *GJ = &g.shape_grad_JxW[q * n];
           for (unsigned int i = 0; i < n; ++i)
             for (unsigned int j = 0; j < n; ++j)
             {
-              copy.mass(i, j) += scratch.fe_values.shape_value(i, q)
-                                 * scratch.fe_values.shape_value(j, q)
-                                 * mass_JxW;
-              copy.stiffness(i, j) += D * scratch.fe_values.shape_grad(i, q)
-                                      * scratch.fe_values.shape_grad(j, q)
-                                      * scratch.fe_values.JxW(q);
+              mass(i, j) += N[i] * N[j] * omega * g.JxW[q];
+              stiffness(i, j) += D * (GJ[i] * GJ[j]) / g.JxW[q];
             }
         }
-      };
+        mass_matrix.add(g.dof_indices, mass);
+        diffusion_matrix.add(g.dof_indices, stiffness);
 
-      // Symmetric interior penalty on interior and periodic faces, with the
-      // penalty (p + 1)^2 max(D-, D+) / h_f, h_f = min(|K-|, |K+|) / |f|.
-      // No boundary terms: walls and free surfaces have zero diffusive flux.
-      const auto face_worker = [&](const Iterator        &cell,
-                                   const unsigned int     f,
-                                   const unsigned int     sf,
-                                   const Iterator        &ncell,
-                                   const unsigned int     nf,
-                                   const unsigned int     nsf,
-                                   DiffusionScratch<dim> &scratch,
-                                   MatrixCopy            &copy)
-      {
-        auto &fiv = scratch.fe_interface_values;
-        fiv.reinit(cell, f, sf, ncell, nf, nsf);
-        const unsigned int n_q = face_quadrature.size();
-        scratch.phi_minus.resize(n_q);
-        scratch.phi_plus.resize(n_q);
-        fiv.get_fe_face_values(0).get_function_values(ghosted_phi,
-                                                      scratch.phi_minus);
-        fiv.get_fe_face_values(1).get_function_values(ghosted_phi,
-                                                      scratch.phi_plus);
-        const auto &flow_minus = flow_cache[cell->active_cell_index()].faces[f];
-        const auto &flow_plus
-          = flow_cache[ncell->active_cell_index()].faces[nf];
-
-        double face_measure = 0.;
-        for (unsigned int q = 0; q < n_q; ++q)
-          face_measure += fiv.JxW(q);
-        const double h
-          = std::min(cell->measure(), ncell->measure()) / face_measure;
-
-        auto &face           = copy.faces.emplace_back();
-        face.indices         = fiv.get_interface_dof_indices();
-        const unsigned int m = face.indices.size();
-        face.stiffness.reinit(m, m);
-        for (unsigned int q = 0; q < n_q; ++q)
+        // Symmetric interior penalty on interior and periodic faces, with the
+        // penalty (p + 1)^2 max(D-, D+) / h_f, h_f = min(|K-|, |K+|) / |f|.
+        // No boundary terms: walls and free surfaces have zero diffusive
+        // flux. Each face once, on the rank that owns its computing side.
+        for (unsigned int f = 0; f < 2 * dim; ++f)
         {
-          const double D_minus
-            = weight(flow_minus[q])
-              * diffusivity_at(
-                scratch.phi_minus[q],
-                flow_minus[q],
-                kinetic_stress_cache[cell->active_cell_index()].faces[f][q]);
-          const double D_plus
-            = weight(flow_plus[q])
-              * diffusivity_at(
-                scratch.phi_plus[q],
-                flow_plus[q],
-                kinetic_stress_cache[ncell->active_cell_index()].faces[nf][q]);
-          const double D = 0.5 * (D_minus + D_plus);
-          const double penalty
-            = (degree + 1.) * (degree + 1.) * std::max(D_minus, D_plus) / h;
-          const Tensor<1, dim> &normal = fiv.normal(q);
-          for (unsigned int i = 0; i < m; ++i)
+          const FaceGeometry &face = g.faces[f];
+          if (face.neighbor == numbers::invalid_unsigned_int
+              || !face.computed_here)
+            continue;
+          const unsigned int  k_plus       = face.neighbor;
+          const unsigned int  f_plus       = face.neighbor_face;
+          const CellGeometry &h_plus       = operator_geometry[k_plus];
+          const FaceGeometry &other        = h_plus.faces[f_plus];
+          double              face_measure = 0.;
+          for (unsigned int q = 0; q < n_f; ++q)
+            face_measure += face.JxW[q];
+          const double h = std::min(g.measure, h_plus.measure) / face_measure;
+          for (unsigned int i = 0; i < n; ++i)
           {
-            const double jump_i = fiv.jump_in_shape_values(i, q);
-            const double flux_i
-              = D * fiv.average_of_shape_gradients(i, q) * normal;
-            for (unsigned int j = 0; j < m; ++j)
-            {
-              const double jump_j = fiv.jump_in_shape_values(j, q);
-              const double flux_j
-                = D * fiv.average_of_shape_gradients(j, q) * normal;
-              face.stiffness(i, j) += (-flux_j * jump_i - flux_i * jump_j
-                                       + penalty * jump_i * jump_j)
-                                      * fiv.JxW(q);
-            }
+            face_indices[i]     = g.dof_indices[i];
+            face_indices[n + i] = h_plus.dof_indices[i];
           }
+          face_matrix = 0.;
+          for (unsigned int q = 0; q < n_f; ++q)
+          {
+            const auto &flow_minus = flow_cache[k].faces[f][q];
+            const auto &flow_plus  = flow_cache[k_plus].faces[f_plus][q];
+            double      values[2]  = {0., 0.};
+            for (unsigned int i = 0; i < n; ++i)
+            {
+              values[0] += face.shape[q * n + i] * cell_values[k * n + i];
+              values[1] += other.shape[q * n + i] * cell_values[k_plus * n + i];
+            }
+            const double D_minus
+              = weight(flow_minus)
+                * diffusivity_at(values[0],
+                                 flow_minus,
+                                 kinetic_stress_cache[k].faces[f][q]);
+            const double D_plus
+              = weight(flow_plus)
+                * diffusivity_at(values[1],
+                                 flow_plus,
+                                 kinetic_stress_cache[k_plus].faces[f_plus][q]);
+            const double D = 0.5 * (D_minus + D_plus);
+            const double penalty
+              = (degree + 1.) * (degree + 1.) * std::max(D_minus, D_plus) / h;
+            const Tensor<1, dim> &normal = face.normals[q];
+            for (unsigned int i = 0; i < n; ++i)
+            {
+              jump[i]     = face.shape[q * n + i];
+              jump[n + i] = -other.shape[q * n + i];
+              flux[i]     = D * 0.5 * (face.shape_grad[q * n + i] * normal);
+              flux[n + i] = D * 0.5 * (other.shape_grad[q * n + i] * normal);
+            }
+            for (unsigned int i = 0; i < 2 * n; ++i)
+              for (unsigned int j = 0; j < 2 * n; ++j)
+                face_matrix(i, j) += (-flux[j] * jump[i] - flux[i] * jump[j]
+                                      + penalty * jump[i] * jump[j])
+                                     * face.JxW[q];
+          }
+          diffusion_matrix.add(face_indices, face_matrix);
         }
-      };
-
-      AffineConstraints<double> no_constraints;
-      no_constraints.close();
-      const auto copier = [&](const MatrixCopy &copy)
-      {
-        no_constraints.distribute_local_to_global(copy.mass,
-                                                  copy.indices,
-                                                  mass_matrix);
-        no_constraints.distribute_local_to_global(copy.stiffness,
-                                                  copy.indices,
-                                                  diffusion_matrix);
-        for (const auto &face : copy.faces)
-          no_constraints.distribute_local_to_global(face.stiffness,
-                                                    face.indices,
-                                                    diffusion_matrix);
-      };
-
-      DiffusionScratch<dim> scratch(mapping,
-                                    fe,
-                                    cell_quadrature,
-                                    face_quadrature);
-      MeshWorker::mesh_loop(dofs.begin_active(),
-                            dofs.end(),
-                            cell_worker,
-                            copier,
-                            scratch,
-                            MatrixCopy(),
-                            MeshWorker::assemble_own_cells
-                              | MeshWorker::assemble_own_interior_faces_once
-                              | MeshWorker::assemble_ghost_faces_once,
-                            {},
-                            face_worker);
+      }
       mass_matrix.compress(VectorOperation::add);
       diffusion_matrix.compress(VectorOperation::add);
       // the implicit matrix is rebuilt on next use; its AMG is kept while

@@ -56,8 +56,10 @@ namespace grainflow
       FEFaceValues<dim>  fe_face_values(mapping,
                                        fe,
                                        face_quadrature,
-                                       update_values | update_JxW_values
-                                         | update_normal_vectors);
+                                       update_values | update_gradients
+                                         | update_JxW_values
+                                         | update_normal_vectors
+                                         | update_quadrature_points);
       const unsigned int n_q = cell_quadrature.size();
       const unsigned int n_f = face_quadrature.size();
       operator_geometry.assign(triangulation.n_active_cells(), CellGeometry());
@@ -71,6 +73,7 @@ namespace grainflow
         CellGeometry &g = operator_geometry[cell->active_cell_index()];
         g.dof_indices.resize(n);
         cell->get_dof_indices(g.dof_indices);
+        g.measure = cell->measure();
         fe_values.reinit(cell);
         g.JxW.resize(n_q);
         g.points = fe_values.get_quadrature_points();
@@ -87,14 +90,19 @@ namespace grainflow
           FaceGeometry &face = g.faces[f];
           fe_face_values.reinit(cell, f);
           face.shape.resize(n_f * n);
+          face.shape_grad.resize(n_f * n);
           face.normals.resize(n_f);
           face.JxW.resize(n_f);
+          face.points = fe_face_values.get_quadrature_points();
           for (unsigned int q = 0; q < n_f; ++q)
           {
             face.normals[q] = fe_face_values.normal_vector(q);
             face.JxW[q]     = fe_face_values.JxW(q);
             for (unsigned int i = 0; i < n; ++i)
-              face.shape[q * n + i] = fe_face_values.shape_value(i, q);
+            {
+              face.shape[q * n + i]      = fe_face_values.shape_value(i, q);
+              face.shape_grad[q * n + i] = fe_face_values.shape_grad(i, q);
+            }
           }
           if (cell->at_boundary(f) && !cell->has_periodic_neighbor(f))
           {
@@ -130,6 +138,22 @@ namespace grainflow
              ++i)
           cell_values[k * n + i]
             = phi_ghosted(operator_geometry[k].dof_indices[i]);
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::cell_value(const unsigned int k,
+                                     const unsigned int q) const
+    {
+      const unsigned int n     = fe.n_dofs_per_cell();
+      const double      *v     = &cell_values[k * n];
+      const double      *shape = &volume_shape[q * n];
+      double             sum   = 0.;
+      for (unsigned int i = 0; i < n; ++i)
+        sum += shape[i] * v[i];
+      return sum;
     }
 
 
@@ -602,6 +626,9 @@ namespace grainflow
     TransportSolver<2>::compute_operator_geometry();
     template void
     TransportSolver<2>::gather_cell_values(const LA::MPI::Vector &);
+    template double
+    TransportSolver<2>::cell_value(const unsigned int,
+                                   const unsigned int) const;
     template void
     TransportSolver<2>::assemble_hyperbolic_residual(const LA::MPI::Vector &,
                                                      const double,

@@ -51,14 +51,12 @@ namespace grainflow
         dealii::FEValues<dim>          fe_values;
         dealii::FEFaceValues<dim>      fe_face_values;
         dealii::FEInterfaceValues<dim> fe_interface_values;
-        std::vector<double>            phi;
       };
 
       struct UpwindCopy
       {
         std::vector<dealii::types::global_dof_index> indices;
         dealii::FullMatrix<double>                   matrix;
-        dealii::Vector<double>                       rhs;
         struct Face
         {
           std::vector<dealii::types::global_dof_index> indices;
@@ -101,27 +99,18 @@ namespace grainflow
         copy.indices.resize(n);
         cell->get_dof_indices(copy.indices);
         copy.matrix.reinit(n, n);
-        copy.rhs.reinit(n);
         copy.faces.clear();
-        scratch.phi.resize(cell_quadrature.size());
-        scratch.fe_values.get_function_values(ghosted_phi, scratch.phi);
         const auto &flow = flow_cache[cell->active_cell_index()].volume;
         for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
         {
-          const auto point = make_point(scratch.phi[q], flow[q], 0., {});
           const Tensor<1, dim> direction
             = kinetic.accumulation_direction(flow[q].pressure_gradient);
-          const double source = kinetic.fluctuation_term(point);
-          const double JxW    = scratch.fe_values.JxW(q);
+          const double JxW = scratch.fe_values.JxW(q);
           for (unsigned int i = 0; i < n; ++i)
-          {
-            const double v = scratch.fe_values.shape_value(i, q);
-            copy.rhs(i) += source * v * JxW;
-            if (assemble_operator)
-              for (unsigned int j = 0; j < n; ++j)
-                copy.matrix(i, j)
-                  += (direction * scratch.fe_values.shape_grad(j, q)) * v * JxW;
-          }
+            for (unsigned int j = 0; j < n; ++j)
+              copy.matrix(i, j)
+                += (direction * scratch.fe_values.shape_grad(j, q))
+                   * scratch.fe_values.shape_value(i, q) * JxW;
         }
       };
 
@@ -191,45 +180,52 @@ namespace grainflow
         }
       };
 
-      AffineConstraints<double> no_constraints;
-      no_constraints.close();
-      const auto copier = [&](const UpwindCopy &copy)
+      // the source, every time: int_K s v from the kept geometry
+      gather_cell_values(ghosted_phi);
+      for (const unsigned int k : owned_cells)
       {
-        if (!assemble_operator)
+        const CellGeometry &g = operator_geometry[k];
+        for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
         {
-          no_constraints.distribute_local_to_global(copy.rhs,
-                                                    copy.indices,
-                                                    rhs);
-          return;
+          const double source = kinetic.fluctuation_term(
+            make_point(cell_value(k, q), flow_cache[k].volume[q], 0., {}));
+          for (unsigned int i = 0; i < n; ++i)
+            rhs(g.dof_indices[i])
+              += source * volume_shape[q * n + i] * g.JxW[q];
         }
-        no_constraints.distribute_local_to_global(copy.matrix,
-                                                  copy.rhs,
-                                                  copy.indices,
-                                                  geometric_matrix,
-                                                  rhs);
-        for (const auto &face : copy.faces)
-          no_constraints.distribute_local_to_global(face.matrix,
-                                                    face.indices,
-                                                    geometric_matrix);
-      };
-      UpwindScratch<dim> scratch(mapping, fe, cell_quadrature, face_quadrature);
-      MeshWorker::mesh_loop(dofs.begin_active(),
-                            dofs.end(),
-                            cell_worker,
-                            copier,
-                            scratch,
-                            UpwindCopy(),
-                            assemble_operator
-                              ? MeshWorker::assemble_own_cells
-                                  | MeshWorker::assemble_boundary_faces
-                                  | MeshWorker::assemble_own_interior_faces_once
-                                  | MeshWorker::assemble_ghost_faces_once
-                              : MeshWorker::assemble_own_cells,
-                            boundary_worker,
-                            face_worker);
+      }
       rhs.compress(VectorOperation::add);
+
       if (assemble_operator)
       {
+        AffineConstraints<double> no_constraints;
+        no_constraints.close();
+        const auto copier = [&](const UpwindCopy &copy)
+        {
+          no_constraints.distribute_local_to_global(copy.matrix,
+                                                    copy.indices,
+                                                    geometric_matrix);
+          for (const auto &face : copy.faces)
+            no_constraints.distribute_local_to_global(face.matrix,
+                                                      face.indices,
+                                                      geometric_matrix);
+        };
+        UpwindScratch<dim> scratch(mapping,
+                                   fe,
+                                   cell_quadrature,
+                                   face_quadrature);
+        MeshWorker::mesh_loop(dofs.begin_active(),
+                              dofs.end(),
+                              cell_worker,
+                              copier,
+                              scratch,
+                              UpwindCopy(),
+                              MeshWorker::assemble_own_cells
+                                | MeshWorker::assemble_boundary_faces
+                                | MeshWorker::assemble_own_interior_faces_once
+                                | MeshWorker::assemble_ghost_faces_once,
+                              boundary_worker,
+                              face_worker);
         geometric_matrix.compress(VectorOperation::add);
         geometric_preconditioner
           = std::make_unique<LA::PreconditionIncompleteLU>();
@@ -261,79 +257,99 @@ namespace grainflow
       const KineticStressModel<dim> *kinetic = model.kinetic_stress.get();
       using Kind = typename KineticStressModel<dim>::Kind;
 
+      const unsigned int n = fe.n_dofs_per_cell();
       if (kinetic != nullptr && kinetic->kind() != Kind::prescribed)
       {
-        // sigma_k = rho_b <v'v'>, with rho_b from the current phi
-        std::vector<double> phi_values(cell_quadrature.size());
-        std::vector<double> w_values(cell_quadrature.size());
-        LA::MPI::Vector     w(owned_dofs, relevant_dofs, communicator);
-        const bool          geometric = kinetic->kind() == Kind::geometric;
+        // sigma_k = rho_b <v'v'>, with rho_b from the current phi, projected
+        // cellwise (the mass matrix is block diagonal)
+        LA::MPI::Vector w(owned_dofs, relevant_dofs, communicator);
+        const bool      geometric = kinetic->kind() == Kind::geometric;
         if (geometric)
           solve_geometric_fluctuations(w);
-        project_cellwise(
-          [&](const auto &cell, const unsigned int q, const auto &fe_values)
+        gather_cell_values(ghosted_phi);
+        LA::MPI::Vector owned(owned_dofs, communicator);
+        Vector<double>  rhs(n), local(n);
+        for (const unsigned int k : owned_cells)
+        {
+          const CellGeometry &g = operator_geometry[k];
+          rhs                   = 0.;
+          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
           {
-            if (q == 0)
-            {
-              fe_values.get_function_values(ghosted_phi, phi_values);
-              if (geometric)
-                fe_values.get_function_values(w, w_values);
-            }
             const auto point
-              = make_point(phi_values[q],
-                           flow_cache[cell->active_cell_index()].volume[q],
-                           0.,
-                           {});
-            return point.bulk_density
-                   * (geometric ? w_values[q]
-                                : kinetic->fluctuation_term(point));
-          },
-          kinetic_stress_field);
+              = make_point(cell_value(k, q), flow_cache[k].volume[q], 0., {});
+            double fluctuations = 0.;
+            if (geometric)
+              for (unsigned int i = 0; i < n; ++i)
+                fluctuations += volume_shape[q * n + i] * w(g.dof_indices[i]);
+            else
+              fluctuations = kinetic->fluctuation_term(point);
+            const double value = point.bulk_density * fluctuations * g.JxW[q];
+            for (unsigned int i = 0; i < n; ++i)
+              rhs(i) += value * volume_shape[q * n + i];
+          }
+          inverse_mass[k].vmult(local, rhs);
+          for (unsigned int i = 0; i < n; ++i)
+            owned(g.dof_indices[i]) = local(i);
+        }
+        owned.compress(VectorOperation::insert);
+        kinetic_stress_field = owned;
       }
 
-      // sigma_k and its gradient at every cached point
-      FEValues<dim>     fe_values(mapping,
-                              fe,
-                              cell_quadrature,
-                              update_values | update_gradients
-                                | update_quadrature_points);
-      FEFaceValues<dim> fe_face_values(mapping,
-                                       fe,
-                                       face_quadrature,
-                                       update_values | update_gradients
-                                         | update_quadrature_points);
-      const auto        fill = [&](const FEValuesBase<dim>     &values,
-                            std::vector<double>         &sigma,
-                            std::vector<Tensor<1, dim>> &gradient)
+      // sigma_k and its gradient at every kept point; the volume's shape
+      // gradients are kept times JxW (divided out here)
+      const auto fill = [&](const unsigned int                 k,
+                            const std::vector<double>         &shape,
+                            const std::vector<Tensor<1, dim>> &shape_grad,
+                            const std::vector<double>         *JxW,
+                            const std::vector<Point<dim>>     &points,
+                            std::vector<double>               &sigma,
+                            std::vector<Tensor<1, dim>>       &gradient)
       {
-        const unsigned int n_q = values.n_quadrature_points;
+        const unsigned int n_q = points.size();
         sigma.assign(n_q, 0.);
         gradient.assign(n_q, Tensor<1, dim>());
         if (kinetic == nullptr)
           return;
         if (kinetic->kind() == Kind::prescribed)
+        {
           for (unsigned int q = 0; q < n_q; ++q)
-            kinetic->prescribed_value(values.quadrature_point(q),
-                                      sigma[q],
-                                      gradient[q]);
-        else
-        {
-          values.get_function_values(kinetic_stress_field, sigma);
-          values.get_function_gradients(kinetic_stress_field, gradient);
+            kinetic->prescribed_value(points[q], sigma[q], gradient[q]);
+          return;
         }
-      };
-      for (const auto &cell : dofs.active_cell_iterators())
-        if (!cell->is_artificial())
+        const auto &indices = operator_geometry[k].dof_indices;
+        for (unsigned int q = 0; q < n_q; ++q)
         {
-          auto &data = kinetic_stress_cache[cell->active_cell_index()];
-          fe_values.reinit(cell);
-          fill(fe_values, data.volume, data.volume_gradient);
-          for (const unsigned int f : cell->face_indices())
+          const double scale = JxW == nullptr ? 1. : 1. / (*JxW)[q];
+          for (unsigned int i = 0; i < n; ++i)
           {
-            fe_face_values.reinit(cell, f);
-            fill(fe_face_values, data.faces[f], data.faces_gradient[f]);
+            const double s = kinetic_stress_field(indices[i]);
+            sigma[q] += shape[q * n + i] * s;
+            gradient[q] += scale * s * shape_grad[q * n + i];
           }
         }
+      };
+      for (unsigned int k = 0; k < operator_geometry.size(); ++k)
+      {
+        const CellGeometry &g = operator_geometry[k];
+        if (g.dof_indices.empty())
+          continue;
+        auto &data = kinetic_stress_cache[k];
+        fill(k,
+             volume_shape,
+             g.shape_grad_JxW,
+             &g.JxW,
+             g.points,
+             data.volume,
+             data.volume_gradient);
+        for (unsigned int f = 0; f < 2 * dim; ++f)
+          fill(k,
+               g.faces[f].shape,
+               g.faces[f].shape_grad,
+               nullptr,
+               g.faces[f].points,
+               data.faces[f],
+               data.faces_gradient[f]);
+      }
       if (kinetic != nullptr)
         ++stats.kinetic_stress_updates;
       phi_at_kinetic_stress = phi;

@@ -393,10 +393,12 @@ namespace grainflow
         /// bits on one rank as on several
         bool computed_here  = false;
         bool neighbor_owned = false;
-        /// N_i at the face's points, [q * n + i]
+        /// N_i and grad N_i at the face's points, [q * n + i]
         std::vector<double>                 shape;
+        std::vector<dealii::Tensor<1, dim>> shape_grad;
         std::vector<dealii::Tensor<1, dim>> normals;
         std::vector<double>                 JxW;
+        std::vector<dealii::Point<dim>>     points;
       };
       /// ... and of a cell: its DoFs, its points' weights and the
       /// gradients of its shape functions there
@@ -407,7 +409,9 @@ namespace grainflow
         /// grad N_i (x_q) JxW_q, [q * n + i]
         std::vector<dealii::Tensor<1, dim>> shape_grad_JxW;
         std::vector<dealii::Point<dim>>     points;
-        std::array<FaceGeometry, 2 * dim>   faces;
+        /// the cell's measure from its vertices (the penalty's h)
+        double                            measure = 0.;
+        std::array<FaceGeometry, 2 * dim> faces;
       };
       /// the operator's geometry of every owned and ghost cell
       void
@@ -416,6 +420,10 @@ namespace grainflow
       /// ghost cells
       void
       gather_cell_values(const LA::MPI::Vector &phi_ghosted);
+      /// phi's value at volume point q of the cell with index k, from the
+      /// values gathered last
+      double
+      cell_value(const unsigned int k, const unsigned int q) const;
       std::vector<CellGeometry> operator_geometry;
       /// active cell indices of the owned cells, in iteration order
       std::vector<unsigned int> owned_cells;
