@@ -56,7 +56,7 @@ namespace grainflow
         for (unsigned int q = 0; q < n_q; ++q)
           max_diffusivity
             = std::max(max_diffusivity,
-                       diffusivity_at(cell_value(k, q),
+                       diffusivity_at(value_at(k, volume_shape, q),
                                       flow_cache[k].volume[q],
                                       kinetic_stress_cache[k].volume[q]));
       ++stats.diffusion_assemblies;
@@ -90,7 +90,7 @@ namespace grainflow
           const auto  &flow  = flow_cache[k].volume[q];
           const double omega = weight(flow);
           const double D     = omega
-                           * diffusivity_at(cell_value(k, q),
+                           * diffusivity_at(value_at(k, volume_shape, q),
                                             flow,
                                             kinetic_stress_cache[k].volume[q]);
           const double *N  = &volume_shape[q * n];
@@ -131,14 +131,10 @@ namespace grainflow
           face_matrix = 0.;
           for (unsigned int q = 0; q < n_f; ++q)
           {
-            const auto &flow_minus = flow_cache[k].faces[f][q];
-            const auto &flow_plus  = flow_cache[k_plus].faces[f_plus][q];
-            double      values[2]  = {0., 0.};
-            for (unsigned int i = 0; i < n; ++i)
-            {
-              values[0] += face.shape[q * n + i] * cell_values[k * n + i];
-              values[1] += other.shape[q * n + i] * cell_values[k_plus * n + i];
-            }
+            const auto  &flow_minus = flow_cache[k].faces[f][q];
+            const auto  &flow_plus  = flow_cache[k_plus].faces[f_plus][q];
+            const double values[2]
+              = {value_at(k, face.shape, q), value_at(k_plus, other.shape, q)};
             const double D_minus
               = weight(flow_minus)
                 * diffusivity_at(values[0],

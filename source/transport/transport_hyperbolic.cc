@@ -144,15 +144,15 @@ namespace grainflow
 
     template <int dim>
     double
-    TransportSolver<dim>::cell_value(const unsigned int k,
-                                     const unsigned int q) const
+    TransportSolver<dim>::value_at(const unsigned int         k,
+                                   const std::vector<double> &shape,
+                                   const unsigned int         q) const
     {
-      const unsigned int n     = fe.n_dofs_per_cell();
-      const double      *v     = &cell_values[k * n];
-      const double      *shape = &volume_shape[q * n];
-      double             sum   = 0.;
+      const unsigned int n   = fe.n_dofs_per_cell();
+      const double      *v   = &cell_values[k * n];
+      double             sum = 0.;
       for (unsigned int i = 0; i < n; ++i)
-        sum += shape[i] * v[i];
+        sum += shape[q * n + i] * v[i];
       return sum;
     }
 
@@ -180,15 +180,6 @@ namespace grainflow
       const unsigned int n_f = face_quadrature.size();
       gather_cell_values(phi_ghosted);
       cell_residual.assign(cell_values.size(), 0.);
-      const auto value_at
-        = [&](const unsigned int k, const double *shape, const unsigned int q)
-      {
-        const double *v   = &cell_values[k * n];
-        double        sum = 0.;
-        for (unsigned int i = 0; i < n; ++i)
-          sum += shape[q * n + i] * v[i];
-        return sum;
-      };
 
       // Boundaries the mixture crosses (set_mixture_boundaries): what
       // flows out leaves at its value inside; what flows in brings back what
@@ -215,7 +206,7 @@ namespace grainflow
             {
               const double un = flow_here[q].velocity * face.normals[q];
               out[un > 0. ? 0 : 1]
-                += (un > 0. ? value_at(k, face.shape.data(), q) : -1.) * un
+                += (un > 0. ? value_at(k, face.shape, q) : -1.) * un
                    * weight(flow_here[q]) * face.JxW[q];
             }
           }
@@ -259,8 +250,8 @@ namespace grainflow
             = 0.5
               * (ks_minus.faces_gradient[f][q]
                  + ks_plus.faces_gradient[f_plus][q]);
-          const double cm = value_at(k, face.shape.data(), q);
-          const double cp = value_at(k_plus, other.shape.data(), q);
+          const double cm = value_at(k, face.shape, q);
+          const double cp = value_at(k_plus, other.shape, q);
           const double un = state.velocity * normal;
           const double vm
             = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
@@ -309,7 +300,7 @@ namespace grainflow
         const auto &kinetic = kinetic_stress_cache[k];
         for (unsigned int q = 0; q < n_q; ++q)
         {
-          const double         c     = value_at(k, volume_shape.data(), q);
+          const double         c     = value_at(k, volume_shape, q);
           const auto           point = make_point(c,
                                         flow[q],
                                         kinetic.volume[q],
@@ -350,7 +341,7 @@ namespace grainflow
             {
               const double un = flow_here[q].velocity * face.normals[q];
               const double flux
-                = (un > 0. ? outflow_scale * value_at(k, face.shape.data(), q)
+                = (un > 0. ? outflow_scale * value_at(k, face.shape, q)
                            : inflow_concentration)
                   * un * weight(flow_here[q]) * face.JxW[q];
               for (unsigned int i = 0; i < n; ++i)
@@ -627,8 +618,9 @@ namespace grainflow
     template void
     TransportSolver<2>::gather_cell_values(const LA::MPI::Vector &);
     template double
-    TransportSolver<2>::cell_value(const unsigned int,
-                                   const unsigned int) const;
+    TransportSolver<2>::value_at(const unsigned int,
+                                 const std::vector<double> &,
+                                 const unsigned int) const;
     template void
     TransportSolver<2>::assemble_hyperbolic_residual(const LA::MPI::Vector &,
                                                      const double,

@@ -187,8 +187,11 @@ namespace grainflow
         const CellGeometry &g = operator_geometry[k];
         for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
         {
-          const double source = kinetic.fluctuation_term(
-            make_point(cell_value(k, q), flow_cache[k].volume[q], 0., {}));
+          const double source
+            = kinetic.fluctuation_term(make_point(value_at(k, volume_shape, q),
+                                                  flow_cache[k].volume[q],
+                                                  0.,
+                                                  {}));
           for (unsigned int i = 0; i < n; ++i)
             rhs(g.dof_indices[i])
               += source * volume_shape[q * n + i] * g.JxW[q];
@@ -275,9 +278,11 @@ namespace grainflow
           rhs                   = 0.;
           for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
           {
-            const auto point
-              = make_point(cell_value(k, q), flow_cache[k].volume[q], 0., {});
-            double fluctuations = 0.;
+            const auto point        = make_point(value_at(k, volume_shape, q),
+                                          flow_cache[k].volume[q],
+                                          0.,
+                                          {});
+            double     fluctuations = 0.;
             if (geometric)
               for (unsigned int i = 0; i < n; ++i)
                 fluctuations += volume_shape[q * n + i] * w(g.dof_indices[i]);

@@ -420,10 +420,13 @@ namespace grainflow
       /// ghost cells
       void
       gather_cell_values(const LA::MPI::Vector &phi_ghosted);
-      /// phi's value at volume point q of the cell with index k, from the
-      /// values gathered last
+      /// phi at point q of the cell with index k, from the values gathered
+      /// last and the shape values `shape` ([q * n + i]: volume_shape or a
+      /// face's)
       double
-      cell_value(const unsigned int k, const unsigned int q) const;
+                                value_at(const unsigned int         k,
+                                         const std::vector<double> &shape,
+                                         const unsigned int         q) const;
       std::vector<CellGeometry> operator_geometry;
       /// active cell indices of the owned cells, in iteration order
       std::vector<unsigned int> owned_cells;
