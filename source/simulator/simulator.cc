@@ -151,6 +151,16 @@ namespace grainflow
       // the species' mass only where div(f u) = 0: flows along the lines
       // of constant f, as in the fully developed chutes; a prescribed
       // (kinematic) flow or one with a free surface crosses them
+      // the ALE step keeps a uniform mixture uniform in the split scheme's
+      // explicit stages (TransportSolver::mesh_moved); IMEX's implicit
+      // stages would need the mass at each stage's time in their matrix
+      require_input(
+        !(transported && free_surface_geometry)
+          || transport_parameters.time_integration
+               == transport::TransportParameters::TimeIntegration::split,
+        "Transport/Time integration",
+        "a free surface moves the transport's mesh, which needs "
+        "the split time integration");
       require_input(!(transported && mixture.dilatancy)
                       || !(the_scene->prescribed_flow()
                            || free_surface_geometry),
@@ -410,20 +420,23 @@ namespace grainflow
     Simulator<dim>::advance_flow(RunSummary &summary)
     {
       typename FlowStepper<dim>::Hooks hooks;
+      const double                     start = time_control->time();
       if (transport && free_surface)
       {
         hooks.before_motion = [&]()
         {
           transport->prepare_for_mesh_motion();
         };
-        // phi's cells follow the mesh to the middle of the step, where the
-        // transport takes it (FreeSurfaceMesh::mid_step_mapping);
-        // finish_ale_transport() carries it to the new mesh
+        // the transport's operator on the middle of the step
+        // (FreeSurfaceMesh::mid_step_mapping), its masses linear between
+        // the step's ends; finish_ale_transport() puts it on the new mesh
         hooks.after_step = [&]()
         {
           free_surface->mid_step_mapping(transport_mapping,
                                          dealii::MappingQ<dim>(2));
-          transport->mesh_moved();
+          transport->mesh_moved(dealii::MappingQ<dim>(2),
+                                start,
+                                time_control->time());
         };
       }
       // the run ends here: keep the surface's history up to the failure
@@ -489,9 +502,8 @@ namespace grainflow
     void
     Simulator<dim>::finish_ale_transport()
     {
-      transport->prepare_for_mesh_motion();
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
-      transport->mesh_moved();
+      transport->mesh_motion_finished();
     }
 
 

@@ -131,7 +131,9 @@ namespace grainflow
         flow_field   = std::make_unique<transport::MeshRelativeFlowField<dim>>(
           *solved_field,
           free_surface->dof_handler(),
-          free_surface->mesh_velocity());
+          free_surface->mesh_velocity(),
+          flow->mapping(),
+          transport_mapping);
       }
       const auto write_fields = [&](const double time, const unsigned int index)
       {
@@ -248,6 +250,15 @@ namespace grainflow
       double time = 0., flow_time = 0.,
              next_sample = output_parameters.sampling_interval;
       unsigned int step = 0, output_index = 0;
+      const auto   sample_when_due = [&]()
+      {
+        if (time >= next_sample * (1. - 1e-12)
+            || time >= time_stepping.end_time * (1. - 1e-12))
+        {
+          sample(time);
+          next_sample = time + output_parameters.sampling_interval;
+        }
+      };
       while (time < time_stepping.end_time * (1. - 1e-12))
       {
         // Quasi-steady flow: the transport steps on its own (CFL) step and
@@ -273,12 +284,10 @@ namespace grainflow
           transport->advance(time, dt);
           time += dt;
           ++step;
-          if (time >= next_sample * (1. - 1e-12)
-              || time >= time_stepping.end_time * (1. - 1e-12))
-          {
-            sample(time);
-            next_sample = time + output_parameters.sampling_interval;
-          }
+          // on a moving mesh the samples wait for the step's end mesh, on
+          // which phi's coefficients are (mesh_moved())
+          if (!free_surface)
+            sample_when_due();
           if (step % output_parameters.interval == 0)
           {
             write_fields(time, ++output_index);
@@ -295,7 +304,10 @@ namespace grainflow
           }
         } while (time < advance_to * (1. - 1e-12));
         if (free_surface)
+        {
           finish_ale_transport();
+          sample_when_due();
+        }
       }
       // the fields at the end need the flow's cache on the final mesh
       if (free_surface)

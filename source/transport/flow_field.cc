@@ -189,6 +189,23 @@ namespace grainflow
 
 
     template <int dim>
+    MeshRelativeFlowField<dim>::MeshRelativeFlowField(
+      const FlowField<dim>          &flow,
+      const dealii::DoFHandler<dim> &mesh_dofs,
+      const LA::MPI::Vector         &mesh_velocity,
+      const dealii::Mapping<dim>    &flow_mapping,
+      const dealii::Mapping<dim>    &transport_mapping)
+        : flow(flow)
+        , mesh_dofs(mesh_dofs)
+        , mesh_velocity(mesh_velocity)
+        , flow_mapping(&flow_mapping)
+        , transport_mapping(&transport_mapping)
+    {
+    }
+
+
+
+    template <int dim>
     void
     MeshRelativeFlowField<dim>::evaluate(
       const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
@@ -212,6 +229,27 @@ namespace grainflow
       std::vector<Tensor<1, dim>> w(reference_points.size());
       fe_values[FEValuesExtractors::Vector(0)]
         .get_function_values(mesh_velocity, w);
+      if (flow_mapping != nullptr)
+      {
+        FEValues<dim> &from = pool.get(*flow_mapping,
+                                       mesh_dofs.get_fe(),
+                                       reference_points,
+                                       update_jacobians);
+        FEValues<dim> &to   = pool.get(*transport_mapping,
+                                     mesh_dofs.get_fe(),
+                                     reference_points,
+                                     update_jacobians);
+        from.reinit(mesh_cell);
+        to.reinit(mesh_cell);
+        for (unsigned int q = 0; q < w.size(); ++q)
+        {
+          const Tensor<2, dim> J_f(from.jacobian(q)), J_t(to.jacobian(q));
+          const double         ratio = determinant(J_f) / determinant(J_t);
+          states[q].velocity
+            = ratio * (J_t * (invert(J_f) * states[q].velocity));
+          states[q].divergence *= ratio;
+        }
+      }
       for (unsigned int q = 0; q < w.size(); ++q)
         states[q].velocity -= w[q];
     }

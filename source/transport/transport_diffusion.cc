@@ -181,6 +181,20 @@ namespace grainflow
                                          LA::MPI::Vector       &x,
                                          const LA::MPI::Vector &b)
     {
+      // 1^T K = 0 (no boundary terms), so the exact x has 1^T M x = 1^T b
+      solve_implicit(a_dt, x, b, shape_masses, b * ones);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::solve_implicit(const double           a_dt,
+                                         LA::MPI::Vector       &x,
+                                         const LA::MPI::Vector &b,
+                                         const LA::MPI::Vector &masses,
+                                         const double           target)
+    {
       using namespace dealii;
       TimerOutput::Scope scope(timer, "transport: diffusion solve");
       // A = M + a dt K. The AMG of A is reused while a dt stays within 25%
@@ -205,10 +219,8 @@ namespace grainflow
       ++stats.diffusion_solves;
       stats.diffusion_iterations += control.last_step();
 
-      // 1^T K = 0 (no boundary terms), so the exact x has 1^T M x = 1^T b;
-      // the constant shift removes what the iteration left of it.
-      const double shift
-        = (b * ones - shape_masses * x) / (shape_masses * ones);
+      // the constant shift removes what the iteration left of the mass
+      const double shift = (target - masses * x) / (masses * ones);
       x.add(shift, ones);
     }
 
@@ -290,8 +302,28 @@ namespace grainflow
       }
       LA::MPI::Vector &rhs = work[3];
       mass_matrix.vmult(rhs, phi);
-      solve_implicit(interval, phi, rhs);
-      apply_limiter(phi);
+      if (motion)
+      {
+        // K on the motion's middle, the mass that is kept the end's: the
+        // shift restores M(end) 1 . phi to its value before the solve (the
+        // solve alone keeps the middle's, which differs at second order in
+        // the motion)
+        CellMasses &at_end = stage_masses[1];
+        masses_at(end, at_end);
+        LA::MPI::Vector &masses = work[4];
+        for (const unsigned int k : owned_cells)
+          for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+            masses(operator_geometry[k].dof_indices[i])
+              = at_end.shape_integrals[k](i);
+        masses.compress(dealii::VectorOperation::insert);
+        solve_implicit(interval, phi, rhs, masses, masses * phi);
+        apply_limiter(phi, at_end.shape_integrals, at_end.volumes);
+      }
+      else
+      {
+        solve_implicit(interval, phi, rhs);
+        apply_limiter(phi);
+      }
       update_ghosts();
       refresh_kinetic_stress();
     }
@@ -304,6 +336,12 @@ namespace grainflow
     TransportSolver<2>::solve_implicit(const double,
                                        LA::MPI::Vector &,
                                        const LA::MPI::Vector &);
+    template void
+    TransportSolver<2>::solve_implicit(const double,
+                                       LA::MPI::Vector &,
+                                       const LA::MPI::Vector &,
+                                       const LA::MPI::Vector &,
+                                       const double);
     template void
     TransportSolver<2>::imex_step(const double, const double);
     template void

@@ -406,19 +406,8 @@ namespace grainflow
       const std::vector<dealii::FullMatrix<double>> &blocks,
       LA::MPI::Vector                               &rate) const
     {
-      using namespace dealii;
-      const unsigned int n = fe.n_dofs_per_cell();
-      Vector<double>     local(n), result(n);
-      for (const unsigned int k : owned_cells)
-      {
-        const auto &indices = operator_geometry[k].dof_indices;
-        for (unsigned int i = 0; i < n; ++i)
-          local(i) = rate(indices[i]);
-        blocks[k].vmult(result, local);
-        for (unsigned int i = 0; i < n; ++i)
-          rate(indices[i]) = result(i);
-      }
-      rate.compress(VectorOperation::insert);
+      // each cell's values are read before its results are written
+      apply_blocks(blocks, rate, rate);
     }
 
 
@@ -426,6 +415,18 @@ namespace grainflow
     template <int dim>
     void
     TransportSolver<dim>::apply_limiter(LA::MPI::Vector &phi_owned)
+    {
+      apply_limiter(phi_owned, weighted_shape_integrals, weighted_volumes);
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::apply_limiter(
+      LA::MPI::Vector                           &phi_owned,
+      const std::vector<dealii::Vector<double>> &integrals,
+      const std::vector<double>                 &volumes)
     {
       using namespace dealii;
       if (!parameters.limiter)
@@ -442,8 +443,7 @@ namespace grainflow
         const auto &indices = operator_geometry[k].dof_indices;
         for (unsigned int i = 0; i < n; ++i)
           local(i) = phi_owned(indices[i]);
-        const double average
-          = (local * weighted_shape_integrals[k]) / weighted_volumes[k];
+        const double average = (local * integrals[k]) / volumes[k];
         limiter_shape_values.vmult(values, local);
         const double lower = *std::min_element(values.begin(), values.end());
         const double upper = *std::max_element(values.begin(), values.end());
@@ -530,6 +530,11 @@ namespace grainflow
                                         const double time_step)
     {
       using namespace dealii;
+      if (motion)
+      {
+        explicit_step_on_moving_mesh(time, time_step);
+        return;
+      }
       TimerOutput::Scope scope(timer, "transport: explicit step");
       // SSP-RK3 (Shu & Osher 1988), the limiter after every stage: each
       // stage is a convex combination of forward-Euler steps, so the
@@ -633,6 +638,11 @@ namespace grainflow
       LA::MPI::Vector &) const;
     template void
     TransportSolver<2>::apply_limiter(LA::MPI::Vector &);
+    template void
+    TransportSolver<2>::apply_limiter(
+      LA::MPI::Vector &,
+      const std::vector<dealii::Vector<double>> &,
+      const std::vector<double> &);
     template double
     TransportSolver<2>::stable_time_step() const;
     template void

@@ -148,7 +148,6 @@ namespace grainflow
 
       ones.reinit(owned_dofs, communicator);
       ones = 1.;
-      moments.reinit(owned_dofs, communicator);
       mixed_moments.reinit(owned_dofs, communicator);
       compute_cell_geometry();
       const unsigned int n = fe.n_dofs_per_cell();
@@ -316,39 +315,6 @@ namespace grainflow
       mixture_boundaries = boundaries;
       if (!operator_geometry.empty())
         compute_operator_geometry();
-    }
-
-
-
-    template <int dim>
-    void
-    TransportSolver<dim>::prepare_for_mesh_motion()
-    {
-      moments = phi;
-      apply_cell_blocks(cell_mass, moments);
-    }
-
-
-
-    template <int dim>
-    void
-    TransportSolver<dim>::mesh_moved()
-    {
-      geometric_preconditioner.reset();
-      // The ALE form of (T1) for a basis that moves with the cells is
-      // d/dt (M phi) = R(phi; u - w), w the mesh velocity: the change of
-      // M over the step is applied here, R with u - w on the moved cells
-      // by the steps that follow (a mesh-frozen splitting: first order in
-      // the mesh motion per step, exactly conservative cell by cell). A
-      // cell that shrank holds its mass in less volume, so its average may
-      // leave [0, 1] by about dt |div w| until the step's div w term
-      // brings it back; the limiter keeps the point values at the average.
-      compute_cell_geometry();
-      phi = moments;
-      apply_inverse_mass(phi);
-      apply_limiter(phi);
-      update_ghosts();
-      have_flow = false;
     }
 
 

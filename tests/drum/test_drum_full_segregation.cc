@@ -39,34 +39,44 @@ namespace
 // No segregation velocity (b_k = b_c = 0: S3's diffusion only) between
 // identical species: phi = 1/2 is a steady state of T1, so what moves it is
 // the scheme. Over the first second the surface avalanches from 30 degrees
-// and the mesh moves the most. Measured (216 cells): phi in [0.483, 0.546],
-// the bins under the surface within 0.025 of 1/2 (the surface's inflow
-// brings back phi at S_out / Q_in, 1/2 only when Q_in = Q_out), mass of phi
-// kept to 2e-16. Before the step was taken on the
-// mid-step mesh and the surface let the mixture through, the bins were off
-// by 0.31.
+// and the mesh moves the most. The budget is the accuracy target
+// for S(t), 2 % of it, taken at seed 003 Table 3's S_f = 0.40 for D2: a
+// uniform mixture must not show more segregation than that, at the shipped
+// 0.01 s flow step and at 0.04 s with the surface sub-cycled. The mass of
+// phi is kept to round-off (every step conserves it exactly).
 TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
 {
-  const auto s
-    = run_full("uniform on the moving mesh",
-               "prm/drum_size_segregation_full.prm",
-               "1",
-               set_entry("Mixture/Particle diameters", "2e-3, 2e-3")
-                 + set_entry("Segregation/Kinetic stress partition/b_k", "0")
-                 + set_entry("Segregation/Diffusion/Model", "closure")
-                 + set_entry("Output/Sampling interval", "0.1"));
-  double deviation = 0.;
-  for (const auto &sample : s.segregation)
-    for (const double b : sample.bins)
-      deviation = std::max(deviation, std::abs(b - 0.5));
-  std::cout << "uniform on the moving mesh: max |bin - 1/2| = " << deviation
-            << std::endl;
-  // the surface has moved: the start-up avalanche lowers the angle
-  EXPECT_LT(s.free_surface.back().angle, 29.5);
-  const double mass_0 = s.segregation.front().mass;
-  for (const auto &sample : s.segregation)
-    EXPECT_NEAR(sample.mass, mass_0, 1e-12 * mass_0);
-  EXPECT_LT(deviation, 0.03);
+  constexpr double budget = 0.02 * 0.40;
+  for (const std::string step : {"0.01", "0.04"})
+  {
+    const auto s
+      = run_full("uniform on the moving mesh, flow step " + step + " s",
+                 "prm/drum_size_segregation_full.prm",
+                 "1",
+                 set_entry("Mixture/Particle diameters", "2e-3, 2e-3")
+                   + set_entry("Segregation/Kinetic stress partition/b_k", "0")
+                   + set_entry("Segregation/Diffusion/Model", "closure")
+                   + set_entry("Output/Sampling interval", "0.1")
+                   + set_entry("Time stepping/Time step", step)
+                   + set_entry("Time stepping/Surface sub-cycling",
+                               step == "0.01" ? "false" : "true"));
+    double deviation = 0., largest_S = 0.;
+    for (const auto &sample : s.segregation)
+    {
+      largest_S = std::max(largest_S, sample.segregation_index);
+      for (const double b : sample.bins)
+        deviation = std::max(deviation, std::abs(b - 0.5));
+    }
+    std::cout << "uniform on the moving mesh, flow step " << step
+              << " s: max |bin - 1/2| = " << deviation
+              << ", largest S = " << largest_S << std::endl;
+    // the surface has moved: the start-up avalanche lowers the angle
+    EXPECT_LT(s.free_surface.back().angle, 29.5);
+    const double mass_0 = s.segregation.front().mass;
+    for (const auto &sample : s.segregation)
+      EXPECT_NEAR(sample.mass, mass_0, 1e-12 * mass_0);
+    EXPECT_LT(largest_S, budget);
+  }
 }
 
 

@@ -391,14 +391,14 @@ namespace
     {
       c.solver->prepare_for_mesh_motion();
       mesh.advance(*rotation, dt);
-      // the step on the mesh at its middle, then phi onto the new mesh
+      // the operator on the mesh at the step's middle, the masses linear
+      // between its ends, then the geometry of the new mesh
       mesh.mid_step_mapping(c.mapping, dealii::MappingQ<2>(1));
-      c.solver->mesh_moved();
+      c.solver->mesh_moved(dealii::MappingQ<2>(1), k * dt, (k + 1) * dt);
       c.solver->set_flow(relative);
       c.run_to((k + 1) * dt);
-      c.solver->prepare_for_mesh_motion();
       c.mapping.initialize(dealii::MappingQ<2>(1), c.triangulation);
-      c.solver->mesh_moved();
+      c.solver->mesh_motion_finished();
     }
     const auto bounds = c.solver->bounds();
     return {(c.solver->total_mass() - mass_0) / mass_0,

@@ -141,21 +141,38 @@ namespace grainflow
     };
 
     /**
-     * A flow seen from a moving mesh (ALE, issue 4): the velocity of `flow`
-     * minus the mesh velocity w, the rest unchanged. On cells that move
-     * with w, phi is carried across their faces by u - w (the ALE form of
-     * T1, see TransportSolver::mesh_moved()); at a free surface that moves
-     * with the grains (u - w) . n vanishes, as the zero-flux condition
-     * there assumes. w is a finite-element field on the same triangulation
-     * (ghosted), evaluated at the same reference points.
+     * A flow seen from a moving mesh (ALE): the velocity of `flow` minus the
+     * mesh velocity w, the rest unchanged. On cells that move with w, phi
+     * is carried across their faces by u - w (the ALE form of T1, see
+     * TransportSolver::mesh_moved()). w is a finite-element field on the
+     * same triangulation (ghosted), evaluated at the same reference points.
+     *
+     * A flow solved on another placement of the cells (`flow_mapping`, the
+     * mesh at the end of the step, while the transport takes the middle,
+     * `transport_mapping`) is carried to the transport's cells by the
+     * contravariant Piola map u -> (det J_t / det J_f)^-1 J_t J_f^-1 u,
+     * which keeps each face's flux u . n ds and scales div u by
+     * det J_f / det J_t: the flux of a discretely divergence-free u through
+     * the surface stays what the solve made it. Read on the transport's
+     * cells unmapped, the end mesh's u has a divergence there of the order
+     * of the step's mesh motion times grad u, and the surface's in- and
+     * outflow of the mixture differ by up to 40 % of either in the drum's
+     * start-up avalanche (doc/scenes/drum.md).
      */
     template <int dim>
     class MeshRelativeFlowField : public FlowField<dim>
     {
     public:
+      /// `flow` evaluated at the transport's own points (a prescribed one)
       MeshRelativeFlowField(const FlowField<dim>          &flow,
                             const dealii::DoFHandler<dim> &mesh_dofs,
                             const LA::MPI::Vector         &mesh_velocity);
+      /// `flow`'s values belong to the cells placed by `flow_mapping`
+      MeshRelativeFlowField(const FlowField<dim>          &flow,
+                            const dealii::DoFHandler<dim> &mesh_dofs,
+                            const LA::MPI::Vector         &mesh_velocity,
+                            const dealii::Mapping<dim>    &flow_mapping,
+                            const dealii::Mapping<dim>    &transport_mapping);
 
       void
       evaluate(
@@ -168,6 +185,8 @@ namespace grainflow
       const FlowField<dim>          &flow;
       const dealii::DoFHandler<dim> &mesh_dofs;
       const LA::MPI::Vector         &mesh_velocity;
+      const dealii::Mapping<dim>    *flow_mapping      = nullptr;
+      const dealii::Mapping<dim>    *transport_mapping = nullptr;
       mutable FEValuesPool<dim>      pool;
     };
   } // namespace transport

@@ -24,6 +24,7 @@
 #include <array>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace grainflow
@@ -116,17 +117,35 @@ namespace grainflow
       set_mixture_boundaries(
         const std::vector<dealii::types::boundary_id> &boundaries);
 
-      /// A mesh that moves (ALE, issue 4), in two calls. Before the
-      /// vertices move: keep each cell's moments M_K phi_K (M_K its mass
-      /// matrix, the basis moving with the cell).
+      /**
+       * A mesh that moves over [start, end] (ALE), in three calls. The
+       * basis moves with the cells, so (T1) reads d/dt (M(t) phi) =
+       * R(phi; u - w) with w the mesh velocity, and phi's coefficients
+       * change only through R.
+       *
+       * prepare_for_mesh_motion(), before the vertices move: keep each
+       * cell's weights at the start.
+       */
       void
       prepare_for_mesh_motion();
-      /// After they have moved and the mapping follows them: recompute the
-      /// cells' geometry and take phi_K = M_K(new)^{-1} (M_K(old) phi_K),
-      /// so every cell keeps its mass of phi exactly; set_flow() must
-      /// follow, with the flow relative to the mesh (MeshRelativeFlowField).
+      /**
+       * After they have moved, with the mapping at the middle of the
+       * motion (where R is taken) and `end_mapping` at its end: M(t) is
+       * linear in t between the start's and the end's. For linear vertex
+       * paths the midpoint rule is exact for the area a cell sweeps (the
+       * discrete geometric conservation law), so a uniform phi has
+       * M(t) phi = phi M(t) 1 at every stage and stays uniform. set_flow()
+       * must follow, with the flow relative to the mesh
+       * (MeshRelativeFlowField). Needs the split time integration.
+       */
       void
-      mesh_moved();
+      mesh_moved(const dealii::Mapping<dim> &end_mapping,
+                 const double                start,
+                 const double                end);
+      /// With the mapping at the end of the motion: the cells' geometry
+      /// there (phi's coefficients are already the end's).
+      void
+      mesh_motion_finished();
 
       /// A volume source s(x, t) of (T1) (manufactured solutions, T3).
       void
@@ -264,11 +283,23 @@ namespace grainflow
       /// volumes on the mapping's current points
       void
       compute_cell_geometry();
+      /// Zhang-Shu's scaling about the cell averages that keep the
+      /// omega-weighted integral (or the integral with the shape functions'
+      /// `integrals` and the cells' `volumes`, a moving mesh's at one time)
       void
       apply_limiter(LA::MPI::Vector &phi);
+      void
+      apply_limiter(LA::MPI::Vector                           &phi,
+                    const std::vector<dealii::Vector<double>> &integrals,
+                    const std::vector<double>                 &volumes);
       /// SSP-RK3 in Shu-Osher form: D = 0
       void
       explicit_step(const double time, const double time_step);
+      /// ... on a moving mesh: each stage's forward-Euler step as
+      /// M(t_b) phi_b = M(t_a) phi_a + dt R(phi_a), the limiter with the
+      /// averages at t_b
+      void
+      explicit_step_on_moving_mesh(const double time, const double time_step);
       /// IMEX ARS(2,3,2): D > 0
       void
       imex_step(const double time, const double time_step);
@@ -288,6 +319,14 @@ namespace grainflow
       solve_implicit(const double           a_dt,
                      LA::MPI::Vector       &x,
                      const LA::MPI::Vector &b);
+      /// the same, the shift taken for the integrals `masses` of the shape
+      /// functions and the mass `target` (a moving mesh's at the end)
+      void
+      solve_implicit(const double           a_dt,
+                     LA::MPI::Vector       &x,
+                     const LA::MPI::Vector &b,
+                     const LA::MPI::Vector &masses,
+                     const double           target);
 
       void
       update_ghosts();
@@ -340,8 +379,38 @@ namespace grainflow
 
       std::vector<dealii::FullMatrix<double>> cell_mass;
       std::vector<dealii::FullMatrix<double>> inverse_mass;
-      /// M phi kept by prepare_for_mesh_motion()
-      LA::MPI::Vector moments;
+      /// The cells' mass blocks, their inverses, shape integrals and
+      /// volumes at one time of a mesh motion.
+      struct CellMasses
+      {
+        std::vector<dealii::FullMatrix<double>> mass;
+        std::vector<dealii::FullMatrix<double>> inverse;
+        std::vector<dealii::Vector<double>>     shape_integrals;
+        std::vector<double>                     volumes;
+      };
+      /// The motion under way: its interval and each owned cell's JxW at
+      /// the volume points at its start and end (omega = 1: dilatancy is
+      /// not allowed with a free surface).
+      struct MeshMotion
+      {
+        double                           start = 0.;
+        double                           end   = 0.;
+        std::vector<std::vector<double>> JxW_start;
+        std::vector<std::vector<double>> JxW_end;
+      };
+      std::optional<MeshMotion> motion;
+      /// the JxW kept by prepare_for_mesh_motion()
+      std::vector<std::vector<double>> JxW_before_motion;
+      /// M(t) of the motion under way, linear between its ends
+      void
+      masses_at(const double time, CellMasses &masses) const;
+      /// result <- B input for a block-diagonal B given cell by cell
+      /// (`result` may be `input`)
+      void
+      apply_blocks(const std::vector<dealii::FullMatrix<double>> &blocks,
+                   const LA::MPI::Vector                         &input,
+                   LA::MPI::Vector                               &result) const;
+      std::array<CellMasses, 3> stage_masses;
       /// integral of phi (1 - phi) v per dof (assemble_hyperbolic_residual)
       LA::MPI::Vector mixed_moments;
       /// integral of each shape function over each owned cell, and the
