@@ -10,6 +10,7 @@
 #include <deal.II/numerics/vector_tools.h>
 
 #include <grainflow/core/input_error.h>
+#include <grainflow/flow/bdf2_error_estimate.h>
 #include <grainflow/flow/flow_solver.h>
 
 #include <cmath>
@@ -333,9 +334,15 @@ namespace grainflow
                     "Flow solver/Inertia",
                     "transient flow needs inertia");
       current_time_step = time_step;
-      // what a failed step goes back to
-      const LA::MPI::BlockVector start(current_solution),
-        start_old(old_solution), start_older(older_solution);
+      // what a failed or rejected step goes back to
+      step_start.current            = current_solution;
+      step_start.old                = old_solution;
+      step_start.older              = older_solution;
+      step_start.oldest             = oldest_solution;
+      step_start.previous_time_step = previous_time_step;
+      step_start.older_time_step    = older_time_step;
+      step_start.n_time_steps       = n_time_steps;
+      step_start.history            = history;
       // variable-step BDF2 (BDF1 on the first step)
       if (n_time_steps == 0)
       {
@@ -357,6 +364,7 @@ namespace grainflow
         bdf_coefficients[0] = (1. + 2. * omega) / (time_step * (1. + omega));
         bdf_coefficients[1] = -(1. + omega) / time_step;
         bdf_coefficients[2] = omega * omega / (time_step * (1. + omega));
+        oldest_solution     = older_solution;
         older_solution      = old_solution;
       }
       old_solution = ghosted_solution;
@@ -387,15 +395,58 @@ namespace grainflow
       }
       catch (const NumericalFailure &)
       {
-        current_solution = start;
-        ghosted_solution = current_solution;
-        old_solution     = start_old;
-        older_solution   = start_older;
+        reject_last_step();
         throw;
       }
+      if (history >= 3)
+        stats.time_error = time_error_estimate(time_step);
+      older_time_step    = previous_time_step;
       previous_time_step = time_step;
       ++n_time_steps;
+      history = std::min(history + 1, 3u);
       return stats;
+    }
+
+
+
+    template <int dim>
+    void
+    FlowSolver<dim>::reject_last_step()
+    {
+      current_solution   = step_start.current;
+      ghosted_solution   = current_solution;
+      old_solution       = step_start.old;
+      older_solution     = step_start.older;
+      oldest_solution    = step_start.oldest;
+      previous_time_step = step_start.previous_time_step;
+      older_time_step    = step_start.older_time_step;
+      n_time_steps       = step_start.n_time_steps;
+      history            = step_start.history;
+    }
+
+
+
+    template <int dim>
+    double
+    FlowSolver<dim>::time_error_estimate(const double h) const
+    {
+      const Bdf2ErrorEstimate estimate
+        = bdf2_error_estimate(h, previous_time_step, older_time_step);
+      const LA::MPI::Vector &u = current_solution.block(0);
+      LA::MPI::Vector        difference(u), level(u);
+      level = old_solution.block(0);
+      difference.add(-estimate.predictor[0], level);
+      level = older_solution.block(0);
+      difference.add(-estimate.predictor[1], level);
+      level = oldest_solution.block(0);
+      difference.add(-estimate.predictor[2], level);
+      // relative l2 over the velocity DoFs (an RMS norm, as ODE codes
+      // take): the max norm is held by a few nodes next to the contact
+      // points, whose paths are not smooth in time (doc/scenes/drum.md,
+      // "Adaptive steps")
+      const double scale = u.l2_norm();
+      return scale > 0. ? estimate.factor * difference.l2_norm() / scale
+                        : std::numeric_limits<double>::quiet_NaN();
     }
 
 
@@ -410,6 +461,10 @@ namespace grainflow
     FlowSolver<2>::solve_nonlinear(const double,
                                    const bool,
                                    NonlinearSolveStatistics &);
+    template void
+    FlowSolver<2>::reject_last_step();
+    template double
+    FlowSolver<2>::time_error_estimate(const double) const;
     template NonlinearSolveStatistics
     FlowSolver<2>::solve_steady();
     template NonlinearSolveStatistics

@@ -94,6 +94,7 @@ namespace grainflow
       solution_constraints.distribute(current_solution);
       ghosted_solution = current_solution;
       n_time_steps     = 0;
+      history          = 1;
     }
 
 
@@ -134,6 +135,8 @@ namespace grainflow
       ghosted_solution = current_solution;
       old_solution     = transferred[1];
       older_solution   = transferred[2];
+      // the error estimate's third level is not carried over
+      history = std::min(history, 2u);
     }
 
 
@@ -170,6 +173,7 @@ namespace grainflow
                               mpi_communicator);
       old_solution.reinit(ghosted_solution);
       older_solution.reinit(ghosted_solution);
+      oldest_solution.reinit(ghosted_solution);
     }
 
 

@@ -68,6 +68,22 @@ namespace grainflow
                                    free_surface->mesh_velocity());
           }
           solves.push_back(flow.solve_time_step(dt));
+          const double error = solves.back().time_error;
+          if (!time_control.accurate(dt, error))
+          {
+            // too large an error: back to the start of the step, smaller
+            flow.reject_last_step();
+            if (free_surface)
+            {
+              free_surface->undo_last_step();
+              flow.mesh_moved();
+            }
+            ++rejected;
+            pcout << "  step rejected (error estimate " << error
+                  << "); retrying with dt = "
+                  << time_control.next_step(flow_limit) << " s" << std::endl;
+            continue;
+          }
         }
         catch (const NumericalFailure &failure)
         {
@@ -90,7 +106,7 @@ namespace grainflow
                 << time_control.next_step(flow_limit) << " s" << std::endl;
           continue;
         }
-        time_control.accept(dt);
+        time_control.accept(dt, solves.back().time_error);
         if (hooks.after_step)
           hooks.after_step();
         return dt;

@@ -2,6 +2,7 @@
 #include <grainflow/simulator/time_control.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace grainflow
 {
@@ -57,6 +58,19 @@ namespace grainflow
         "Courant number, with the velocity the step starts from held (its "
         "explicit step is cheap, the flow solve is not).");
       prm.declare_entry(
+        "Time step error tolerance",
+        "0",
+        Patterns::Double(0.),
+        "Adaptive steps: the flow's local error estimate per step (Milne's "
+        "device for BDF2 against a quadratic predictor, ||e_u|| / ||u|| in "
+        "l2 over the velocity DoFs) "
+        "is held to this; a step above it is rejected and retried smaller. "
+        "Time step is then the first step. 0: fixed steps of Time step.");
+      prm.declare_entry("Maximum time step",
+                        "0",
+                        Patterns::Double(0.),
+                        "The largest adaptive step, in s (0: no limit).");
+      prm.declare_entry(
         "Steady-state refinements",
         "0",
         Patterns::Integer(0),
@@ -85,6 +99,8 @@ namespace grainflow
       p.steady_state_refinements = prm.get_integer("Steady-state refinements");
       p.surface_courant_number   = prm.get_double("Surface Courant number");
       p.surface_subcycling       = prm.get_bool("Surface sub-cycling");
+      p.error_tolerance          = prm.get_double("Time step error tolerance");
+      p.maximum_time_step        = prm.get_double("Maximum time step");
       prm.leave_subsection();
       require_input(p.steady_state_refinements == 0
                       || (!p.steady && p.steady_state_tolerance > 0.),
@@ -160,11 +176,62 @@ namespace grainflow
 
 
 
+    bool
+    TimeControl::adaptive() const
+    {
+      return parameters.error_tolerance > 0.;
+    }
+
+
+
+    namespace
+    {
+      /// the step after one of size dt with local error `error`: the error
+      /// of BDF2 grows as dt^3
+      double
+      controlled_step(const double dt,
+                      const double error,
+                      const double tolerance)
+      {
+        const double factor
+          = error > 0. ? 0.9 * std::cbrt(tolerance / error) : 2.;
+        return dt * std::clamp(factor, 0.2, 2.);
+      }
+    } // namespace
+
+
+
+    bool
+    TimeControl::accurate(const double dt, const double error)
+    {
+      if (!adaptive() || !std::isfinite(error)
+          || error <= parameters.error_tolerance)
+        return true;
+      step_size = controlled_step(dt, error, parameters.error_tolerance);
+      // an error that does not fall with the step (a non-smooth event):
+      // taken after as many rejections as a failing solve gets halvings
+      return ++error_rejections > parameters.max_step_halvings;
+    }
+
+
+
     void
-    TimeControl::accept(const double dt)
+    TimeControl::accept(const double dt, const double error)
     {
       current_time += dt;
-      halvings = 0;
+      halvings         = 0;
+      error_rejections = 0;
+      if (adaptive())
+      {
+        // no estimate (the first steps): keep the size
+        if (std::isfinite(error))
+          step_size = controlled_step(dt, error, parameters.error_tolerance);
+        else
+          step_size = std::max(step_size, dt);
+        if (parameters.maximum_time_step > 0.)
+          step_size = std::min(step_size, parameters.maximum_time_step);
+        return;
+      }
       if (step_size < parameters.time_step && ++accepted_since_halving == 4)
       {
         step_size              = std::min(2. * step_size, parameters.time_step);

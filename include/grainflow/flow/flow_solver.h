@@ -17,6 +17,7 @@
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -34,6 +35,10 @@ namespace grainflow
       unsigned int              newton_iterations   = 0;
       std::vector<unsigned int> linear_iterations;
       double                    relative_residual = 0.;
+      /// a transient step's local error estimate, ||e_u|| / ||u|| (l2
+      /// over the velocity DoFs; FlowSolver::time_error_estimate()); NaN
+      /// where there is none (the first two steps)
+      double time_error = std::numeric_limits<double>::quiet_NaN();
 
       unsigned int
       nonlinear_iterations() const
@@ -130,6 +135,11 @@ namespace grainflow
        */
       NonlinearSolveStatistics
       solve_time_step(const double time_step);
+
+      /// Undo the last solve_time_step() (a step whose error estimate is
+      /// too large): the solution and its history as before it.
+      void
+      reject_last_step();
 
       /**
        * ALE: the mesh moves with velocity w, components 0..dim-1 of the
@@ -265,6 +275,22 @@ namespace grainflow
       /// u at the two previous time levels (ghosted) for BDF2
       LA::MPI::BlockVector old_solution;
       LA::MPI::BlockVector older_solution;
+      /// u one level further back, for the error estimate's predictor
+      LA::MPI::BlockVector oldest_solution;
+      /// the state solve_time_step() started from (reject_last_step())
+      struct StepStart
+      {
+        LA::MPI::BlockVector current, old, older, oldest;
+        double               previous_time_step = 0.;
+        double               older_time_step    = 0.;
+        unsigned int         n_time_steps       = 0;
+        unsigned int         history            = 0;
+      };
+      StepStart step_start;
+      /// the local error estimate of a step just solved (see
+      /// solve_time_step())
+      double
+      time_error_estimate(const double time_step) const;
       /// the three between prepare_for_refinement() and mesh_refined()
       std::unique_ptr<dealii::parallel::distributed::
                         SolutionTransfer<dim, LA::MPI::BlockVector>>
@@ -283,9 +309,13 @@ namespace grainflow
       const LA::MPI::Vector         *mesh_velocity      = nullptr;
       double                         max_shear_rate     = 0.;
       double                         previous_time_step = 0.;
+      /// the step before that (the predictor's spacing)
+      double older_time_step = 0.;
       /// the step being solved (for the free-surface stabilisation)
       double       current_time_step = 0.;
       unsigned int n_time_steps      = 0;
+      /// the past levels on the current mesh (a refinement restarts them)
+      unsigned int history = 0;
     };
   } // namespace flow
 } // namespace grainflow

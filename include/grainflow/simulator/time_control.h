@@ -3,6 +3,8 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <limits>
+
 namespace grainflow
 {
   namespace simulator
@@ -25,6 +27,11 @@ namespace grainflow
       double surface_courant_number;
       /// the surface in sub-steps within that Courant number instead
       bool surface_subcycling;
+      /// adaptive steps: the flow's local error estimate per step held to
+      /// this (relative to max |u|); 0: fixed steps
+      double error_tolerance;
+      /// the largest adaptive step (0: no limit but the end time)
+      double maximum_time_step;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -40,7 +47,12 @@ namespace grainflow
      * and what a rejected or an accepted step does to it. A rejected step
      * halves the size, at most Maximum step halvings times in a row; after
      * four accepted steps a halved size doubles again, up to the time step
-     * of the parameter file.
+     * of the parameter file. With an error tolerance the size follows the
+     * flow's local error estimate instead: a step above the tolerance is
+     * rejected, and each step's successor is dt (0.9 tol / err)^(1/3),
+     * within [0.2, 2] dt (the estimate is O(dt^3) for BDF2; Hairer and
+     * Wanner, Solving ODEs II, IV.8), from the time step of the parameter
+     * file as the first.
      */
     class TimeControl
     {
@@ -66,9 +78,19 @@ namespace grainflow
       /// a step of size `dt` failed: halve, and true if it may be retried
       bool
       reject(const double dt);
-      /// a step of size `dt` was taken: advance the clock
+      /// a step of size `dt` was solved with the local error estimate
+      /// `error` (NaN: none): false, and a smaller size, if it exceeds the
+      /// error tolerance
+      bool
+      accurate(const double dt, const double error);
+      /// a step of size `dt` was taken: advance the clock (and, with an
+      /// error tolerance, size the next step from `error`)
       void
-      accept(const double dt);
+      accept(const double dt,
+             const double error = std::numeric_limits<double>::quiet_NaN());
+      /// true when steps follow the error estimate
+      bool
+      adaptive() const;
 
     private:
       const TimeSteppingParameters &parameters;
@@ -76,6 +98,7 @@ namespace grainflow
       double                        step_size;
       unsigned int                  halvings               = 0;
       unsigned int                  accepted_since_halving = 0;
+      unsigned int                  error_rejections       = 0;
     };
   } // namespace simulator
 } // namespace grainflow
