@@ -58,6 +58,7 @@ TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
                    + set_entry("Segregation/Diffusion/Model", "closure")
                    + set_entry("Output/Sampling interval", "0.1")
                    + set_entry("Time stepping/Time step", step)
+                   + set_entry("Time stepping/Time step error tolerance", "0")
                    + set_entry("Time stepping/Surface sub-cycling",
                                step == "0.01" ? "false" : "true"));
     double deviation = 0., largest_S = 0.;
@@ -116,4 +117,43 @@ TEST(D3Full, SmokeLargeDenserGrainsGoToTheCore)
   EXPECT_LT(last.radial_moments.first - first.radial_moments.first,
             -0.05 * mean_r2);
   EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
+}
+
+
+
+// The shipped files' adaptive steps against fixed steps four times smaller
+// than the 0.01 s they replace (the surface cut to its Courant number), on
+// 216 cells through the start-up avalanche and the rise of S: the issue's
+// accuracy targets for the fast runs, S within 2 %, the angle within 0.1
+// degrees, layer and surface speed within 2 % of the small-step run.
+TEST(DrumAdaptiveSteps, MatchSmallFixedSteps)
+{
+  const auto adaptive = run_full("D2 full, adaptive steps",
+                                 "prm/drum_size_segregation_full.prm",
+                                 "2",
+                                 set_entry("Output/Sampling interval", "0.1"));
+  const auto fixed
+    = run_full("D2 full, fixed 0.0025 s steps",
+               "prm/drum_size_segregation_full.prm",
+               "2",
+               set_entry("Output/Sampling interval", "0.1")
+                 + set_entry("Time stepping/Time step", "0.0025")
+                 + set_entry("Time stepping/Time step error tolerance", "0")
+                 + set_entry("Time stepping/Surface sub-cycling", "false"));
+  const auto  &a = adaptive.free_surface.back(), &f = fixed.free_surface.back();
+  const double S_a = adaptive.segregation.back().segregation_index;
+  const double S_f = fixed.segregation.back().segregation_index;
+  std::cout << "adaptive against 0.0025 s steps at 2 s: "
+            << adaptive.n_flow_solves << " / " << fixed.n_flow_solves
+            << " flow steps, S " << S_a << " / " << S_f << ", angle " << a.angle
+            << " / " << f.angle << " deg, layer " << a.layer_thickness << " / "
+            << f.layer_thickness << " m, surface speed " << a.peak_surface_speed
+            << " / " << f.peak_surface_speed << " m/s" << std::endl;
+  EXPECT_LT(adaptive.n_flow_solves, fixed.n_flow_solves / 2);
+  EXPECT_NEAR(S_a, S_f, 0.02 * S_f);
+  EXPECT_NEAR(a.angle, f.angle, 0.1);
+  EXPECT_NEAR(a.layer_thickness, f.layer_thickness, 0.02 * f.layer_thickness);
+  EXPECT_NEAR(a.peak_surface_speed,
+              f.peak_surface_speed,
+              0.02 * f.peak_surface_speed);
 }
