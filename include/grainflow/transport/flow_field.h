@@ -155,9 +155,8 @@ namespace grainflow
      * det J_f / det J_t: the flux of a discretely divergence-free u through
      * the surface stays what the solve made it. Read on the transport's
      * cells unmapped, the end mesh's u has a divergence there of the order
-     * of the step's mesh motion times grad u, and the surface's in- and
-     * outflow of the mixture differ by up to 40 % of either in the drum's
-     * start-up avalanche (doc/scenes/drum.md).
+     * of the step's mesh motion times grad u, which unbalances the
+     * surface's in- and outflow of the mixture (doc/scenes/drum.md).
      */
     template <int dim>
     class MeshRelativeFlowField : public FlowField<dim>
