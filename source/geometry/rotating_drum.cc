@@ -2,6 +2,7 @@
 #include <deal.II/base/numbers.h>
 
 #include <grainflow/core/input_error.h>
+#include <grainflow/flow/free_surface_mesh.h>
 #include <grainflow/geometry/mesh.h>
 #include <grainflow/geometry/rotating_drum.h>
 #include <grainflow/geometry/scene.h>
@@ -324,9 +325,21 @@ namespace grainflow
         std::optional<SlabWindow<2>>
         segregation_window() const override
         {
-          // the initial surface's; a moving surface's is taken from its
-          // fitted line as it goes (Simulator::run_segregation)
+          // the initial surface's
           return central_layer_window(geometry);
+        }
+
+        std::optional<SlabWindow<2>>
+        segregation_window(const dealii::Point<2> &surface_point,
+                           const double            surface_angle) const override
+        {
+          // a moving surface's: the same window about its fitted line (the
+          // drum's centre is the origin)
+          DrumGeometry moved   = geometry;
+          moved.angle          = surface_angle;
+          moved.surface_offset = surface_point * moved.normal();
+          moved.rotation_rate  = 0.;
+          return central_layer_window(moved);
         }
 
         std::optional<dealii::Point<2>>
@@ -335,15 +348,22 @@ namespace grainflow
           return dealii::Point<2>();
         }
 
-        std::optional<FreeSurfaceGeometry<2>>
-        free_surface(const BoundaryNames &names) const override
+        std::unique_ptr<flow::FreeSurfaceMesh>
+        create_mesh_motion(
+          dealii::parallel::distributed::Triangulation<2> &triangulation,
+          const BoundaryNames                             &names,
+          const double upwinding) const override
         {
+          // the full flow moves its surface with the grains; the kinematic
+          // one holds it fixed
           if (flow_model != "full")
-            return std::nullopt;
-          return FreeSurfaceGeometry<2>{names.at("surface"),
-                                        names.at("wall"),
-                                        dealii::Point<2>(),
-                                        geometry.radius};
+            return nullptr;
+          return std::make_unique<flow::FreeSurfaceMesh>(triangulation,
+                                                         names.at("surface"),
+                                                         names.at("wall"),
+                                                         dealii::Point<2>(),
+                                                         geometry.radius,
+                                                         upwinding);
         }
 
         /// u = Omega e_z x x

@@ -1,5 +1,6 @@
 #include <deal.II/grid/grid_tools.h>
 
+#include <grainflow/flow/free_surface_mesh.h>
 #include <grainflow/geometry/mesh.h>
 #include <grainflow/geometry/scene.h>
 
@@ -54,6 +55,16 @@ namespace grainflow
 
 
     template <int dim>
+    std::optional<SlabWindow<dim>>
+    Scene<dim>::segregation_window(const dealii::Point<dim> &,
+                                   const double) const
+    {
+      return segregation_window();
+    }
+
+
+
+    template <int dim>
     std::optional<dealii::Point<dim>>
     Scene<dim>::rotation_centre() const
     {
@@ -63,10 +74,13 @@ namespace grainflow
 
 
     template <int dim>
-    std::optional<FreeSurfaceGeometry<dim>>
-    Scene<dim>::free_surface(const BoundaryNames &) const
+    std::unique_ptr<flow::FreeSurfaceMesh>
+    Scene<dim>::create_mesh_motion(
+      dealii::parallel::distributed::Triangulation<dim> &,
+      const BoundaryNames &,
+      const double) const
     {
-      return std::nullopt;
+      return nullptr;
     }
 
 

@@ -195,6 +195,15 @@ namespace grainflow
 
 
     template <int dim>
+    bool
+    UniformComposition<dim>::depends_on_concentration() const
+    {
+      return false;
+    }
+
+
+
+    template <int dim>
     void
     UniformComposition<dim>::mixture_properties(
       const typename dealii::Triangulation<dim>::active_cell_iterator &,

@@ -95,11 +95,7 @@ namespace grainflow
             flow.mesh_moved();
           }
           if (!time_control.reject(dt))
-          {
-            if (hooks.on_give_up)
-              hooks.on_give_up();
             throw;
-          }
           ++rejected;
           pcout << "  step rejected (" << failure.what()
                 << "); retrying with dt = "

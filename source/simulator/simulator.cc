@@ -38,6 +38,17 @@ namespace grainflow
       flow::FlowSolverParameters::declare_parameters(prm);
       TimeSteppingParameters::declare_parameters(prm);
       io::OutputParameters::declare_parameters(prm);
+      prm.enter_subsection("Output");
+      prm.declare_entry(
+        "Postprocessors",
+        all_postprocessors<2>(),
+        Patterns::MultipleSelection(PostprocessorRegistry<2>::pattern()),
+        "The diagnostics to compute, by name: "
+          + PostprocessorRegistry<2>::descriptions()
+          + "One whose quantities do not exist in a run (a free surface's on "
+            "a fixed mesh) is left out and named so in the log.");
+      PostprocessorRegistry<2>::declare_all(prm);
+      prm.leave_subsection();
       transport::TransportParameters::declare_parameters(prm);
       transport::SegregationModel<2>::declare_parameters(prm);
     }
@@ -106,8 +117,11 @@ namespace grainflow
                                                                      gravity});
       boundary_names = the_scene->create_mesh(triangulation, refinement_level);
       triangulation.repartition();
-      free_surface_geometry = the_scene->free_surface(boundary_names);
-      if (const auto &surface = free_surface_geometry)
+      free_surface
+        = the_scene->create_mesh_motion(triangulation,
+                                        boundary_names,
+                                        flow_parameters.free_surface_upwinding);
+      if (free_surface)
       {
         require_input(!time_stepping.steady,
                       "Time stepping/Steady",
@@ -117,17 +131,20 @@ namespace grainflow
                       "Flow solver/Inertia",
                       "the transient flow under a moving free surface needs "
                       "inertia");
-        free_surface = std::make_unique<flow::FreeSurfaceMesh>(
-          triangulation,
-          surface->surface,
-          surface->wall,
-          surface->centre,
-          surface->radius,
-          flow_parameters.free_surface_upwinding);
       }
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       composition
         = std::make_unique<rheology::UniformComposition<dim>>(mixture);
+
+      prm.enter_subsection("Output");
+      for (const auto &name :
+           dealii::Utilities::split_string_list(prm.get("Postprocessors")))
+        requested_postprocessors.emplace_back(
+          name,
+          PostprocessorRegistry<dim>::create(name,
+                                             "Output/Postprocessors",
+                                             prm));
+      prm.leave_subsection();
 
       prm.enter_subsection("Segregation");
       const bool transported = prm.get("Closure") != "none";
@@ -155,15 +172,14 @@ namespace grainflow
       // explicit stages (TransportSolver::mesh_moved); IMEX's implicit
       // stages would need the mass at each stage's time in their matrix
       require_input(
-        !(transported && free_surface_geometry)
+        !(transported && free_surface)
           || transport_parameters.time_integration
                == transport::TransportParameters::TimeIntegration::split,
         "Transport/Time integration",
         "a free surface moves the transport's mesh, which needs "
         "the split time integration");
       require_input(!(transported && mixture.dilatancy)
-                      || !(the_scene->prescribed_flow()
-                           || free_surface_geometry),
+                      || !(the_scene->prescribed_flow() || free_surface),
                     "Mixture/Solids fraction model",
                     "dilatancy (R6) needs a flow along the lines of constant "
                     "f(I) (the fully developed chutes); this scene's flow "
@@ -208,18 +224,6 @@ namespace grainflow
 
 
     template <int dim>
-    bool
-    Simulator<dim>::rheology_follows_concentration() const
-    {
-      const auto &s = mixture.species;
-      return segregation && transport_parameters.two_way_coupling
-             && (s[0].diameter != s[1].diameter
-                 || s[0].density != s[1].density);
-    }
-
-
-
-    template <int dim>
     Simulator<dim>::~Simulator() = default;
 
 
@@ -244,6 +248,121 @@ namespace grainflow
       MPI_Barrier(communicator);
 
       time_control = std::make_unique<TimeControl>(time_stepping);
+      setup_modules(summary);
+      const CouplingPolicy coupling(
+        flow != nullptr,
+        flow && !time_stepping.steady,
+        composition->depends_on_concentration(),
+        transport_parameters.reflow_tolerance,
+        transport_parameters.two_way_coupling
+          ? "none needed: both species have the same d and rho_p"
+          : "one-way (Transport/Two-way coupling = false)");
+      if (segregation)
+        log_segregation_setup(coupling);
+      else
+        pcout << "  segregation: off (uniform mixture: d_mix = "
+              << mixture.initial_diameter()
+              << " m, rho_mix = " << mixture.initial_density()
+              << " kg/m^3), so the flow is solved "
+              << (time_stepping.steady ? "once" : "once per time step") << '\n';
+      pcout << "  output: " << output_parameters.directory << std::endl;
+
+      io::StatisticsTable statistics;
+      RunState<dim>       state{communicator,
+                          pcout,
+                          output_parameters,
+                          time_stepping,
+                          transport_parameters,
+                          *the_scene,
+                          mixture,
+                          triangulation,
+                          wall_clock,
+                          summary,
+                          statistics};
+      state.flow              = flow.get();
+      state.free_surface      = free_surface.get();
+      state.transport         = transport.get();
+      state.flow_field        = flow_field.get();
+      state.transport_mapping = &transport_mapping;
+      select_postprocessors(state);
+
+      // t = 0: a steady flow solved, phi given the flow that carries it
+      if (coupling.flow_solve() == CouplingPolicy::FlowSolve::once
+          || coupling.flow_solve()
+               == CouplingPolicy::FlowSolve::when_concentration_moved)
+        solve_steady_flow(summary);
+      if (transport)
+        transport->set_flow(*flow_field);
+      for (const auto &p : postprocessors)
+        p->start(state);
+
+      // The one time loop. A transient flow takes a step (its size from
+      // the time control) and the transport sub-steps over it; a steady or
+      // prescribed flow leaves the step to the transport's stability limit
+      // and is re-solved as the coupling policy says. A steady flow without
+      // transport has nothing to step.
+      try
+      {
+        while ((coupling.transient() || transport) && time_control->running())
+        {
+          const double start = time_control->time();
+          if (coupling.transient())
+          {
+            if (advance_flow(summary, state))
+              break;
+          }
+          else
+            time_control->accept(
+              std::min(transport->step_limit(), time_control->remaining()));
+          if (transport)
+            advance_transport(summary, state, coupling, start);
+        }
+      }
+      catch (const NumericalFailure &)
+      {
+        // keep the history up to the failure, which shows how it came about
+        for (const auto &p : postprocessors)
+          p->failure(state);
+        write_statistics(statistics);
+        throw;
+      }
+
+      if (coupling.transient() && !transport)
+      {
+        if (summary.mesh_stages.empty()
+            || summary.mesh_stages.back().time != state.time)
+          record_mesh_stage(summary, state);
+        summary.n_time_steps = state.flow_steps;
+      }
+      // the fields at the end need the flow's cache on the final mesh
+      if (transport && free_surface)
+        transport->set_flow(*flow_field);
+      summary.n_transport_steps = state.transport_steps;
+      for (const auto &p : postprocessors)
+        p->finish(state);
+      write_statistics(statistics);
+
+      unsigned int nonlinear = 0, linear = 0;
+      for (const auto &s : summary.solves)
+      {
+        nonlinear += s.nonlinear_iterations();
+        linear += s.total_linear_iterations();
+      }
+      summary.wall_time = wall_clock.wall_time();
+      pcout << "  work: " << summary.n_flow_solves << " flow solve(s), "
+            << nonlinear << " nonlinear and " << linear
+            << " linear iterations, " << summary.wall_time << " s wall"
+            << std::endl;
+      return summary;
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::setup_modules(RunSummary &summary)
+    {
+      using namespace dealii;
       // the transport first: with two-way coupling the flow reads d_mix and
       // rho_mix from it
       if (segregation)
@@ -256,14 +375,16 @@ namespace grainflow
           *segregation,
           *timer);
         transport->setup();
-        if (free_surface_geometry)
-          transport->set_mixture_boundaries({free_surface_geometry->surface});
+        if (free_surface)
+          transport->set_mixture_boundaries({free_surface->surface_boundary()});
         transport->set_concentration(*initial_concentration);
-        if (rheology_follows_concentration())
-          composition
-            = std::make_unique<transport::TransportedComposition<dim>>(
-              mixture,
-              *transport);
+        auto transported
+          = std::make_unique<transport::TransportedComposition<dim>>(
+            mixture,
+            *transport);
+        if (transport_parameters.two_way_coupling
+            && transported->depends_on_concentration())
+          composition = std::move(transported);
       }
 
       // a kinematic scene prescribes the flow: no flow solver at all
@@ -304,120 +425,202 @@ namespace grainflow
               << (time_stepping.steady ? "steady" : "transient (BDF2)") << '\n';
       }
       if (!segregation)
-        pcout << "  segregation: off (uniform mixture: d_mix = "
-              << mixture.initial_diameter()
-              << " m, rho_mix = " << mixture.initial_density()
-              << " kg/m^3), so the flow is solved "
-              << (time_stepping.steady ? "once" : "once per time step") << '\n';
-      pcout << "  output: " << output_parameters.directory << std::endl;
+        return;
 
-      io::FlowOutput<dim> output(output_parameters, communicator);
-      if (segregation)
-        run_segregation(summary, output);
-      else if (time_stepping.steady)
-      {
-        summary.solves.push_back(flow->solve_steady());
-        summary.n_flow_solves = 1;
-        output.write_fields(*flow, 0., 0);
-        output.write_profiles(*flow, *the_scene, 0);
-      }
+      // the flow that carries phi: prescribed, solved, or solved on a mesh
+      // that moves with a free surface (relative to the mesh)
+      const auto prescribed = the_scene->prescribed_flow();
+      if (prescribed)
+        flow_field = std::make_unique<transport::StreamFunctionFlowField<dim>>(
+          triangulation,
+          transport_mapping,
+          *prescribed->stream_function,
+          prescribed->pressure);
       else
+        flow_field = std::make_unique<transport::SolvedFlowField<dim>>(*flow);
+      if (free_surface)
       {
-        output.write_fields(*flow, 0., 0);
-        if (free_surface)
-        {
-          sample_free_surface(summary, 0., wall_clock.wall_time());
-          pcout << std::endl;
-        }
-        unsigned int step = 0;
-        const double dt   = time_stepping.time_step;
-        while (time_control->running())
-        {
-          LA::MPI::BlockVector previous(flow->solution());
-          const double         this_dt = advance_flow(summary);
-          const double         time    = time_control->time();
-          ++step;
+        solved_field = std::move(flow_field);
+        flow_field   = std::make_unique<transport::MeshRelativeFlowField<dim>>(
+          *solved_field,
+          free_surface->dof_handler(),
+          free_surface->mesh_velocity(),
+          flow->mapping(),
+          transport_mapping);
+      }
+    }
 
-          // the change per time step of the requested size, whatever the
-          // step taken
-          previous.block(0) -= flow->solution().block(0);
-          const double change
-            = previous.block(0).linfty_norm()
-              / std::max(flow->solution().block(0).linfty_norm(), 1e-300) * dt
-              / this_dt;
-          const double elapsed = wall_clock.wall_time();
-          const double eta = elapsed / time * (time_stepping.end_time - time);
-          pcout << "  step " << step << ", t = " << time << " s";
-          if (this_dt < dt * (1. - 1e-12))
-            pcout << " (dt = " << this_dt << " s)";
-          pcout << ": change " << std::scientific << std::setprecision(2)
-                << change << std::defaultfloat << ", ETA "
-                << std::setprecision(3) << eta << " s, ";
-          report_flow_step(summary, time, elapsed);
-          if (step % output_parameters.interval == 0)
-          {
-            output.write_fields(*flow, time, step);
-            if (free_surface)
-              write_free_surface_output(summary, false);
-          }
-          if (change < time_stepping.steady_state_tolerance)
-          {
-            record_mesh_stage(summary, time, step, elapsed);
-            if (summary.mesh_stages.size()
-                > time_stepping.steady_state_refinements)
-            {
-              pcout << "  steady state reached" << std::endl;
-              break;
-            }
-            refine_mesh_globally();
-            summary.n_cells = triangulation.n_global_active_cells();
-            summary.n_dofs  = flow->n_dofs();
-            pcout << "  steady state reached; mesh refined to "
-                  << summary.n_cells << " cells, " << summary.n_dofs << " DoFs"
-                  << std::endl;
-          }
-        }
-        const double time = time_control->time();
-        if (summary.mesh_stages.empty()
-            || summary.mesh_stages.back().time != time)
-          record_mesh_stage(summary, time, step, wall_clock.wall_time());
-        summary.n_time_steps = step;
-        if (step % output_parameters.interval != 0)
-          output.write_fields(*flow, time, step);
-        if (free_surface)
-          finish_free_surface(summary);
-        output.write_profiles(*flow, *the_scene, step);
-      }
 
-      const auto exact = the_scene->exact_flow_solution();
-      if (exact && flow)
+
+    template <int dim>
+    void
+    Simulator<dim>::select_postprocessors(const RunState<dim> &state)
+    {
+      std::string active, left_out;
+      for (auto &[name, p] : requested_postprocessors)
       {
-        summary.errors = flow->compute_errors(*exact);
-        pcout << "  errors against the exact solution: ||u - u_h||_L2 = "
-              << summary.errors->velocity_l2
-              << ", |u - u_h|_H1 = " << summary.errors->velocity_h1_seminorm
-              << ", ||p - p_h||_L2 = " << summary.errors->pressure_l2
-              << std::endl;
+        const std::string why = p->not_applicable(state);
+        if (why.empty())
+        {
+          active += (active.empty() ? "" : ", ") + name;
+          postprocessors.push_back(std::move(p));
+        }
+        else
+          left_out += (left_out.empty() ? "" : "; ") + name + " (" + why + ")";
       }
-      unsigned int nonlinear = 0, linear = 0;
-      for (const auto &s : summary.solves)
+      pcout << "  postprocessors: " << (active.empty() ? "none" : active);
+      if (!left_out.empty())
+        pcout << "; left out: " << left_out;
+      pcout << std::endl;
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::solve_steady_flow(RunSummary &summary)
+    {
+      summary.solves.push_back(flow->solve_steady());
+      ++summary.n_flow_solves;
+      if (transport)
+        phi_at_flow_solve = transport->solution();
+    }
+
+
+
+    template <int dim>
+    bool
+    Simulator<dim>::advance_flow(RunSummary &summary, RunState<dim> &state)
+    {
+      const double         requested = time_stepping.time_step;
+      LA::MPI::BlockVector previous(flow->solution());
+      const double         dt = take_flow_step(summary);
+      ++state.flow_steps;
+      state.time = time_control->time();
+
+      // the change per time step of the requested size, whatever the step
+      // taken (the steady-state test)
+      previous.block(0) -= flow->solution().block(0);
+      const double change
+        = previous.block(0).linfty_norm()
+          / std::max(flow->solution().block(0).linfty_norm(), 1e-300)
+          * requested / dt;
+      const double elapsed = state.wall_clock.wall_time();
+      const double eta
+        = elapsed / state.time * (time_stepping.end_time - state.time);
+      const auto &solve = summary.solves.back();
+      auto       &table = state.statistics;
+      table.add_value(state.time, "flow step", state.flow_steps);
+      table.add_value(state.time, "dt [s]", dt);
+      table.add_value(state.time,
+                      "nonlinear iterations",
+                      solve.nonlinear_iterations());
+      table.add_value(state.time,
+                      "linear iterations",
+                      solve.total_linear_iterations());
+      table.add_value(state.time, "rejected steps", summary.rejected_steps);
+      table.add_value(state.time, "wall time [s]", elapsed);
+
+      pcout << "  flow step " << state.flow_steps << ", t = " << state.time
+            << " s";
+      if (dt < requested * (1. - 1e-12) || time_control->adaptive())
+        pcout << " (dt = " << dt << " s)";
+      pcout << ": change " << std::scientific << std::setprecision(2) << change
+            << std::defaultfloat << ", ETA " << std::setprecision(3) << eta
+            << " s, " << solve.nonlinear_iterations() << " nonlinear, "
+            << solve.total_linear_iterations() << " linear iterations";
+      for (const auto &p : postprocessors)
+        pcout << p->flow_step(state);
+      pcout << std::endl;
+      if (state.flow_steps % output_parameters.interval == 0)
+        write_statistics(table);
+
+      // mesh sequencing (flow-only runs): at each steady state the mesh is
+      // refined, until the last level's steady state ends the run
+      if (transport || !time_control->steady_state(change))
+        return false;
+      record_mesh_stage(summary, state);
+      if (summary.mesh_stages.size() > time_stepping.steady_state_refinements)
       {
-        nonlinear += s.nonlinear_iterations();
-        linear += s.total_linear_iterations();
+        pcout << "  steady state reached" << std::endl;
+        return true;
       }
-      summary.wall_time = wall_clock.wall_time();
-      pcout << "  work: " << summary.n_flow_solves << " flow solve(s), "
-            << nonlinear << " nonlinear and " << linear
-            << " linear iterations, " << summary.wall_time << " s wall"
-            << std::endl;
-      return summary;
+      refine_mesh_globally();
+      summary.n_cells = triangulation.n_global_active_cells();
+      summary.n_dofs  = flow->n_dofs();
+      pcout << "  steady state reached; mesh refined to " << summary.n_cells
+            << " cells, " << summary.n_dofs << " DoFs" << std::endl;
+      return false;
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::advance_transport(RunSummary           &summary,
+                                      RunState<dim>        &state,
+                                      const CouplingPolicy &coupling,
+                                      const double          start)
+    {
+      const double end  = time_control->time();
+      double       time = start;
+      if (coupling.transient())
+        transport->set_flow(*flow_field);
+      do
+      {
+        const double dt = std::min(transport->step_limit(), end - time);
+        transport->advance(time, dt);
+        time += dt;
+        ++state.transport_steps;
+        state.time = time;
+        for (const auto &p : postprocessors)
+          p->transport_step(state);
+        // on a moving mesh phi's coefficients wait for the step's end mesh
+        // (finish_ale_transport())
+        if (!free_surface)
+          for (const auto &p : postprocessors)
+            p->concentration_updated(state);
+        if (state.transport_steps % output_parameters.interval == 0)
+        {
+          pcout << "  transport step " << state.transport_steps
+                << ", t = " << time << " s, dt = " << dt << " s";
+          if (!summary.segregation.empty())
+            pcout << ", S = " << summary.segregation.back().segregation_index;
+          pcout << ", flow solves " << summary.n_flow_solves << std::endl;
+        }
+        if (coupling.flow_outdated(transport->solution(), phi_at_flow_solve))
+        {
+          solve_steady_flow(summary);
+          transport->set_flow(*flow_field);
+        }
+      } while (time < end * (1. - 1e-12));
+      if (free_surface)
+      {
+        finish_ale_transport();
+        for (const auto &p : postprocessors)
+          p->concentration_updated(state);
+      }
+    }
+
+
+
+    template <int dim>
+    void
+    Simulator<dim>::write_statistics(const io::StatisticsTable &table) const
+    {
+      if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+        io::write_atomically(output_parameters.directory + "/statistics.csv",
+                             [&](std::ostream &out)
+                             {
+                               table.write(out);
+                             });
     }
 
 
 
     template <int dim>
     double
-    Simulator<dim>::advance_flow(RunSummary &summary)
+    Simulator<dim>::take_flow_step(RunSummary &summary)
     {
       typename FlowStepper<dim>::Hooks hooks;
       const double                     start = time_control->time();
@@ -439,13 +642,6 @@ namespace grainflow
                                 time_control->time());
         };
       }
-      // the run ends here: keep the surface's history up to the failure
-      // (drum_flow.csv), which shows how it came about
-      if (free_surface)
-        hooks.on_give_up = [&]()
-        {
-          write_free_surface_output(summary, false);
-        };
       const double dt
         = flow_stepper->advance(summary.solves, summary.rejected_steps, hooks);
       ++summary.n_flow_solves;
@@ -473,26 +669,18 @@ namespace grainflow
 
     template <int dim>
     void
-    Simulator<dim>::record_mesh_stage(RunSummary        &summary,
-                                      const double       time,
-                                      const unsigned int step,
-                                      const double       wall_time) const
+    Simulator<dim>::record_mesh_stage(RunSummary &summary, RunState<dim> &state)
     {
+      for (const auto &p : postprocessors)
+        p->mesh_stage(state);
       RunSummary::MeshStage stage{summary.n_cells,
                                   summary.n_dofs,
-                                  time,
-                                  step,
-                                  wall_time,
+                                  state.time,
+                                  state.flow_steps,
+                                  state.wall_clock.wall_time(),
                                   std::nullopt};
-      if (free_surface)
-      {
+      if (!summary.free_surface.empty())
         stage.free_surface = summary.free_surface.back();
-        // each level's steady surface, for a mesh-convergence study
-        if (time_stepping.steady_state_refinements > 0)
-          write_surface_shape("surface_shape-stage"
-                              + std::to_string(summary.mesh_stages.size())
-                              + ".csv");
-      }
       summary.mesh_stages.push_back(stage);
     }
 
@@ -504,22 +692,6 @@ namespace grainflow
     {
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       transport->mesh_motion_finished();
-    }
-
-
-
-    template <int dim>
-    void
-    Simulator<dim>::report_flow_step(RunSummary  &summary,
-                                     const double time,
-                                     const double wall_time) const
-    {
-      pcout << summary.solves.back().nonlinear_iterations() << " nonlinear, "
-            << summary.solves.back().total_linear_iterations()
-            << " linear iterations";
-      if (free_surface)
-        sample_free_surface(summary, time, wall_time);
-      pcout << std::endl;
     }
 
 

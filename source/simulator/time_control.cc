@@ -184,6 +184,14 @@ namespace grainflow
 
 
 
+    bool
+    TimeControl::steady_state(const double change) const
+    {
+      return change < parameters.steady_state_tolerance;
+    }
+
+
+
     namespace
     {
       /// the step after one of size dt with local error `error`: the error

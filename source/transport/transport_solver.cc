@@ -776,6 +776,16 @@ namespace grainflow
 
 
     template <int dim>
+    bool
+    TransportedComposition<dim>::depends_on_concentration() const
+    {
+      const auto &s = mixture.species;
+      return s[0].diameter != s[1].diameter || s[0].density != s[1].density;
+    }
+
+
+
+    template <int dim>
     void
     TransportedComposition<dim>::mixture_properties(
       const typename dealii::Triangulation<dim>::active_cell_iterator &cell,

@@ -175,6 +175,24 @@ namespace grainflow
       mid_step_mapping(dealii::MappingQCache<2> &mapping,
                        const dealii::Mapping<2> &base) const;
 
+      /// the boundary that moves with the grains
+      dealii::types::boundary_id
+      surface_boundary() const
+      {
+        return surface;
+      }
+      /// the circular wall the surface meets at its two ends
+      const dealii::Point<2> &
+      wall_centre() const
+      {
+        return centre;
+      }
+      double
+      wall_radius() const
+      {
+        return radius;
+      }
+
       /// the area of the mesh (MappingQ2: the wall's curvature counts)
       double
       area() const;

@@ -20,6 +20,11 @@
 
 namespace grainflow
 {
+  namespace flow
+  {
+    class FreeSurfaceMesh;
+  }
+
   namespace geometry
   {
     /// A straight line along which the simulator writes a CSV profile.
@@ -45,17 +50,6 @@ namespace grainflow
       std::shared_ptr<const dealii::Function<dim>> pressure;
     };
 
-    /**
-     * A free surface that moves with the material (ALE), meeting a circular
-     * wall of the given centre and radius at its two ends (the drum).
-     */
-    template <int dim>
-    struct FreeSurfaceGeometry
-    {
-      dealii::types::boundary_id surface, wall;
-      dealii::Point<dim>         centre;
-      double                     radius;
-    };
 
     /// What a scene may read when it is built.
     struct SceneContext
@@ -115,16 +109,28 @@ namespace grainflow
       /// whole mesh.
       virtual std::optional<SlabWindow<dim>>
       segregation_window() const;
+      /// Where S(t) is sampled once a free surface lies along the line
+      /// through `surface_point` at `surface_angle` [rad] to the x axis; by
+      /// default where it is sampled on the fixed mesh.
+      virtual std::optional<SlabWindow<dim>>
+      segregation_window(const dealii::Point<dim> &surface_point,
+                         const double              surface_angle) const;
 
       /// The axis of a rotating scene, about which the radial moments of the
       /// species are reported; none by default.
       virtual std::optional<dealii::Point<dim>>
       rotation_centre() const;
 
-      /// The free surface whose mesh moves with the flow (ALE); none by
-      /// default: the mesh is fixed.
-      virtual std::optional<FreeSurfaceGeometry<dim>>
-      free_surface(const BoundaryNames &names) const;
+      /// The mesh motion of a free surface that moves with the grains
+      /// (ALE), on the mesh of create_mesh() with its boundary `names`;
+      /// `upwinding` is the surface advection's fraction of first-order
+      /// upwinding (Flow solver/Free surface upwinding). Null (the
+      /// default): the mesh is fixed.
+      virtual std::unique_ptr<flow::FreeSurfaceMesh>
+      create_mesh_motion(
+        dealii::parallel::distributed::Triangulation<dim> &triangulation,
+        const BoundaryNames                               &names,
+        const double                                       upwinding) const;
 
       /// Lines along which profiles are written.
       virtual std::vector<LineProfile<dim>>

@@ -81,6 +81,11 @@ namespace grainflow
         const dealii::Quadrature<dim> &quadrature,
         std::vector<double>           &diameter,
         std::vector<double>           &density) const = 0;
+      /// whether d_mix or rho_mix follow the concentration (the model's
+      /// dependence, which decides whether the flow is re-solved as phi
+      /// moves)
+      virtual bool
+      depends_on_concentration() const = 0;
     };
 
     template <int dim>
@@ -95,6 +100,9 @@ namespace grainflow
         const dealii::Quadrature<dim> &quadrature,
         std::vector<double>           &diameter,
         std::vector<double>           &density) const override;
+      /// false
+      bool
+      depends_on_concentration() const override;
 
     private:
       const double uniform_diameter;

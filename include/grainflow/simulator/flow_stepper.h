@@ -20,7 +20,7 @@ namespace grainflow
      * last velocity, then the flow is solved on the moved mesh. A step whose
      * nonlinear solve fails goes back, flow and mesh, and is retried with
      * the step the TimeControl gives after the rejection; when it gives
-     * none, the failure ends the run.
+     * none, the NumericalFailure goes on to the caller.
      *
      * What else follows the mesh (the transport's cells) comes in as
      * hooks, so that the flow stepper knows no other module.
@@ -35,8 +35,6 @@ namespace grainflow
         std::function<void()> before_motion;
         /// after a step was accepted on the moved mesh
         std::function<void()> after_step;
-        /// when the run ends on a failure (write what shows how)
-        std::function<void()> on_give_up;
       };
 
       FlowStepper(flow::FlowSolver<dim>        &flow,

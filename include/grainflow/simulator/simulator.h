@@ -13,7 +13,10 @@
 #include <grainflow/io/flow_output.h>
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/rheology/viscosity.h>
+#include <grainflow/simulator/coupling_policy.h>
 #include <grainflow/simulator/flow_stepper.h>
+#include <grainflow/simulator/postprocessor.h>
+#include <grainflow/simulator/run_summary.h>
 #include <grainflow/simulator/time_control.h>
 #include <grainflow/transport/segregation_measures.h>
 #include <grainflow/transport/transport_solver.h>
@@ -32,80 +35,10 @@ namespace grainflow
     void
     declare_parameters(dealii::ParameterHandler &prm);
 
-    /// What a run did, for the log, the tests and the benchmarks.
-    struct RunSummary
-    {
-      dealii::types::global_dof_index n_dofs  = 0;
-      unsigned int                    n_cells = 0;
-      std::optional<flow::FlowErrors> errors;
-      unsigned int                    n_flow_solves = 0;
-      /// transient steps rejected (nonlinear failure) and retried halved
-      unsigned int                                rejected_steps = 0;
-      unsigned int                                n_time_steps   = 0;
-      std::vector<flow::NonlinearSolveStatistics> solves;
-      double                                      wall_time = 0.;
-
-      /// segregation runs: the time series and the fits at the end
-      struct SegregationSample
-      {
-        double time, segregation_index, degree_of_segregation, mass;
-        /// mean phi in the slabs across the layer (bottom to top)
-        std::vector<double> bins;
-        /// mean squared distance from the rotation axis of species 0 and 1
-        /// (NaN without an axis)
-        std::pair<double, double> radial_moments;
-      };
-      std::vector<SegregationSample> segregation;
-      transport::ExponentialFit      segregation_index_fit;
-      transport::ExponentialFit      degree_of_segregation_fit;
-      unsigned int                   n_transport_steps = 0;
-      /// the flow's u_x profile along y at the start and the end
-      std::vector<double> initial_velocity_profile, final_velocity_profile;
-      /// centres of mass along y of species 0 and 1 at the end
-      std::pair<double, double> final_centres;
-      /// a free surface's state after each flow step (ALE runs)
-      struct FreeSurfaceSample
-      {
-        double time;
-        double area;  ///< of the granular region [m^2]
-        double angle; ///< of the least-squares surface line [deg]
-        /// the largest distance of a surface vertex from that line [m]
-        double straightness;
-        /// the flowing layer's depth at the middle of the surface [m]
-        double layer_thickness;
-        /// the largest downhill speed at the surface [m/s]
-        double peak_surface_speed;
-        /// the mean slip speed along a Coulomb wall [m/s] (0 if no slip)
-        double wall_slip;
-        /// wall time since the start of the run [s]
-        double wall_time;
-      };
-      /// from t = 0 on
-      std::vector<FreeSurfaceSample> free_surface;
-      /// the surface's flow at the end
-      flow::SurfaceFlowProfile final_surface_profile;
-      /// transient flow-only runs: the state at the end of each mesh (Time
-      /// stepping/Steady-state refinements: one per level, each at its
-      /// steady state but perhaps the last, which the end time may stop)
-      struct MeshStage
-      {
-        unsigned int                    n_cells;
-        dealii::types::global_dof_index n_dofs;
-        double                          time;
-        /// time steps since the start of the run
-        unsigned int n_time_steps;
-        /// since the start of the run [s]
-        double wall_time;
-        /// a free surface's last sample on this mesh
-        std::optional<FreeSurfaceSample> free_surface;
-      };
-      std::vector<MeshStage> mesh_stages;
-    };
-
     /**
-     * Owns the time loop. The constructor reads and checks every parameter
-     * and builds the mesh, so bad input is reported (InputError) before
-     * anything is written; run() solves and writes output.
+     * Owns the one time loop of every scene. The constructor reads and checks
+     * every parameter and builds the mesh, so bad input is reported
+     * (InputError) before anything is written; run() solves and writes output.
      */
     template <int dim>
     class Simulator
@@ -125,57 +58,57 @@ namespace grainflow
       scene() const;
 
     private:
-      /// the time loop of a run with segregation transport
+      /// the transport (with the composition that follows phi), the flow
+      /// solver and the flow that carries phi, as the scene and the input
+      /// ask
       void
-      run_segregation(RunSummary &summary, io::FlowOutput<dim> &output);
+      setup_modules(RunSummary &summary);
+      /// what runs and why, for the log
+      void
+      log_segregation_setup(const CouplingPolicy &coupling) const;
+      /// the requested postprocessors that apply to this run, the others
+      /// named in the log
+      void
+      select_postprocessors(const RunState<dim> &state);
+      /// the steady flow (again), phi at this solve kept for the coupling
+      /// policy
+      void
+      solve_steady_flow(RunSummary &summary);
       /**
-       * One transient flow step (FlowStepper), phi following the moved
-       * cells (TransportSolver::mesh_moved()); the solve's statistics go
-       * into `summary`; returns the step taken.
+       * One transient flow step with its log line, statistics and
+       * postprocessors, and the steady-state test of a flow-only run (mesh
+       * sequencing); true when the run has reached its last steady state.
+       */
+      bool
+      advance_flow(RunSummary &summary, RunState<dim> &state);
+      /**
+       * The step itself (FlowStepper), phi following the moved cells
+       * (TransportSolver::mesh_moved()); the solve's statistics go into
+       * `summary`; returns the step taken.
        */
       double
-      advance_flow(RunSummary &summary);
+      take_flow_step(RunSummary &summary);
+      /// the transport's steps from `start` to the time control's time, the
+      /// flow re-solved when the coupling policy says so
+      void
+      advance_transport(RunSummary           &summary,
+                        RunState<dim>        &state,
+                        const CouplingPolicy &coupling,
+                        const double          start);
       /// mesh sequencing: refine every cell once and carry the flow (and a
       /// free surface's mesh) over
       void
       refine_mesh_globally();
       /// the state at the end of the current mesh into summary.mesh_stages
       void
-      record_mesh_stage(RunSummary        &summary,
-                        const double       time,
-                        const unsigned int step,
-                        const double       wall_time) const;
+      record_mesh_stage(RunSummary &summary, RunState<dim> &state);
       /// after the transport's steps over a flow step on the mesh at its
       /// middle: phi (and the mapping) onto the step's new mesh
       void
       finish_ale_transport();
-      /// the log line of a flow step's solve (and of the free surface)
+      /// statistics.csv in the output directory
       void
-      report_flow_step(RunSummary  &summary,
-                       const double time,
-                       const double wall_time) const;
-      /// surface_profile.csv, surface_shape.csv and drum_flow.csv at the
-      /// end of a run
-      void
-      finish_free_surface(RunSummary &summary) const;
-      /// the free surface now: a sample into `summary` and the log
-      void
-      sample_free_surface(RunSummary  &summary,
-                          const double time,
-                          const double wall_time) const;
-      /// drum_flow.csv (the samples so far) and surface_profile.csv (the
-      /// final profile, if `final`)
-      void
-      write_free_surface_output(const RunSummary &summary,
-                                const bool        final) const;
-      /// the surface's vertices now, in the drum's coordinates and about
-      /// the fitted line, into `file_name` in the output directory
-      void
-      write_surface_shape(const std::string &file_name) const;
-      /// true if phi changes the flow (two-way coupling and species that
-      /// differ in d or rho_p)
-      bool
-      rheology_follows_concentration() const;
+      write_statistics(const io::StatisticsTable &table) const;
 
       MPI_Comm                   communicator;
       dealii::ConditionalOStream pcout;
@@ -196,8 +129,7 @@ namespace grainflow
       std::unique_ptr<rheology::CompositionField<dim>>  composition;
       std::unique_ptr<flow::FlowSolver<dim>>            flow;
       /// the moving mesh of a free surface (ALE), if the scene has one
-      std::unique_ptr<flow::FreeSurfaceMesh>            free_surface;
-      std::optional<geometry::FreeSurfaceGeometry<dim>> free_surface_geometry;
+      std::unique_ptr<flow::FreeSurfaceMesh> free_surface;
       /// null when Segregation/Closure = none: no transport
       std::unique_ptr<transport::SegregationModel<dim>> segregation;
       std::unique_ptr<dealii::Function<dim>>            initial_concentration;
@@ -206,6 +138,15 @@ namespace grainflow
       /// reinit, which dominated the transport step in the drum)
       dealii::MappingQCache<dim>                       transport_mapping;
       std::unique_ptr<transport::TransportSolver<dim>> transport;
+      /// the flow that carries phi, and (under a free surface) the solved
+      /// flow it is taken relative to the mesh from
+      std::unique_ptr<transport::FlowField<dim>> flow_field, solved_field;
+      /// phi at the last flow solve (CouplingPolicy::flow_outdated())
+      LA::MPI::Vector phi_at_flow_solve;
+      /// Output/Postprocessors by name, and those that apply to the run
+      std::vector<std::pair<std::string, std::unique_ptr<Postprocessor<dim>>>>
+                                                       requested_postprocessors;
+      std::vector<std::unique_ptr<Postprocessor<dim>>> postprocessors;
       /// the flow's clock and step size, and its try-and-roll-back step
       std::unique_ptr<TimeControl>      time_control;
       std::unique_ptr<FlowStepper<dim>> flow_stepper;

@@ -91,6 +91,10 @@ namespace grainflow
       /// true when steps follow the error estimate
       bool
       adaptive() const;
+      /// a flow step changed the flow by `change` (relative, per step of
+      /// the nominal size): below Steady-state tolerance
+      bool
+      steady_state(const double change) const;
 
     private:
       const TimeSteppingParameters &parameters;

@@ -528,6 +528,9 @@ namespace grainflow
         const dealii::Quadrature<dim> &quadrature,
         std::vector<double>           &diameter,
         std::vector<double>           &density) const override;
+      /// true when the species differ in diameter or density (R3)-(R4)
+      bool
+      depends_on_concentration() const override;
 
     private:
       const rheology::Mixture    &mixture;
