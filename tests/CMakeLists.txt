@@ -19,6 +19,7 @@ endfunction()
 grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc
   unit/test_mesh.cc unit/test_segregation_measures.cc unit/test_closures.cc
   unit/test_drum_kinematics.cc unit/test_time_stepping.cc
+  unit/test_statistics_table.cc
   common/transport_case.cc)
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)

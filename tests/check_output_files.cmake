@@ -30,3 +30,27 @@ list(GET _cols 10 _u_exact)
 if(NOT _u MATCHES "^0\\.818" OR NOT _u_exact MATCHES "^0\\.818")
   message(FATAL_ERROR "surface speed ${_u} vs exact ${_u_exact} (both should read 0.818...)")
 endif()
+
+# Output/Postprocessors chooses the diagnostics: with the errors alone no
+# field or profile file is written, and statistics.csv holds the errors
+string(APPEND _prm "subsection Output\n set Directory = ${WORKDIR}/errors_only\n"
+  " set Postprocessors = errors\nend\n")
+file(WRITE ${WORKDIR}/errors_only.prm "${_prm}")
+execute_process(COMMAND ${GRAINFLOW} run ${WORKDIR}/errors_only.prm
+  RESULT_VARIABLE _status OUTPUT_VARIABLE _log ERROR_VARIABLE _err)
+if(NOT _status EQUAL 0)
+  message(FATAL_ERROR "errors-only run failed (${_status}): ${_err}")
+endif()
+foreach(_f flow.pvd profile-depth-00000.csv)
+  if(EXISTS ${WORKDIR}/errors_only/${_f})
+    message(FATAL_ERROR "${_f} written although only 'errors' was chosen")
+  endif()
+endforeach()
+if(NOT _log MATCHES "postprocessors: errors\n")
+  message(FATAL_ERROR "the log does not name the chosen postprocessors:\n${_log}")
+endif()
+file(STRINGS ${WORKDIR}/errors_only/statistics.csv _stats)
+list(GET _stats 1 _header)
+if(NOT _header STREQUAL "time,velocity L2 error,velocity H1 seminorm error,pressure L2 error")
+  message(FATAL_ERROR "statistics.csv header: ${_header}")
+endif()
