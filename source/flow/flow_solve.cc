@@ -288,6 +288,27 @@ namespace grainflow
       bdf_coefficients[0] = bdf_coefficients[1] = bdf_coefficients[2] = 0.;
       NonlinearSolveStatistics stats;
 
+      // a re-solve (the mixture has moved since the last steady solve)
+      // starts from that solution, near the new one: Newton without the
+      // continuation; if it fails, from the Stokes iterate as the first
+      if (has_steady_solution)
+      {
+        const LA::MPI::BlockVector previous(current_solution);
+        try
+        {
+          solve_nonlinear(parameters.nonlinear_tolerance, false, stats);
+          return stats;
+        }
+        catch (const NumericalFailure &failure)
+        {
+          pcout << "    re-solve from the last steady flow failed ("
+                << failure.what() << "); from the Stokes iterate" << std::endl;
+          current_solution = previous;
+          ghosted_solution = current_solution;
+          stats            = NonlinearSolveStatistics();
+        }
+      }
+
       solve_stokes_iterate();
 
       // continuation in the shear-rate floor: stages from a tenth of the
@@ -320,6 +341,7 @@ namespace grainflow
       solve_nonlinear(parameters.nonlinear_tolerance,
                       stats.continuation_stages == 1,
                       stats);
+      has_steady_solution = true;
       return stats;
     }
 

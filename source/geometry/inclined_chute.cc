@@ -141,6 +141,15 @@ namespace grainflow
           return conditions;
         }
 
+        std::optional<dealii::Tensor<1, dim>>
+        uniform_direction() const override
+        {
+          // the periodic strip: the flow is fully developed along x
+          dealii::Tensor<1, dim> e;
+          e[0] = 1.;
+          return e;
+        }
+
         dealii::Tensor<1, dim>
         gravity() const override
         {

@@ -65,6 +65,15 @@ namespace grainflow
 
 
     template <int dim>
+    std::optional<dealii::Tensor<1, dim>>
+    Scene<dim>::uniform_direction() const
+    {
+      return std::nullopt;
+    }
+
+
+
+    template <int dim>
     std::optional<dealii::Point<dim>>
     Scene<dim>::rotation_centre() const
     {

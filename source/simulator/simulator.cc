@@ -438,6 +438,18 @@ namespace grainflow
           prescribed->pressure);
       else
         flow_field = std::make_unique<transport::SolvedFlowField<dim>>(*flow);
+      if (const auto e = the_scene->uniform_direction();
+          e && uniform_along(*initial_concentration, *e))
+      {
+        solved_field = std::move(flow_field);
+        flow_field
+          = std::make_unique<transport::TransverseFlowField<dim>>(*solved_field,
+                                                                  *e);
+        pcout << "  transport: the scene and phi at t = 0 are uniform along ("
+              << *e
+              << "), so the flow along it moves no phi and is left out of "
+                 "the transport's step\n";
+      }
       if (free_surface)
       {
         solved_field = std::move(flow_field);
@@ -448,6 +460,36 @@ namespace grainflow
           flow->mapping(),
           transport_mapping);
       }
+    }
+
+
+
+    template <int dim>
+    bool
+    Simulator<dim>::uniform_along(const dealii::Function<dim>  &field,
+                                  const dealii::Tensor<1, dim> &direction) const
+    {
+      // the field at each vertex against the field there shifted along
+      // `direction` by two unrelated fractions of the mesh's extent
+      double extent = 0.;
+      for (unsigned int d = 0; d < dim; ++d)
+      {
+        const auto range = coordinate_range(triangulation, d);
+        extent           = std::max(extent, range.second - range.first);
+      }
+      bool uniform = true;
+      for (const auto &cell : triangulation.active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int v : cell->vertex_indices())
+            for (const double shift : {0.37, 0.71})
+            {
+              const dealii::Point<dim> x = cell->vertex(v);
+              uniform                    = uniform
+                        && std::abs(field.value(x + shift * extent * direction)
+                                    - field.value(x))
+                             <= 1e-12;
+            }
+      return dealii::Utilities::MPI::min(uniform ? 1 : 0, communicator) == 1;
     }
 
 

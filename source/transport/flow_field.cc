@@ -256,9 +256,36 @@ namespace grainflow
 
 
 
+    template <int dim>
+    TransverseFlowField<dim>::TransverseFlowField(
+      const FlowField<dim>         &flow,
+      const dealii::Tensor<1, dim> &direction)
+        : flow(flow)
+        , direction(direction / direction.norm())
+    {
+    }
+
+
+
+    template <int dim>
+    void
+    TransverseFlowField<dim>::evaluate(
+      const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+      const dealii::Quadrature<dim>         &reference_points,
+      const std::vector<dealii::Point<dim>> &points,
+      std::vector<FlowPointState<dim>>      &states) const
+    {
+      flow.evaluate(cell, reference_points, points, states);
+      for (auto &state : states)
+        state.velocity -= (state.velocity * direction) * direction;
+    }
+
+
+
     template class PrescribedFlowField<2>;
     template class StreamFunctionFlowField<2>;
     template class SolvedFlowField<2>;
     template class MeshRelativeFlowField<2>;
+    template class TransverseFlowField<2>;
   } // namespace transport
 } // namespace grainflow

@@ -236,6 +236,9 @@ namespace grainflow
       double
       residual_norm() const;
 
+      /// a steady solve has converged: the next starts from its solution
+      bool has_steady_solution = false;
+
       const FlowSolverParameters                               parameters;
       const dealii::parallel::distributed::Triangulation<dim> &triangulation;
       const geometry::Scene<dim>                              &scene;

@@ -116,6 +116,12 @@ namespace grainflow
       segregation_window(const dealii::Point<dim> &surface_point,
                          const double              surface_angle) const;
 
+      /// A direction in which neither the flow nor any field varies (the
+      /// periodic strip of a fully developed chute), for the transport to
+      /// leave the flow along it out of its step (TransverseFlowField);
+      /// none by default.
+      virtual std::optional<dealii::Tensor<1, dim>>
+      uniform_direction() const;
       /// The axis of a rotating scene, about which the radial moments of the
       /// species are reported; none by default.
       virtual std::optional<dealii::Point<dim>>

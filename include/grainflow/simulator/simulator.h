@@ -63,6 +63,11 @@ namespace grainflow
       /// ask
       void
       setup_modules(RunSummary &summary);
+      /// whether `field` takes the same values wherever the mesh is moved
+      /// along `direction` (collective)
+      bool
+      uniform_along(const dealii::Function<dim>  &field,
+                    const dealii::Tensor<1, dim> &direction) const;
       /// what runs and why, for the log
       void
       log_segregation_setup(const CouplingPolicy &coupling) const;
@@ -138,8 +143,9 @@ namespace grainflow
       /// reinit, which dominated the transport step in the drum)
       dealii::MappingQCache<dim>                       transport_mapping;
       std::unique_ptr<transport::TransportSolver<dim>> transport;
-      /// the flow that carries phi, and (under a free surface) the solved
-      /// flow it is taken relative to the mesh from
+      /// the flow that carries phi, and the flow it is derived from (taken
+      /// relative to a moving mesh, or without its part along a uniform
+      /// direction)
       std::unique_ptr<transport::FlowField<dim>> flow_field, solved_field;
       /// phi at the last flow solve (CouplingPolicy::flow_outdated())
       LA::MPI::Vector phi_at_flow_solve;

@@ -141,6 +141,34 @@ namespace grainflow
     };
 
     /**
+     * A flow without its velocity along a direction e in which neither the
+     * flow nor phi varies (the periodic strip of a fully developed chute):
+     * there u . e carries phi into each point as much as out of it,
+     * u . grad phi = (u - (u . e) e) . grad phi, so T1 is the same with
+     * u - (u . e) e. The transport's explicit step is then not limited by
+     * the flow along the strip, the fastest velocity and the one that moves
+     * nothing. Shear rate, pressure and div u are those of `flow`.
+     */
+    template <int dim>
+    class TransverseFlowField : public FlowField<dim>
+    {
+    public:
+      TransverseFlowField(const FlowField<dim>         &flow,
+                          const dealii::Tensor<1, dim> &direction);
+
+      void
+      evaluate(
+        const typename dealii::Triangulation<dim>::active_cell_iterator &cell,
+        const dealii::Quadrature<dim>         &reference_points,
+        const std::vector<dealii::Point<dim>> &points,
+        std::vector<FlowPointState<dim>>      &states) const override;
+
+    private:
+      const FlowField<dim>        &flow;
+      const dealii::Tensor<1, dim> direction;
+    };
+
+    /**
      * A flow seen from a moving mesh (ALE): the velocity of `flow` minus the
      * mesh velocity w, the rest unchanged. On cells that move with w, phi
      * is carried across their faces by u - w (the ALE form of T1, see
