@@ -35,6 +35,16 @@ namespace grainflow
                         Patterns::Double(0.),
                         "Relative residual at which 'Picard then Newton' "
                         "switches to Newton.");
+      prm.declare_entry(
+        "Reuse factorisation",
+        "true",
+        Patterns::Bool(),
+        "With the direct linear solver: keep the last factorisation for the "
+        "next iterations, and the next time steps, while each of them "
+        "reduces the residual by a factor of 4 or more (a chord iteration: "
+        "a residual and a back substitution, no matrix assembly or "
+        "factorisation); a weaker contraction makes a fresh one. The "
+        "solution is the same to the nonlinear tolerance.");
       prm.declare_entry("Line search",
                         "true",
                         Patterns::Bool(),
@@ -132,6 +142,7 @@ namespace grainflow
         = prm.get_integer("Maximum nonlinear iterations");
       p.newton_switch_tolerance  = prm.get_double("Newton switch tolerance");
       p.line_search              = prm.get_bool("Line search");
+      p.reuse_factorisation      = prm.get_bool("Reuse factorisation");
       p.linear_solver            = prm.get("Linear solver") == "direct"
                                      ? LinearSolver::direct
                                      : LinearSolver::iterative;

@@ -97,7 +97,7 @@ namespace grainflow
       using namespace dealii;
       if (parameters.linear_solver == LinearSolver::direct)
       {
-        solve_direct();
+        solve_direct(true);
         return 1;
       }
 
@@ -153,7 +153,7 @@ namespace grainflow
 
     template <int dim>
     void
-    FlowSolver<dim>::solve_direct()
+    FlowSolver<dim>::solve_direct(const bool factorise)
     {
 #ifndef GRAINFLOW_USE_PETSC
       using namespace dealii;
@@ -164,11 +164,15 @@ namespace grainflow
         rhs(i) = system_rhs(i);
       rhs.compress(VectorOperation::insert);
 
-      SolverControl                                  control(1, 0.);
-      TrilinosWrappers::SolverDirect::AdditionalData data(false,
-                                                          "Amesos_Mumps");
-      TrilinosWrappers::SolverDirect                 solver(control, data);
-      solver.solve(direct_matrix, x, rhs);
+      if (factorise || !factorisation)
+      {
+        factorisation = std::make_unique<TrilinosWrappers::SolverDirect>(
+          direct_control,
+          TrilinosWrappers::SolverDirect::AdditionalData(false,
+                                                         "Amesos_Mumps"));
+        factorisation->initialize(direct_matrix);
+      }
+      factorisation->solve(x, rhs);
       for (const auto i : owned)
         update(i) = x(i);
       update.compress(VectorOperation::insert);
@@ -201,7 +205,11 @@ namespace grainflow
                    == NonlinearSolver::picard_then_newton);
       const bool may_use_newton
         = parameters.nonlinear_solver != NonlinearSolver::picard;
-      bool newton = !use_picard_first;
+      bool       newton = !use_picard_first;
+      const bool direct = parameters.linear_solver == LinearSolver::direct;
+      const bool reuse  = direct && parameters.reuse_factorisation;
+      // the first iteration tries the factorisation of the last solve
+      bool chord_allowed = reuse;
 
       assemble(Linearisation::picard, false);
       double load_scale = load_vector.l2_norm();
@@ -227,11 +235,28 @@ namespace grainflow
             && relative < parameters.newton_switch_tolerance)
           newton = true;
 
-        assemble(newton ? Linearisation::newton : Linearisation::picard, true);
-        const unsigned int n_linear
-          = solve_linear_system(parameters.linear_tolerance * residual);
+        // a chord iteration with the last factorisation while it contracts
+        // (it may be from an earlier step: the Jacobian changes little
+        // between steps), a fresh Jacobian where it did not
+        const bool   chord    = chord_allowed && factorisation != nullptr;
+        unsigned int n_linear = 1;
+        if (chord)
+        {
+          dealii::TimerOutput::Scope t(timer, "flow: linear solve");
+          solve_direct(false);
+          ++stats.chord_iterations;
+        }
+        else
+        {
+          assemble(newton ? Linearisation::newton : Linearisation::picard,
+                   true);
+          n_linear
+            = solve_linear_system(parameters.linear_tolerance * residual);
+          (newton ? stats.newton_iterations : stats.picard_iterations) += 1;
+          if (direct)
+            ++stats.factorisations;
+        }
         stats.linear_iterations.push_back(n_linear);
-        (newton ? stats.newton_iterations : stats.picard_iterations) += 1;
 
         // backtracking line search on the residual norm
         const LA::MPI::BlockVector start(current_solution);
@@ -249,8 +274,13 @@ namespace grainflow
             break;
           step *= 0.5;
         }
-        pcout << "      " << (newton ? "Newton" : "Picard") << " iteration "
-              << std::setw(2) << stats.nonlinear_iterations()
+        // contraction by 4 or more, or the next iteration refactorises
+        chord_allowed = reuse && new_residual < 0.25 * residual;
+        pcout << "      "
+              << (chord    ? "chord"
+                  : newton ? "Newton"
+                           : "Picard")
+              << " iteration " << std::setw(2) << stats.nonlinear_iterations()
               << ": relative residual " << std::scientific
               << std::setprecision(3) << new_residual / load_scale
               << std::defaultfloat << ", " << n_linear << " linear iterations"

@@ -339,6 +339,8 @@ namespace grainflow
         // refuses the direct solver in the PETSc build)
         DynamicSparsityPattern dsp(relevant);
         make_pattern(dsp, system_coupling);
+        // (the factorisation reads its matrix when it is destroyed)
+        factorisation.reset();
         direct_matrix.reinit(dofs.locally_owned_dofs(),
                              dofs.locally_owned_dofs(),
                              dsp,

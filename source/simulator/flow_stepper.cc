@@ -14,12 +14,14 @@ namespace grainflow
                                   flow::FreeSurfaceMesh        *free_surface,
                                   TimeControl                  &time_control,
                                   const TimeSteppingParameters &parameters,
-                                  dealii::ConditionalOStream   &pcout)
+                                  dealii::ConditionalOStream   &pcout,
+                                  dealii::TimerOutput          &timer)
         : flow(flow)
         , free_surface(free_surface)
         , time_control(time_control)
         , parameters(parameters)
         , pcout(pcout)
+        , timer(timer)
     {
     }
 
@@ -59,6 +61,7 @@ namespace grainflow
         {
           if (free_surface)
           {
+            dealii::TimerOutput::Scope t(timer, "free surface: mesh motion");
             free_surface->advance(flow.dof_handler(),
                                   flow.solution(),
                                   dt,

@@ -414,7 +414,8 @@ namespace grainflow
                                                           free_surface.get(),
                                                           *time_control,
                                                           time_stepping,
-                                                          pcout);
+                                                          pcout,
+                                                          *timer);
         summary.n_dofs = flow->n_dofs();
         pcout << "  rheology: " << viscosity->description() << '\n'
               << "  flow: Taylor-Hood Q" << flow_parameters.pressure_degree + 1
@@ -572,7 +573,10 @@ namespace grainflow
             << " s, " << solve.nonlinear_iterations() << " nonlinear, "
             << solve.total_linear_iterations() << " linear iterations";
       for (const auto &p : postprocessors)
+      {
+        dealii::TimerOutput::Scope t(*timer, "postprocessing");
         pcout << p->flow_step(state);
+      }
       pcout << std::endl;
       if (state.flow_steps % output_parameters.interval == 0)
         write_statistics(table);
@@ -615,13 +619,19 @@ namespace grainflow
         time += dt;
         ++state.transport_steps;
         state.time = time;
-        for (const auto &p : postprocessors)
-          p->transport_step(state);
+        {
+          dealii::TimerOutput::Scope t(*timer, "postprocessing");
+          for (const auto &p : postprocessors)
+            p->transport_step(state);
+        }
         // on a moving mesh phi's coefficients wait for the step's end mesh
         // (finish_ale_transport())
         if (!free_surface)
+        {
+          dealii::TimerOutput::Scope t(*timer, "postprocessing");
           for (const auto &p : postprocessors)
             p->concentration_updated(state);
+        }
         if (state.transport_steps % output_parameters.interval == 0)
         {
           pcout << "  transport step " << state.transport_steps
@@ -639,6 +649,7 @@ namespace grainflow
       if (free_surface)
       {
         finish_ale_transport();
+        dealii::TimerOutput::Scope t(*timer, "postprocessing");
         for (const auto &p : postprocessors)
           p->concentration_updated(state);
       }
@@ -670,6 +681,7 @@ namespace grainflow
       {
         hooks.before_motion = [&]()
         {
+          dealii::TimerOutput::Scope t(*timer, "transport: mesh motion");
           transport->prepare_for_mesh_motion();
         };
         // the transport's operator on the middle of the step
@@ -677,6 +689,7 @@ namespace grainflow
         // the step's ends; finish_ale_transport() puts it on the new mesh
         hooks.after_step = [&]()
         {
+          dealii::TimerOutput::Scope t(*timer, "transport: mesh motion");
           free_surface->mid_step_mapping(transport_mapping,
                                          dealii::MappingQ<dim>(2));
           transport->mesh_moved(dealii::MappingQ<dim>(2),
@@ -732,6 +745,7 @@ namespace grainflow
     void
     Simulator<dim>::finish_ale_transport()
     {
+      dealii::TimerOutput::Scope t(*timer, "transport: mesh motion");
       transport_mapping.initialize(dealii::MappingQ<dim>(2), triangulation);
       transport->mesh_motion_finished();
     }

@@ -39,6 +39,9 @@ namespace grainflow
       /// relative residual below which Picard hands over to Newton
       double newton_switch_tolerance;
       bool   line_search;
+      /// direct solver: keep a factorisation while it contracts the
+      /// residual (chord iterations)
+      bool reuse_factorisation;
 
       LinearSolver linear_solver;
       double       linear_tolerance;

@@ -10,6 +10,8 @@
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_solver.h>
 
 #include <grainflow/core/linear_algebra.h>
 #include <grainflow/flow/flow_parameters.h>
@@ -31,8 +33,12 @@ namespace grainflow
     {
       unsigned int picard_iterations = 0;
       /// stages of the shear-rate-floor continuation (1: none)
-      unsigned int              continuation_stages = 1;
-      unsigned int              newton_iterations   = 0;
+      unsigned int continuation_stages = 1;
+      unsigned int newton_iterations   = 0;
+      /// iterations with an earlier iteration's factorisation
+      unsigned int chord_iterations = 0;
+      /// factorisations made (direct solver)
+      unsigned int              factorisations = 0;
       std::vector<unsigned int> linear_iterations;
       double                    relative_residual = 0.;
       /// a transient step's local error estimate, ||e_u|| / ||u|| (l2
@@ -43,7 +49,7 @@ namespace grainflow
       unsigned int
       nonlinear_iterations() const
       {
-        return picard_iterations + newton_iterations;
+        return picard_iterations + newton_iterations + chord_iterations;
       }
       unsigned int
       total_linear_iterations() const;
@@ -219,8 +225,11 @@ namespace grainflow
       /// iterations (1 for the direct solver)
       unsigned int
       solve_linear_system(const double tolerance);
+      /// the direct solve, with the matrix just assembled factorised first
+      /// if `factorise`, otherwise with the last factorisation (a chord
+      /// step)
       void
-      solve_direct();
+      solve_direct(const bool factorise);
 
       /// Replace the iterate by a constant-viscosity Stokes solution.
       void
@@ -238,6 +247,7 @@ namespace grainflow
 
       /// a steady solve has converged: the next starts from its solution
       bool has_steady_solution = false;
+
 
       const FlowSolverParameters                               parameters;
       const dealii::parallel::distributed::Triangulation<dim> &triangulation;
@@ -267,7 +277,12 @@ namespace grainflow
       LA::MPI::BlockSparseMatrix preconditioner_matrix;
       /// the direct solver's operator: the whole system in one matrix
       LA::MPI::SparseMatrix direct_matrix;
-      LA::MPI::BlockVector  system_rhs;
+      /// the direct solver's last factorisation (Reuse factorisation);
+      /// null until the first and after the DoFs change; destroyed before
+      /// the matrix it was made from
+      dealii::SolverControl direct_control{1, 0.};
+      std::unique_ptr<dealii::TrilinosWrappers::SolverDirect> factorisation;
+      LA::MPI::BlockVector                                    system_rhs;
       /// body force and tractions alone, to scale residuals
       LA::MPI::BlockVector load_vector;
       LA::MPI::BlockVector update;

@@ -2,6 +2,7 @@
 #define grainflow_simulator_flow_stepper_h
 
 #include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/timer.h>
 
 #include <grainflow/flow/flow_solver.h>
 #include <grainflow/flow/free_surface_mesh.h>
@@ -41,7 +42,8 @@ namespace grainflow
                   flow::FreeSurfaceMesh        *free_surface,
                   TimeControl                  &time_control,
                   const TimeSteppingParameters &parameters,
-                  dealii::ConditionalOStream   &pcout);
+                  dealii::ConditionalOStream   &pcout,
+                  dealii::TimerOutput          &timer);
 
       /// one step: the solve's statistics into `solves`, each rejection
       /// counted in `rejected`; returns the step taken (the TimeControl's
@@ -57,6 +59,7 @@ namespace grainflow
       TimeControl                  &time_control;
       const TimeSteppingParameters &parameters;
       dealii::ConditionalOStream   &pcout;
+      dealii::TimerOutput          &timer;
     };
   } // namespace simulator
 } // namespace grainflow
