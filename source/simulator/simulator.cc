@@ -614,7 +614,11 @@ namespace grainflow
         transport->set_flow(*flow_field);
       do
       {
-        const double dt = std::min(transport->step_limit(), end - time);
+        // under a steady flow the time control's step was the transport's
+        // stable step already: one step to its end
+        const double dt = coupling.transient()
+                            ? std::min(transport->step_limit(), end - time)
+                            : end - time;
         transport->advance(time, dt);
         time += dt;
         ++state.transport_steps;
