@@ -557,18 +557,44 @@ namespace grainflow
       }
       constraints.close();
 
-      // the harmonic extension on the current mesh
-      dealii::DynamicSparsityPattern pattern(relevant);
-      dealii::DoFTools::make_sparsity_pattern(dofs,
-                                              pattern,
-                                              constraints,
-                                              false);
-      dealii::SparsityTools::distribute_sparsity_pattern(pattern,
-                                                         owned,
-                                                         comm,
-                                                         relevant);
-      LA::MPI::SparseMatrix matrix;
-      matrix.reinit(owned, owned, pattern, comm);
+      LA::MPI::Vector displacement
+        = harmonic_extension(constraints, owned, relevant);
+      constraints.distribute(displacement);
+      last_displacement.reinit(owned, relevant, comm);
+      last_displacement = displacement;
+      displacement /= dt;
+      velocity_of_mesh.reinit(owned, relevant, comm);
+      velocity_of_mesh = displacement;
+      return move_vertices(1.);
+    }
+
+
+
+    LA::MPI::Vector
+    FreeSurfaceMesh::harmonic_extension(
+      const dealii::AffineConstraints<double> &constraints,
+      const dealii::IndexSet                  &owned,
+      const dealii::IndexSet                  &relevant)
+    {
+      const MPI_Comm comm = triangulation.get_communicator();
+      // the constrained DoFs (the surface's and the wall's vertices) are
+      // the same on a mesh: the matrix's pattern is built once per mesh
+      if (!extension_pattern_ready)
+      {
+        dealii::DynamicSparsityPattern pattern(relevant);
+        dealii::DoFTools::make_sparsity_pattern(dofs,
+                                                pattern,
+                                                constraints,
+                                                false);
+        dealii::SparsityTools::distribute_sparsity_pattern(pattern,
+                                                           owned,
+                                                           comm,
+                                                           relevant);
+        extension_matrix.reinit(owned, owned, pattern, comm);
+        extension_pattern_ready = true;
+      }
+      else
+        extension_matrix = 0.;
       LA::MPI::Vector            rhs(owned, comm), displacement(owned, comm);
       const dealii::QGauss<2>    quadrature(2);
       dealii::FEValues<2>        values(fe,
@@ -597,26 +623,24 @@ namespace grainflow
         constraints.distribute_local_to_global(cell_matrix,
                                                cell_rhs,
                                                indices,
-                                               matrix,
+                                               extension_matrix,
                                                rhs);
       }
-      matrix.compress(dealii::VectorOperation::add);
+      extension_matrix.compress(dealii::VectorOperation::add);
       rhs.compress(dealii::VectorOperation::add);
+      // a Laplacian on the drum's few thousand vertices: ILU-preconditioned
+      // CG takes tens of iterations, where an AMG hierarchy built at every
+      // sub-step cost more than the flow's own assembly
       if (rhs.l2_norm() > 0.)
       {
-        LA::MPI::PreconditionAMG amg;
-        amg.initialize(matrix);
-        dealii::SolverControl             control(1000, 1e-12 * rhs.l2_norm());
+        LA::PreconditionIncompleteLU ilu;
+        ilu.initialize(extension_matrix);
+        dealii::SolverControl             control(10000, 1e-12 * rhs.l2_norm());
         dealii::SolverCG<LA::MPI::Vector> cg(control);
-        cg.solve(matrix, displacement, rhs, amg);
+        cg.solve(extension_matrix, displacement, rhs, ilu);
+        extension_iterations += control.last_step();
       }
-      constraints.distribute(displacement);
-      last_displacement.reinit(owned, relevant, comm);
-      last_displacement = displacement;
-      displacement /= dt;
-      velocity_of_mesh.reinit(owned, relevant, comm);
-      velocity_of_mesh = displacement;
-      return move_vertices(1.);
+      return displacement;
     }
 
 
@@ -635,6 +659,7 @@ namespace grainflow
     FreeSurfaceMesh::mesh_refined()
     {
       dofs.distribute_dofs(fe);
+      extension_pattern_ready = false;
       last_displacement.reinit(dofs.locally_owned_dofs(),
                                dealii::DoFTools::extract_locally_relevant_dofs(
                                  dofs),

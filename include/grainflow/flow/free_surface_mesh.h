@@ -10,6 +10,7 @@
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/lac/affine_constraints.h>
 
 #include <grainflow/core/linear_algebra.h>
 
@@ -244,6 +245,13 @@ namespace grainflow
       double
       single_step(const SurfaceVelocity &surface_velocity,
                   const double           time_step);
+      /// the displacement of every vertex: the Laplace equation on the
+      /// current mesh with the boundary vertices' displacements as
+      /// (inhomogeneous) constraints
+      LA::MPI::Vector
+      harmonic_extension(const dealii::AffineConstraints<double> &constraints,
+                         const dealii::IndexSet                  &owned,
+                         const dealii::IndexSet                  &relevant);
       /// the net flux of u through the surface at the start of advance()'s
       /// step, which its sub-steps sweep (NaN: not yet taken)
       double held_flux = 0.;
@@ -277,8 +285,11 @@ namespace grainflow
       const dealii::QGaussLobatto<1> face_quadrature;
       dealii::DoFHandler<2>          dofs;
       /// the last step's vertex displacements and their rate (ghosted)
-      LA::MPI::Vector last_displacement;
-      LA::MPI::Vector velocity_of_mesh;
+      LA::MPI::SparseMatrix extension_matrix;
+      bool                  extension_pattern_ready = false;
+      unsigned int          extension_iterations    = 0;
+      LA::MPI::Vector       last_displacement;
+      LA::MPI::Vector       velocity_of_mesh;
     };
   } // namespace flow
 } // namespace grainflow
