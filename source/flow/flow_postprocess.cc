@@ -3,6 +3,7 @@
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/matrix_free/fe_point_evaluation.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <grainflow/flow/flow_solver.h>
@@ -138,6 +139,14 @@ namespace grainflow
       std::vector<unsigned int>        owner(points.size(),
                                       std::numeric_limits<unsigned int>::max());
       std::vector<std::vector<double>> local(points.size());
+      // tensor-product evaluation at arbitrary reference points, without an
+      // FEValues object per point
+      FEPointEvaluation<dim, dim> velocity(mapping_q,
+                                           fe,
+                                           update_values | update_gradients,
+                                           0);
+      FEPointEvaluation<1, dim>   pressure(mapping_q, fe, update_values, dim);
+      Vector<double>              cell_values(fe.n_dofs_per_cell());
 
       for (unsigned int k = 0; k < points.size(); ++k)
       {
@@ -158,30 +167,25 @@ namespace grainflow
           continue;
         const Point<dim> unit
           = GeometryInfo<dim>::project_to_unit_cell(found.second);
-        FEValues<dim> fe_values(mapping_q,
-                                fe,
-                                Quadrature<dim>(unit),
-                                update_values | update_gradients);
-        fe_values.reinit(found.first);
-        std::vector<Tensor<1, dim>> u(1);
-        std::vector<Tensor<2, dim>> grad_u(1);
-        std::vector<double>         p(1);
-        fe_values[FEValuesExtractors::Vector(0)]
-          .get_function_values(ghosted_solution, u);
-        fe_values[FEValuesExtractors::Vector(0)]
-          .get_function_gradients(ghosted_solution, grad_u);
-        fe_values[FEValuesExtractors::Scalar(dim)]
-          .get_function_values(ghosted_solution, p);
-        const auto eval
-          = evaluate_viscosity(found.first, unit, grad_u[0], p[0]);
-        const auto D = symmetrize(grad_u[0]);
-        local[k]     = {std::sqrt(2. * D * D),
-                        eval.inertial_number,
-                        eval.viscosity,
-                        eval.friction,
-                        p[0]};
+        found.first->get_dof_values(ghosted_solution, cell_values);
+        velocity.reinit(found.first, ArrayView<const Point<dim>>(unit));
+        velocity.evaluate(make_array_view(cell_values),
+                          EvaluationFlags::values | EvaluationFlags::gradients);
+        pressure.reinit(found.first, ArrayView<const Point<dim>>(unit));
+        pressure.evaluate(make_array_view(cell_values),
+                          EvaluationFlags::values);
+        const Tensor<1, dim> u      = velocity.get_value(0);
+        const Tensor<2, dim> grad_u = velocity.get_gradient(0);
+        const double         p      = pressure.get_value(0);
+        const auto eval = evaluate_viscosity(found.first, unit, grad_u, p);
+        const auto D    = symmetrize(grad_u);
+        local[k]        = {std::sqrt(2. * D * D),
+                           eval.inertial_number,
+                           eval.viscosity,
+                           eval.friction,
+                           p};
         for (unsigned int d = 0; d < dim; ++d)
-          local[k].push_back(u[0][d]);
+          local[k].push_back(u[d]);
         owner[k] = my_rank;
       }
 

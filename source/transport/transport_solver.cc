@@ -726,10 +726,15 @@ namespace grainflow
       using namespace dealii;
       const typename DoFHandler<dim>::active_cell_iterator
         dof_cell(&triangulation, cell->level(), cell->index(), &dofs);
-      FEValues<dim> fe_values(mapping, fe, quadrature, update_values);
-      fe_values.reinit(dof_cell);
-      values.resize(quadrature.size());
-      fe_values.get_function_values(ghosted_phi, values);
+      // the values of a scalar Lagrange element at reference points do not
+      // depend on the mapping: no FEValues (whose set-up cost more than the
+      // flow's whole assembly of the cell it is asked for)
+      Vector<double> local(fe.n_dofs_per_cell());
+      dof_cell->get_dof_values(ghosted_phi, local);
+      values.assign(quadrature.size(), 0.);
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        for (unsigned int i = 0; i < local.size(); ++i)
+          values[q] += local[i] * fe.shape_value(i, quadrature.point(q));
     }
 
 
