@@ -558,7 +558,7 @@ namespace grainflow
       constraints.close();
 
       LA::MPI::Vector displacement
-        = harmonic_extension(constraints, owned, relevant);
+        = harmonic_extension(constraints, owned, relevant, dt);
       constraints.distribute(displacement);
       last_displacement.reinit(owned, relevant, comm);
       last_displacement = displacement;
@@ -574,7 +574,8 @@ namespace grainflow
     FreeSurfaceMesh::harmonic_extension(
       const dealii::AffineConstraints<double> &constraints,
       const dealii::IndexSet                  &owned,
-      const dealii::IndexSet                  &relevant)
+      const dealii::IndexSet                  &relevant,
+      const double                             time_step)
     {
       const MPI_Comm comm = triangulation.get_communicator();
       // the constrained DoFs (the surface's and the wall's vertices) are
@@ -628,17 +629,26 @@ namespace grainflow
       }
       extension_matrix.compress(dealii::VectorOperation::add);
       rhs.compress(dealii::VectorOperation::add);
-      // a Laplacian on the drum's few thousand vertices: ILU-preconditioned
-      // CG takes tens of iterations, where an AMG hierarchy built at every
-      // sub-step cost more than the flow's own assembly
+      // a Laplacian on the drum's few thousand vertices: Jacobi-
+      // preconditioned CG from the last sub-step's displacement (scaled to
+      // this sub-step's length: the surface moves at nearly the same rate)
+      // takes tens of cheap iterations, where an AMG hierarchy built at
+      // every sub-step cost more than the flow's own assembly
       if (rhs.l2_norm() > 0.)
       {
-        LA::PreconditionIncompleteLU ilu;
-        ilu.initialize(extension_matrix);
+        if (extension_guess.size() == displacement.size()
+            && extension_guess_time_step > 0.)
+        {
+          displacement = extension_guess;
+          displacement *= time_step / extension_guess_time_step;
+        }
+        LA::MPI::PreconditionJacobi jacobi;
+        jacobi.initialize(extension_matrix);
         dealii::SolverControl             control(10000, 1e-12 * rhs.l2_norm());
         dealii::SolverCG<LA::MPI::Vector> cg(control);
-        cg.solve(extension_matrix, displacement, rhs, ilu);
-        extension_iterations += control.last_step();
+        cg.solve(extension_matrix, displacement, rhs, jacobi);
+        extension_guess           = displacement;
+        extension_guess_time_step = time_step;
       }
       return displacement;
     }
@@ -660,6 +670,7 @@ namespace grainflow
     {
       dofs.distribute_dofs(fe);
       extension_pattern_ready = false;
+      extension_guess_time_step = 0.;
       last_displacement.reinit(dofs.locally_owned_dofs(),
                                dealii::DoFTools::extract_locally_relevant_dofs(
                                  dofs),

@@ -197,25 +197,45 @@ namespace grainflow
     {
       using namespace dealii;
       TimerOutput::Scope scope(timer, "transport: diffusion solve");
-      // A = M + a dt K. The AMG of A is reused while a dt stays within 25%
-      // of the value it was built for (CG converges regardless).
+      // A = M + a dt K. An AMG built for an earlier A (another step, flow,
+      // mesh position or D) still preconditions CG on this one: it is kept
+      // while CG needs at most twice the iterations it needed right after
+      // the build, plus two, and rebuilt when a solve needed more or did not
+      // converge.
       if (implicit_a_dt != a_dt)
       {
         implicit_matrix.copy_from(mass_matrix);
         implicit_matrix.add(a_dt, diffusion_matrix);
         implicit_a_dt = a_dt;
       }
-      const double ratio = a_dt / preconditioner_a_dt;
-      if (!implicit_preconditioner || !(ratio > 0.8 && ratio < 1.25))
+      const auto build = [&]()
       {
         implicit_preconditioner = std::make_unique<LA::MPI::PreconditionAMG>();
         implicit_preconditioner->initialize(implicit_matrix);
-        preconditioner_a_dt = a_dt;
+        iterations_after_build = 0;
         ++stats.preconditioner_builds;
-      }
+      };
+      if (!implicit_preconditioner || rebuild_implicit_preconditioner)
+        build();
+      const LA::MPI::Vector start(x);
       SolverControl control(1000, parameters.diffusion_tolerance * b.l2_norm());
       SolverCG<LA::MPI::Vector> cg(control);
-      cg.solve(implicit_matrix, x, b, *implicit_preconditioner);
+      try
+      {
+        cg.solve(implicit_matrix, x, b, *implicit_preconditioner);
+      }
+      catch (const SolverControl::NoConvergence &)
+      {
+        if (iterations_after_build == 0)
+          throw;
+        build();
+        x = start;
+        cg.solve(implicit_matrix, x, b, *implicit_preconditioner);
+      }
+      if (iterations_after_build == 0)
+        iterations_after_build = std::max(control.last_step(), 1u);
+      rebuild_implicit_preconditioner
+        = control.last_step() > 2 * iterations_after_build + 2;
       ++stats.diffusion_solves;
       stats.diffusion_iterations += control.last_step();
 

@@ -136,6 +136,7 @@ namespace grainflow
     TransportSolver<dim>::setup()
     {
       geometric_preconditioner.reset();
+      implicit_preconditioner.reset();
       using namespace dealii;
       dofs.distribute_dofs(fe);
       vector_dofs.distribute_dofs(vector_fe);
@@ -453,7 +454,6 @@ namespace grainflow
       scope.stop();
       update_kinetic_stress();
       assemble_diffusion();
-      preconditioner_a_dt = 0.;
     }
 
 

@@ -251,7 +251,8 @@ namespace grainflow
       LA::MPI::Vector
       harmonic_extension(const dealii::AffineConstraints<double> &constraints,
                          const dealii::IndexSet                  &owned,
-                         const dealii::IndexSet                  &relevant);
+                         const dealii::IndexSet                  &relevant,
+                         const double                             time_step);
       /// the net flux of u through the surface at the start of advance()'s
       /// step, which its sub-steps sweep (NaN: not yet taken)
       double held_flux = 0.;
@@ -284,12 +285,15 @@ namespace grainflow
       /// middle: the flux of a Q2 velocity through the face exactly)
       const dealii::QGaussLobatto<1> face_quadrature;
       dealii::DoFHandler<2>          dofs;
-      /// the last step's vertex displacements and their rate (ghosted)
+      /// the harmonic extension's matrix (its pattern built once per mesh)
       LA::MPI::SparseMatrix extension_matrix;
       bool                  extension_pattern_ready = false;
-      unsigned int          extension_iterations    = 0;
-      LA::MPI::Vector       last_displacement;
-      LA::MPI::Vector       velocity_of_mesh;
+      /// the last sub-step's extension and its length, CG's first guess
+      LA::MPI::Vector extension_guess;
+      double          extension_guess_time_step = 0.;
+      /// the last step's vertex displacements and their rate (ghosted)
+      LA::MPI::Vector last_displacement;
+      LA::MPI::Vector velocity_of_mesh;
     };
   } // namespace flow
 } // namespace grainflow

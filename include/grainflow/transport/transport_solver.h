@@ -442,8 +442,11 @@ namespace grainflow
       /// M_omega 1: the omega-weighted integral of each shape function
       LA::MPI::Vector shape_masses;
       LA::MPI::Vector ones;
-      double          preconditioner_a_dt = 0.;
-      double          implicit_a_dt       = 0.;
+      /// CG's iterations in the first solve after the AMG's build, and
+      /// whether the last solve needed so many more that it is rebuilt
+      unsigned int iterations_after_build          = 0;
+      bool         rebuild_implicit_preconditioner = false;
+      double       implicit_a_dt                   = 0.;
       /// stage and work vectors of the time steppers, allocated once
       std::vector<LA::MPI::Vector> work;
 
