@@ -669,7 +669,7 @@ namespace grainflow
     FreeSurfaceMesh::mesh_refined()
     {
       dofs.distribute_dofs(fe);
-      extension_pattern_ready = false;
+      extension_pattern_ready   = false;
       extension_guess_time_step = 0.;
       last_displacement.reinit(dofs.locally_owned_dofs(),
                                dealii::DoFTools::extract_locally_relevant_dofs(
