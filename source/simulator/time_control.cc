@@ -66,6 +66,15 @@ namespace grainflow
         "l2 over the velocity DoFs) "
         "is held to this; a step above it is rejected and retried smaller. "
         "Time step is then the first step. 0: fixed steps of Time step.");
+      prm.declare_entry(
+        "Time step controller",
+        "PI",
+        Patterns::Selection("PI|I"),
+        "Adaptive steps: I sizes the next step from the last step's error "
+        "estimate alone, dt (0.9 tol/err)^(1/3); PI from the last two, "
+        "dt 0.9 (tol/err_n)^(0.7/3) (err_(n-1)/tol)^(0.4/3) (Gustafsson "
+        "1991), which rejects fewer steps where the error oscillates about "
+        "the tolerance. A rejected step is retried as with I.");
       prm.declare_entry("Maximum time step",
                         "0",
                         Patterns::Double(0.),
@@ -101,6 +110,7 @@ namespace grainflow
       p.surface_subcycling       = prm.get_bool("Surface sub-cycling");
       p.error_tolerance          = prm.get_double("Time step error tolerance");
       p.maximum_time_step        = prm.get_double("Maximum time step");
+      p.proportional_integral_control = prm.get("Time step controller") == "PI";
       prm.leave_subsection();
       require_input(p.steady_state_refinements == 0
                       || (!p.steady && p.steady_state_tolerance > 0.),
@@ -205,6 +215,21 @@ namespace grainflow
           = error > 0. ? 0.9 * std::cbrt(tolerance / error) : 2.;
         return dt * std::clamp(factor, 0.2, 2.);
       }
+
+      /// ... and from the last two errors (Gustafsson 1991; Hairer and
+      /// Wanner II, IV.2, (2.43c), with k = 3 for BDF2's dt^3)
+      double
+      proportional_integral_step(const double dt,
+                                 const double error,
+                                 const double last_error,
+                                 const double tolerance)
+      {
+        if (!(error > 0.) || !(last_error > 0.))
+          return controlled_step(dt, error, tolerance);
+        const double factor = 0.9 * std::pow(tolerance / error, 0.7 / 3.)
+                              * std::pow(last_error / tolerance, 0.4 / 3.);
+        return dt * std::clamp(factor, 0.2, 2.);
+      }
     } // namespace
 
 
@@ -227,13 +252,22 @@ namespace grainflow
     TimeControl::accept(const double dt, const double error)
     {
       current_time += dt;
-      halvings         = 0;
-      error_rejections = 0;
+      const bool after_rejection = error_rejections > 0 || halvings > 0;
+      halvings                   = 0;
+      error_rejections           = 0;
       if (adaptive())
       {
         // no estimate (the first steps): keep the size
         if (std::isfinite(error))
-          step_size = controlled_step(dt, error, parameters.error_tolerance);
+        {
+          const double tol = parameters.error_tolerance;
+          step_size        = parameters.proportional_integral_control
+                               ? proportional_integral_step(dt, error, last_error, tol)
+                               : controlled_step(dt, error, tol);
+          if (parameters.proportional_integral_control && after_rejection)
+            step_size = std::min(step_size, dt);
+          last_error = error;
+        }
         else
           step_size = std::max(step_size, dt);
         if (parameters.maximum_time_step > 0.)

@@ -83,7 +83,9 @@ TEST(Bdf2ErrorEstimate, AsymptoticallyExactForEqualAndUnequalSteps)
 namespace
 {
   simulator::TimeSteppingParameters
-  adaptive_parameters(const double tolerance, const double maximum)
+  adaptive_parameters(const double       tolerance,
+                      const double       maximum,
+                      const std::string &controller = "PI")
   {
     dealii::ParameterHandler prm;
     simulator::TimeSteppingParameters::declare_parameters(prm);
@@ -95,7 +97,9 @@ namespace
                                 + std::to_string(tolerance)
                                 + "\n"
                                   "  set Maximum time step = "
-                                + std::to_string(maximum) + "\nend\n");
+                                + std::to_string(maximum)
+                                + "\n  set Time step controller = " + controller
+                                + "\nend\n");
     return simulator::TimeSteppingParameters::parse_parameters(prm);
   }
 } // namespace
@@ -150,4 +154,50 @@ TEST(TimeControl, FixedStepsWithoutTolerance)
   EXPECT_TRUE(control.accurate(0.01, 1.));
   control.accept(0.01, 1e-9);
   EXPECT_DOUBLE_EQ(control.next_step(1.), 0.01);
+}
+
+TEST(TimeControl, ProportionalIntegralStepFromTheLastTwoErrors)
+{
+  // Gustafsson (1991), Hairer & Wanner II (IV.2): with k = 3 (BDF2's local
+  // error ~ dt^3), dt_new = dt 0.9 (tol/err_n)^(0.7/k) (err_(n-1)/tol)^(0.4/k)
+  const double           tol = 1e-3;
+  const auto             p   = adaptive_parameters(tol, 0.);
+  simulator::TimeControl control(p);
+  control.accept(0.01);
+  // one error only: dt 0.9 (tol/err)^(1/3)
+  control.accept(0.01, 5e-4);
+  const double dt2 = 0.01 * 0.9 * std::cbrt(2.);
+  EXPECT_NEAR(control.next_step(1.), dt2, 1e-15);
+  control.accept(dt2, 8e-4);
+  EXPECT_NEAR(control.next_step(1.),
+              dt2 * 0.9 * std::pow(1e-3 / 8e-4, 0.7 / 3.)
+                * std::pow(5e-4 / 1e-3, 0.4 / 3.),
+              1e-15);
+}
+
+TEST(TimeControl, NoGrowthRightAfterARejection)
+{
+  const auto             p = adaptive_parameters(1e-3, 0.);
+  simulator::TimeControl control(p);
+  control.accept(0.01);
+  control.accept(0.01, 5e-4);
+  const double dt = control.next_step(1.);
+  // rejected at 8 tol: retried at dt 0.9 / 2
+  EXPECT_FALSE(control.accurate(dt, 8e-3));
+  const double retry = control.next_step(1.);
+  EXPECT_NEAR(retry, 0.45 * dt, 1e-15);
+  // the retry is far inside the tolerance, but its successor is no larger
+  control.accept(retry, 1e-9);
+  EXPECT_NEAR(control.next_step(1.), retry, 1e-15);
+}
+
+TEST(TimeControl, IntegralControlFromTheLastErrorOnly)
+{
+  const auto             p = adaptive_parameters(1e-3, 0., "I");
+  simulator::TimeControl control(p);
+  control.accept(0.01);
+  control.accept(0.01, 5e-4);
+  const double dt2 = 0.01 * 0.9 * std::cbrt(2.);
+  control.accept(dt2, 8e-4);
+  EXPECT_NEAR(control.next_step(1.), dt2 * 0.9 * std::cbrt(1e-3 / 8e-4), 1e-15);
 }

@@ -32,6 +32,9 @@ namespace grainflow
       double error_tolerance;
       /// the largest adaptive step (0: no limit but the end time)
       double maximum_time_step;
+      /// adaptive steps sized from the last error alone (I) or from the
+      /// last two (PI, Gustafsson 1991)
+      bool proportional_integral_control;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -49,10 +52,14 @@ namespace grainflow
      * four accepted steps a halved size doubles again, up to the time step
      * of the parameter file. With an error tolerance the size follows the
      * flow's local error estimate instead: a step above the tolerance is
-     * rejected, and each step's successor is dt (0.9 tol / err)^(1/3),
-     * within [0.2, 2] dt (the estimate is O(dt^3) for BDF2; Hairer and
-     * Wanner, Solving ODEs II, IV.8), from the time step of the parameter
-     * file as the first.
+     * rejected and retried at dt (0.9 tol / err)^(1/3) (the estimate is
+     * O(dt^3) for BDF2; Hairer and Wanner, Solving ODEs II, IV.8); an
+     * accepted step's successor is the same (I control) or, with PI
+     * control, dt 0.9 (tol / err_n)^(0.7/3) (err_(n-1) / tol)^(0.4/3)
+     * (Gustafsson 1991; Hairer and Wanner II, IV.2, (2.43c)), which damps
+     * the step's oscillation about the tolerance that I control rejects
+     * steps in; a step after a rejection does not grow. Each within
+     * [0.2, 2] dt, from the time step of the parameter file as the first.
      */
     class TimeControl
     {
@@ -103,6 +110,8 @@ namespace grainflow
       unsigned int                  halvings               = 0;
       unsigned int                  accepted_since_halving = 0;
       unsigned int                  error_rejections       = 0;
+      /// the last accepted step's error estimate (NaN: none yet)
+      double last_error = std::numeric_limits<double>::quiet_NaN();
     };
   } // namespace simulator
 } // namespace grainflow
