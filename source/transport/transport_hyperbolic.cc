@@ -73,6 +73,10 @@ namespace grainflow
         CellGeometry &g = operator_geometry[cell->active_cell_index()];
         g.dof_indices.resize(n);
         cell->get_dof_indices(g.dof_indices);
+        if (cell->is_locally_owned())
+          for (const auto dof : g.dof_indices)
+            g.owned_positions.push_back(
+              dofs.locally_owned_dofs().index_within_set(dof));
         g.measure = cell->measure();
         fe_values.reinit(cell);
         g.JxW.resize(n_q);
@@ -363,13 +367,15 @@ namespace grainflow
               local[i] += sign * flux[q] * face.shape[q * n + i];
         }
       }
+      Assert(!residual.has_ghost_elements(), ExcInternalError());
+      Assert(!mixed_moments.has_ghost_elements(), ExcInternalError());
       for (const unsigned int k : owned_cells)
         for (unsigned int i = 0; i < n; ++i)
         {
-          const auto dof = operator_geometry[k].dof_indices[i];
-          residual(dof)  = cell_residual[k * n + i];
+          const auto position        = operator_geometry[k].owned_positions[i];
+          residual.begin()[position] = cell_residual[k * n + i];
           if (advective)
-            mixed_moments(dof) = cell_mixed[k * n + i];
+            mixed_moments.begin()[position] = cell_mixed[k * n + i];
         }
       residual.compress(VectorOperation::insert);
       if (!advective)
@@ -440,9 +446,9 @@ namespace grainflow
       Vector<double>     local(n), values(limiter_points.size());
       for (const unsigned int k : owned_cells)
       {
-        const auto &indices = operator_geometry[k].dof_indices;
+        const auto &positions = operator_geometry[k].owned_positions;
         for (unsigned int i = 0; i < n; ++i)
-          local(i) = phi_owned(indices[i]);
+          local(i) = phi_owned.begin()[positions[i]];
         const double average = (local * integrals[k]) / volumes[k];
         limiter_shape_values.vmult(values, local);
         const double lower = *std::min_element(values.begin(), values.end());
@@ -459,7 +465,8 @@ namespace grainflow
         {
           ++stats.limited_cells;
           for (unsigned int i = 0; i < n; ++i)
-            phi_owned(indices[i]) = average + theta * (local(i) - average);
+            phi_owned.begin()[positions[i]]
+              = average + theta * (local(i) - average);
         }
       }
       phi_owned.compress(VectorOperation::insert);

@@ -124,14 +124,16 @@ namespace grainflow
       using namespace dealii;
       const unsigned int n = fe.n_dofs_per_cell();
       Vector<double>     local(n), product(n);
+      Assert(!input.has_ghost_elements() && !result.has_ghost_elements(),
+             ExcInternalError());
       for (const unsigned int k : owned_cells)
       {
-        const auto &indices = operator_geometry[k].dof_indices;
+        const auto &positions = operator_geometry[k].owned_positions;
         for (unsigned int i = 0; i < n; ++i)
-          local(i) = input(indices[i]);
+          local(i) = input.begin()[positions[i]];
         blocks[k].vmult(product, local);
         for (unsigned int i = 0; i < n; ++i)
-          result(indices[i]) = product(i);
+          result.begin()[positions[i]] = product(i);
       }
       result.compress(VectorOperation::insert);
     }

@@ -477,7 +477,11 @@ namespace grainflow
       struct CellGeometry
       {
         std::vector<dealii::types::global_dof_index> dof_indices;
-        std::vector<double>                          JxW;
+        /// an owned cell's DoFs as positions in this rank's elements of an
+        /// owned (not ghosted) vector: read and written without the global
+        /// index's look-up
+        std::vector<unsigned int> owned_positions;
+        std::vector<double>       JxW;
         /// grad N_i (x_q) JxW_q, [q * n + i]
         std::vector<dealii::Tensor<1, dim>> shape_grad_JxW;
         std::vector<dealii::Point<dim>>     points;
