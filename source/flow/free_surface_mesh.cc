@@ -629,11 +629,10 @@ namespace grainflow
       }
       extension_matrix.compress(dealii::VectorOperation::add);
       rhs.compress(dealii::VectorOperation::add);
-      // a Laplacian on the drum's few thousand vertices: Jacobi-
-      // preconditioned CG from the last sub-step's displacement (scaled to
-      // this sub-step's length: the surface moves at nearly the same rate)
-      // takes tens of cheap iterations, where an AMG hierarchy built at
-      // every sub-step cost more than the flow's own assembly
+      // a Laplacian on a mesh that changes at every sub-step: Jacobi CG,
+      // which needs no set-up, from the last sub-step's displacement scaled
+      // to this sub-step's length (the surface moves at nearly the same
+      // rate); doc/scenes/drum.md has what an AMG per sub-step cost
       if (rhs.l2_norm() > 0.)
       {
         if (extension_guess.size() == displacement.size()

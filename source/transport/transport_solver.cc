@@ -727,8 +727,8 @@ namespace grainflow
       const typename DoFHandler<dim>::active_cell_iterator
         dof_cell(&triangulation, cell->level(), cell->index(), &dofs);
       // the values of a scalar Lagrange element at reference points do not
-      // depend on the mapping: no FEValues (whose set-up cost more than the
-      // flow's whole assembly of the cell it is asked for)
+      // depend on the mapping: no FEValues, whose set-up is the dominant
+      // cost of a call made for every cell of every flow assembly
       Vector<double> local(fe.n_dofs_per_cell());
       dof_cell->get_dof_values(ghosted_phi, local);
       values.assign(quadrature.size(), 0.);
