@@ -9,7 +9,9 @@ errors against the reference, the flow steps, the rejected steps and the
 wall time of the run. One run at a time (the walls comparable); --parallel
 runs two at a time (indicative walls).
 
-    scripts/study_drum_time_steps.py [END] [--parallel]
+    scripts/study_drum_time_steps.py [END] [--parallel] [--only TEXT]
+
+--only TEXT runs the reference and the cases whose name contains TEXT.
 """
 import concurrent.futures
 import os
@@ -33,6 +35,13 @@ def adaptive(tolerance, controller):
             "Time stepping/Time step controller": controller}
 
 
+def implicit_transport(overrides, interval="0.1"):
+    """The transport in implicit advection steps of the flow's step (up to
+    `interval`) instead of SSP-RK3 sub-steps and split diffusion."""
+    return dict(overrides, **{"Transport/Time integration": "implicit advection",
+                              "Transport/Splitting interval": interval})
+
+
 CASES = (
     ("fixed 0.0025 s (reference)", fixed("0.0025")),
     ("fixed 0.01 s", fixed("0.01")),
@@ -43,6 +52,14 @@ CASES = (
     ("PI, 1e-3", adaptive("1e-3", "PI")),
     ("PI, 3e-4", adaptive("3e-4", "PI")),
     ("PI, 1e-4", adaptive("1e-4", "PI")),
+    ("fixed 0.0025 s, implicit advection", implicit_transport(fixed("0.0025"))),
+    ("PI, 1e-3, implicit advection", implicit_transport(adaptive("1e-3", "PI"))),
+    ("PI, 3e-4, implicit advection", implicit_transport(adaptive("3e-4", "PI"))),
+    ("PI, 1e-4, implicit advection", implicit_transport(adaptive("1e-4", "PI"))),
+    ("PI, 3e-4, implicit advection, steps <= 0.04 s",
+     implicit_transport(adaptive("3e-4", "PI"), "0.04")),
+    ("PI, 3e-4, implicit advection, steps <= 0.02 s",
+     implicit_transport(adaptive("3e-4", "PI"), "0.02")),
 )
 
 
@@ -68,11 +85,17 @@ def run(case, end):
 
 
 def main():
-    args = [a for a in sys.argv[1:] if a != "--parallel"]
+    args = sys.argv[1:]
+    only = None
+    if "--only" in args:
+        only = args[args.index("--only") + 1]
+        del args[args.index("--only"):args.index("--only") + 2]
+    args = [a for a in args if a != "--parallel"]
     end = args[0] if args else "3.75"
     workers = 2 if "--parallel" in sys.argv else 1
+    cases = [c for i, c in enumerate(CASES) if i == 0 or only is None or only in c[0]]
     with concurrent.futures.ThreadPoolExecutor(workers) as pool:
-        results = list(pool.map(lambda c: run(c, end), CASES))
+        results = list(pool.map(lambda c: run(c, end), cases))
     ref = results[0][1]
     print("| steps | flow steps | rejected | S(1 s) | S(2 s) | S(end) | max |S err| [%] "
           "| angle at the end [deg] | angle err [deg] | layer [mm] | speed [m/s] "

@@ -169,15 +169,16 @@ namespace grainflow
       // of constant f, as in the fully developed chutes; a prescribed
       // (kinematic) flow or one with a free surface crosses them
       // the ALE step keeps a uniform mixture uniform in the split scheme's
-      // explicit stages (TransportSolver::mesh_moved); IMEX's implicit
-      // stages would need the mass at each stage's time in their matrix
+      // explicit stages and in the implicit advection's stages, which take
+      // the mass at each stage's time (TransportSolver::mesh_moved);
+      // ARS(2,3,2)'s implicit stages use one mass matrix
       require_input(
         !(transported && free_surface)
           || transport_parameters.time_integration
-               == transport::TransportParameters::TimeIntegration::split,
+               != transport::TransportParameters::TimeIntegration::imex,
         "Transport/Time integration",
         "a free surface moves the transport's mesh, which needs "
-        "the split time integration");
+        "the split or the implicit advection time integration");
       require_input(!(transported && mixture.dilatancy)
                       || !(the_scene->prescribed_flow() || free_surface),
                     "Mixture/Solids fraction model",

@@ -40,13 +40,28 @@ namespace grainflow
             << ", " << transport->n_dofs() << " DoFs, Courant number "
             << transport_parameters.courant_number << ", limiter "
             << (transport_parameters.limiter ? "on" : "off");
-      pcout << (transport_parameters.time_integration
-                    == transport::TransportParameters::TimeIntegration::split
-                  ? "; where D > 0, Lie splitting: SSP-RK3 sub-steps, then "
-                    "backward-Euler diffusion every "
-                      + std::to_string(transport_parameters.splitting_interval)
-                      + " s (or the flow's step)"
-                  : "; where D > 0, IMEX ARS(2,3,2) at every step");
+      using TimeIntegration = transport::TransportParameters::TimeIntegration;
+      const std::string interval
+        = std::to_string(transport_parameters.splitting_interval)
+          + " s (or the flow's step)";
+      switch (transport_parameters.time_integration)
+      {
+        case TimeIntegration::split:
+          pcout << "; where D > 0, Lie splitting: SSP-RK3 sub-steps, then "
+                   "backward-Euler diffusion every "
+                << interval;
+          break;
+        case TimeIntegration::implicit_advection:
+          pcout << "; IMEX ARS(2,2,2) steps of " << interval
+                << ", the flux phi u + phi (1 - phi) V linearly implicit "
+                   "with the diffusion (a step whose averages leave [0, 1] "
+                   "is halved, up to 3 times, then taken in SSP-RK3 "
+                   "sub-steps)";
+          break;
+        case TimeIntegration::imex:
+          pcout << "; where D > 0, IMEX ARS(2,3,2) at every step";
+          break;
+      }
       pcout << '\n' << "  coupling: " << coupling.description() << '\n';
       if (mixture.dilatancy)
         pcout << "  solids fraction: f(I) = " << mixture.maximum_solids_fraction

@@ -3,6 +3,8 @@
 
 #include <grainflow/transport/transport_solver.h>
 
+#include "face_state.h"
+
 #include <algorithm>
 #include <limits>
 
@@ -18,20 +20,6 @@ namespace grainflow
       lobatto_end_weight(const unsigned int degree)
       {
         return degree == 0 ? 1. : 1. / (degree * (degree + 1.));
-      }
-
-      template <int dim>
-      FlowPointState<dim>
-      average(const FlowPointState<dim> &a, const FlowPointState<dim> &b)
-      {
-        FlowPointState<dim> m;
-        m.velocity          = 0.5 * (a.velocity + b.velocity);
-        m.shear_rate        = 0.5 * (a.shear_rate + b.shear_rate);
-        m.pressure          = 0.5 * (a.pressure + b.pressure);
-        m.pressure_gradient = 0.5 * (a.pressure_gradient + b.pressure_gradient);
-        m.divergence        = 0.5 * (a.divergence + b.divergence);
-        m.solids_fraction   = 0.5 * (a.solids_fraction + b.solids_fraction);
-        return m;
       }
     } // namespace
 
@@ -167,7 +155,8 @@ namespace grainflow
     TransportSolver<dim>::assemble_hyperbolic_residual(
       const LA::MPI::Vector &phi_ghosted,
       const double           time,
-      LA::MPI::Vector       &residual)
+      LA::MPI::Vector       &residual,
+      const bool             interior_fluxes)
     {
       using namespace dealii;
       const SegregationClosure<dim> &closure = *model.closure;
@@ -247,24 +236,24 @@ namespace grainflow
         for (unsigned int q = 0; q < n_f; ++q)
         {
           const Tensor<1, dim> &normal = face.normals[q];
-          const auto            state  = average(flow_minus[q], flow_plus[q]);
-          const double          sigma
-            = 0.5 * (ks_minus.faces[f][q] + ks_plus.faces[f_plus][q]);
-          const Tensor<1, dim> grad_sigma
-            = 0.5
-              * (ks_minus.faces_gradient[f][q]
-                 + ks_plus.faces_gradient[f_plus][q]);
-          const double cm = value_at(k, face.shape, q);
-          const double cp = value_at(k_plus, other.shape, q);
-          const double un = state.velocity * normal;
-          const double vm
-            = closure.velocity_scale(make_point(cm, state, sigma, grad_sigma))
-              * normal;
-          const double vp
-            = closure.velocity_scale(make_point(cp, state, sigma, grad_sigma))
-              * normal;
-          const double alpha
-            = std::abs(un) + std::max(std::abs(vm), std::abs(vp));
+          const auto state = internal::face_state(flow_minus[q], flow_plus[q]);
+          const auto face_sigma = internal::face_kinetic_stress<dim>(ks_minus,
+                                                                     f,
+                                                                     ks_plus,
+                                                                     f_plus,
+                                                                     q);
+          const double cm       = value_at(k, face.shape, q);
+          const double cp       = value_at(k_plus, other.shape, q);
+          const auto [un, vm, vp, alpha] = internal::face_speeds(
+            closure,
+            state,
+            normal,
+            cm,
+            cp,
+            [&](const double c)
+            {
+              return make_point(c, state, face_sigma.first, face_sigma.second);
+            });
           flux[q] = weight(state)
                     * (0.5
                          * ((cm * un + cm * (1. - cm) * vm)
@@ -274,7 +263,7 @@ namespace grainflow
         }
       };
       for (const unsigned int k : owned_cells)
-        for (unsigned int f = 0; f < 2 * dim; ++f)
+        for (unsigned int f = 0; f < 2 * dim && interior_fluxes; ++f)
         {
           const FaceGeometry &face = operator_geometry[k].faces[f];
           if (face.neighbor == numbers::invalid_unsigned_int)
@@ -319,8 +308,9 @@ namespace grainflow
               * ((source == nullptr ? 0. : source->value(g.points[q]))
                  + (advective ? c * flow[q].divergence : 0.));
           for (unsigned int i = 0; i < n; ++i)
-            local[i] += flux * g.shape_grad_JxW[q * n + i]
-                        + s * volume_shape[q * n + i] * g.JxW[q];
+            local[i]
+              += (interior_fluxes ? flux * g.shape_grad_JxW[q * n + i] : 0.)
+                 + s * volume_shape[q * n + i] * g.JxW[q];
           if (advective)
           {
             const double mixed = omega * std::max(c * (1. - c), 0.);
@@ -353,7 +343,8 @@ namespace grainflow
             }
             continue;
           }
-          if (face.neighbor == numbers::invalid_unsigned_int)
+          if (face.neighbor == numbers::invalid_unsigned_int
+              || !interior_fluxes)
             continue;
           // the flux out of this cell, or minus the flux out of the other
           const double *flux
@@ -476,7 +467,7 @@ namespace grainflow
 
     template <int dim>
     double
-    TransportSolver<dim>::stable_time_step() const
+    TransportSolver<dim>::stable_time_step(const bool interior_fluxes) const
     {
       using namespace dealii;
       // Zhang & Shu (2010): the averages stay in [0, 1] if
@@ -485,6 +476,9 @@ namespace grainflow
       // omega = f(I)/f the face rates are taken with the face's largest
       // omega over the cell's smallest (a margin, not Zhang & Shu's proof,
       // which is for omega = 1; the limiter keeps the points' bounds).
+      // Without the interior fluxes (what the implicit advection leaves
+      // explicit) only the faces the mixture crosses count, with u.n (the
+      // segregation flux is zero there).
       const SegregationClosure<dim> &closure = *model.closure;
       const unsigned int             n       = fe.n_dofs_per_cell();
       double                         rate    = 0.;
@@ -501,6 +495,8 @@ namespace grainflow
           const FaceGeometry &face  = operator_geometry[k].faces[f];
           const auto         &flow  = flow_cache[k].faces[f];
           double              alpha = 0., length = 0.;
+          if (!interior_fluxes && !face.crossed)
+            continue;
           for (unsigned int q = 0; q < face.JxW.size(); ++q)
           {
             double value = 0.;
@@ -511,11 +507,14 @@ namespace grainflow
                                           flow[q],
                                           kinetic.faces[f][q],
                                           kinetic.faces_gradient[f][q]);
-            alpha                        = std::max(alpha,
+            const double          segregation
+              = interior_fluxes
+                  ? std::abs(closure.velocity_scale(point) * normal)
+                  : 0.;
+            alpha = std::max(alpha,
                              weight(flow[q])
                                * (std::abs(flow[q].velocity * normal)
-                                  + std::abs(closure.velocity_scale(point)
-                                             * normal)));
+                                  + segregation));
             length += face.JxW[q];
           }
           sum += alpha * length;
@@ -574,9 +573,11 @@ namespace grainflow
     double
     TransportSolver<dim>::step_limit() const
     {
+      using TimeIntegration = TransportParameters::TimeIntegration;
+      if (parameters.time_integration == TimeIntegration::implicit_advection)
+        return std::min(parameters.splitting_interval, stable_time_step(false));
       if (diffusion_active
-          && parameters.time_integration
-               == TransportParameters::TimeIntegration::split)
+          && parameters.time_integration == TimeIntegration::split)
         return parameters.splitting_interval;
       return stable_time_step();
     }
@@ -589,6 +590,12 @@ namespace grainflow
     {
       // A D that follows phi (through d_mix, sigma_k or the local viscosity)
       // is frozen over the step.
+      if (parameters.time_integration
+          == TransportParameters::TimeIntegration::implicit_advection)
+      {
+        implicit_advection_step(time, time_step);
+        return;
+      }
       if (model.diffusivity_varies() && stats.time_steps > 0)
         assemble_diffusion();
       if (!diffusion_active)
@@ -636,7 +643,8 @@ namespace grainflow
     template void
     TransportSolver<2>::assemble_hyperbolic_residual(const LA::MPI::Vector &,
                                                      const double,
-                                                     LA::MPI::Vector &);
+                                                     LA::MPI::Vector &,
+                                                     const bool);
     template void
     TransportSolver<2>::apply_inverse_mass(LA::MPI::Vector &) const;
     template void
@@ -651,7 +659,7 @@ namespace grainflow
       const std::vector<dealii::Vector<double>> &,
       const std::vector<double> &);
     template double
-    TransportSolver<2>::stable_time_step() const;
+    TransportSolver<2>::stable_time_step(const bool) const;
     template void
     TransportSolver<2>::explicit_step(const double, const double);
     template double

@@ -35,18 +35,26 @@ namespace grainflow
       prm.declare_entry(
         "Time integration",
         "IMEX",
-        Patterns::Selection("IMEX|split"),
+        Patterns::Selection("IMEX|split|implicit advection"),
         "How diffusion is stepped with the hyperbolic part. IMEX: ARS(2,3,2) "
         "at every step, diffusion implicit (steady states do not depend on "
         "the step; Courant number up to about 0.3). split: Lie splitting "
         "over the Splitting interval, the hyperbolic part in SSP-RK3 "
         "sub-steps (bound preserving up to Courant number 1), then one "
-        "backward-Euler diffusion solve; first order in the interval.");
+        "backward-Euler diffusion solve; first order in the interval. "
+        "implicit advection: IMEX ARS(2,2,2) over the Splitting interval "
+        "(the flow's step), the flux phi u + phi (1 - phi) V linearly "
+        "implicit (V and 1 - phi taken at the latest stage) with the "
+        "diffusion, only the faces a free surface crosses explicit; second "
+        "order where the flux is linear in phi, first order in the lag of "
+        "the segregation coefficient; a step whose cell averages leave "
+        "[0, 1] is halved, up to 3 times, then taken in SSP-RK3 sub-steps.");
       prm.declare_entry("Splitting interval",
                         "0.01",
                         Patterns::Double(0.),
-                        "The split scheme's interval [s], cut to the flow's "
-                        "step in a transient run.");
+                        "The split and implicit advection schemes' "
+                        "interval [s], cut to the flow's step in a "
+                        "transient run.");
       prm.declare_entry("Two-way coupling",
                         "true",
                         Patterns::Bool(),
@@ -85,14 +93,17 @@ namespace grainflow
     {
       prm.enter_subsection("Transport");
       TransportParameters p;
-      p.degree              = prm.get_integer("Degree");
-      p.courant_number      = prm.get_double("Courant number");
-      p.limiter             = prm.get_bool("Limiter");
-      p.diffusion_tolerance = prm.get_double("Diffusion tolerance");
-      p.time_integration    = prm.get("Time integration") == "split"
-                                ? TransportParameters::TimeIntegration::split
-                                : TransportParameters::TimeIntegration::imex;
-      p.splitting_interval  = prm.get_double("Splitting interval");
+      p.degree                 = prm.get_integer("Degree");
+      p.courant_number         = prm.get_double("Courant number");
+      p.limiter                = prm.get_bool("Limiter");
+      p.diffusion_tolerance    = prm.get_double("Diffusion tolerance");
+      const std::string scheme = prm.get("Time integration");
+      p.time_integration
+        = scheme == "split" ? TransportParameters::TimeIntegration::split
+          : scheme == "implicit advection"
+            ? TransportParameters::TimeIntegration::implicit_advection
+            : TransportParameters::TimeIntegration::imex;
+      p.splitting_interval = prm.get_double("Splitting interval");
       require_input(p.splitting_interval > 0.,
                     "Transport/Splitting interval",
                     "must be positive");

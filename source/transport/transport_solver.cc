@@ -146,13 +146,22 @@ namespace grainflow
       ghosted_phi.reinit(owned_dofs, relevant_dofs, communicator);
       kinetic_stress_field.reinit(owned_dofs, relevant_dofs, communicator);
       phi_at_kinetic_stress.reinit(owned_dofs, communicator);
+      previous_phi.reinit(owned_dofs, communicator);
+      previous_step = 0.;
 
       ones.reinit(owned_dofs, communicator);
       ones = 1.;
       mixed_moments.reinit(owned_dofs, communicator);
       compute_cell_geometry();
       const unsigned int n = fe.n_dofs_per_cell();
-      work.assign(9, LA::MPI::Vector(owned_dofs, communicator));
+      work.assign(12, LA::MPI::Vector(owned_dofs, communicator));
+      // the flux-sparsity matrices follow the DoFs
+      for (auto *matrix : {&mass_matrix,
+                           &diffusion_matrix,
+                           &implicit_matrix,
+                           &advection_matrix,
+                           &advection_system})
+        matrix->clear();
       limiter_shape_values.reinit(limiter_points.size(), n);
       for (unsigned int k = 0; k < limiter_points.size(); ++k)
         for (unsigned int j = 0; j < n; ++j)
@@ -370,6 +379,7 @@ namespace grainflow
         },
         phi);
       update_ghosts();
+      previous_step = 0.;
       // what depends on phi is re-read (when a flow is there to read)
       if (have_flow)
       {

@@ -319,3 +319,44 @@ TEST(T3, SplitSchemeFirstOrderInItsInterval)
             << std::endl;
   EXPECT_GT(order, 1. - 0.2);
 }
+
+
+
+TEST(T3, ImplicitAdvectionOrderInTime)
+{
+  // The implicit advection (IMEX ARS(2,2,2), the flux linearly implicit
+  // about phi* extrapolated to each stage's time) at Courant numbers u dt /
+  // h of 0.5 to 2. Its semi-discrete system is the explicit schemes'
+  // (A(phi) phi is their residual's flux terms), so the differences from a
+  // small-step IMEX ARS(2,3,2) run are time error alone: second order,
+  // ARS(2,2,2)'s, both where F is linear in phi (q = 0) and where its
+  // coefficient (1 - phi*) V follows phi* (q > 0), phi* being second-order
+  // accurate at each stage's time.
+  for (const double q : {0., 0.5})
+  {
+    Manufactured m;
+    m.q = q;
+    m.D = 0.01;
+    grainflow::LA::MPI::Vector reference, phi;
+    const double               dt_0 = 0.25 / 8;
+    run_t3(m, 1, 4, dt_0 / 256, &reference);
+    std::vector<double> differences;
+    for (const double dt : {dt_0, dt_0 / 2, dt_0 / 4})
+    {
+      std::ostringstream implicit;
+      implicit << std::setprecision(17) << "subsection Transport\n"
+               << " set Time integration = implicit advection\n"
+               << " set Splitting interval = " << dt << "\nend\n";
+      run_t3(m, 1, 4, dt, &phi, implicit.str());
+      phi -= reference;
+      differences.push_back(phi.l2_norm());
+    }
+    const double order = observed_order(differences[1], differences[2]);
+    std::cout << "T3 implicit advection q " << q << ": differences "
+              << differences[0] << ' ' << differences[1] << ' '
+              << differences[2] << " orders "
+              << observed_order(differences[0], differences[1]) << ' ' << order
+              << std::endl;
+    EXPECT_GT(order, 2. - 0.2);
+  }
+}

@@ -30,9 +30,13 @@ namespace grainflow
         /// Lie splitting: SSP-RK3 sub-steps of the hyperbolic part (bound
         /// preserving up to a Courant number 1), then one backward-Euler
         /// diffusion solve over the splitting interval
-        split
+        split,
+        /// IMEX ARS(2,2,2) over the splitting interval: the flux linearly
+        /// implicit with the diffusion; a step whose cell averages leave
+        /// [0, 1] is halved, then taken in SSP-RK3 sub-steps
+        implicit_advection
       } time_integration;
-      /// the split scheme's interval [s]
+      /// the split and implicit schemes' interval [s]
       double splitting_interval;
 
       /// Simulator coupling: d_mix(phi) and rho_mix(phi) enter the flow

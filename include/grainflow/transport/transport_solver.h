@@ -16,6 +16,7 @@
 
 #include <grainflow/core/linear_algebra.h>
 #include <grainflow/core/slab_window.h>
+#include <grainflow/core/sparse_lu.h>
 #include <grainflow/rheology/mixture.h>
 #include <grainflow/transport/flow_field.h>
 #include <grainflow/transport/segregation_closure.h>
@@ -42,6 +43,15 @@ namespace grainflow
       unsigned int diffusion_assemblies    = 0;
       unsigned int limited_cells           = 0;
       unsigned int solids_fraction_updates = 0;
+      /// implicit advection: its steps, their linear solves, LU
+      /// factorisations and GMRES iterations, and the steps taken again in
+      /// SSP-RK3
+      /// sub-steps (averages out of [0, 1])
+      unsigned int implicit_steps          = 0;
+      unsigned int implicit_solves         = 0;
+      unsigned int implicit_factorisations = 0;
+      unsigned int implicit_iterations     = 0;
+      unsigned int implicit_fallbacks      = 0;
     };
 
     /**
@@ -152,13 +162,15 @@ namespace grainflow
       set_source(dealii::Function<dim> *source);
 
       /// The largest step the bound-preserving condition allows, times the
-      /// Courant number.
+      /// Courant number; with `interior_fluxes` false, that of what the
+      /// implicit advection leaves explicit (the faces the mixture crosses).
       double
-      stable_time_step() const;
+      stable_time_step(const bool interior_fluxes = true) const;
 
       /// The largest step advance() takes: stable_time_step() for IMEX
       /// ARS(2,3,2), the splitting interval for the split scheme (which
-      /// sub-steps within it).
+      /// sub-steps within it), and for the implicit advection the
+      /// splitting interval or its explicit part's stable step.
       double
       step_limit() const;
 
@@ -260,10 +272,14 @@ namespace grainflow
 
       /// R(phi): the hyperbolic residual (volume and face integrals) at
       /// `time`; the explicit rate is M^{-1} R
+      /// (with `interior_fluxes` false, without the flux F(phi) in the
+      /// volume and on interior faces: the implicit advection's explicit
+      /// part, the faces the mixture crosses, phi div u_h and the source)
       void
       assemble_hyperbolic_residual(const LA::MPI::Vector &ghosted_phi,
                                    const double           time,
-                                   LA::MPI::Vector       &residual);
+                                   LA::MPI::Vector       &residual,
+                                   const bool interior_fluxes = true);
       /// v <- M_omega^{-1} v, block by block (M_omega the mass weighted by
       /// omega = f(I)/f)
       void
@@ -307,6 +323,39 @@ namespace grainflow
       /// Euler for the diffusion (D > 0, Time integration = split)
       void
       split_step(const double time, const double interval);
+      /// IMEX ARS(2,2,2): the flux F = phi u + phi (1 - phi) V and the
+      /// diffusion linearly implicit, the rest of R explicit; halved if a
+      /// stage's averages leave [0, 1], then taken as split_step() (or
+      /// SSP-RK3 sub-steps with D = 0)
+      void
+      implicit_advection_step(const double time, const double time_step);
+      /// A(phi*) with A(phi) phi = the volume and interior-face terms of
+      /// R(phi): the local Lax-Friedrichs flux of phi (u + (1 - phi*) V(phi*))
+      /// with the explicit scheme's alpha, linear in phi; phi* (ghosted) is
+      /// clamped to [0, 1]
+      void
+      assemble_advection_matrix(const LA::MPI::Vector &linearisation_point);
+      /// masses - a_dt (A - K) into advection_system, `masses` the cells'
+      /// mass blocks
+      void
+      assemble_advection_system(
+        const double                                   a_dt,
+        const std::vector<dealii::FullMatrix<double>> &masses);
+      /// advection_system x = b by GMRES, preconditioned by the LU factors
+      /// of this or an earlier stage matrix (Trilinos: KLU) or by ILU
+      /// (PETSc), then the constant shift that restores masses . x =
+      /// target
+      void
+      solve_advection_system(LA::MPI::Vector       &x,
+                             const LA::MPI::Vector &b,
+                             const LA::MPI::Vector &masses,
+                             const double           target);
+      /// true if every cell average (with the shape integrals and volumes
+      /// given) lies in [0, 1] up to round-off
+      bool
+      averages_in_bounds(const LA::MPI::Vector                     &v,
+                         const std::vector<dealii::Vector<double>> &integrals,
+                         const std::vector<double> &volumes) const;
       /// sigma_k again if phi moved beyond the refresh tolerance
       void
       refresh_kinetic_stress();
@@ -447,6 +496,22 @@ namespace grainflow
       unsigned int iterations_after_build          = 0;
       bool         rebuild_implicit_preconditioner = false;
       double       implicit_a_dt                   = 0.;
+      /// the implicit advection's A and its stage matrix, and (Trilinos)
+      /// the stage matrix's LU factors, valid while it stays
+      LA::MPI::SparseMatrix advection_matrix;
+      LA::MPI::SparseMatrix advection_system;
+#if !defined(GRAINFLOW_USE_PETSC)
+      SparseLU advection_lu;
+#endif
+      /// phi before the last implicit step and that step's size (0: none
+      /// since the last setup() or set_concentration()), from which the
+      /// stages' linearisation points are extrapolated
+      LA::MPI::Vector previous_phi;
+      double          previous_step = 0.;
+      /// GMRES's iterations with the factors of an earlier stage matrix
+      /// as its preconditioner, the last time
+      unsigned int advection_lu_iterations = 0;
+      bool         advection_lu_current    = false;
       /// stage and work vectors of the time steppers, allocated once
       std::vector<LA::MPI::Vector> work;
 

@@ -271,7 +271,15 @@ namespace grainflow
                 << (dilatancy ? std::to_string(stats.solids_fraction_updates)
                                   + " f(I) evaluations, "
                               : std::string())
-                << stats.limited_cells << " limited cells" << std::endl;
+                << stats.limited_cells << " limited cells";
+          if (stats.implicit_steps + stats.implicit_fallbacks > 0)
+            pcout << "; implicit advection: " << stats.implicit_steps
+                  << " steps (" << stats.implicit_solves << " linear solves, "
+                  << stats.implicit_factorisations << " LU factorisations, "
+                  << stats.implicit_iterations << " GMRES iterations), "
+                  << stats.implicit_fallbacks
+                  << " taken again in SSP-RK3 sub-steps (out of bounds)";
+          pcout << std::endl;
         }
 
         std::pair<double, double> height_range;
