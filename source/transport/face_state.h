@@ -1,12 +1,15 @@
 #ifndef grainflow_source_transport_face_state_h
 #define grainflow_source_transport_face_state_h
 
+#include <deal.II/base/types.h>
+
 #include <grainflow/transport/flow_field.h>
 #include <grainflow/transport/segregation_closure.h>
 
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 namespace grainflow
 {
@@ -71,6 +74,40 @@ namespace grainflow
         s.vp    = closure.velocity_scale(point_at(c_plus)) * normal;
         s.alpha = std::abs(s.un) + std::max(std::abs(s.vm), std::abs(s.vp));
         return s;
+      }
+
+      /**
+       * visit(f, k_plus, f_plus) for each interior or periodic face f of
+       * cell k that k computes (FaceGeometry::computed_here: each face
+       * once, on the rank that owns that side), with `face_indices` set to
+       * the two cells' DoFs, k's first: the rows and columns of the face's
+       * 2n x 2n matrix. `geometry` is TransportSolver's operator geometry.
+       */
+      template <typename CellGeometry, typename Visit>
+      void
+      for_each_computed_face(
+        const std::vector<CellGeometry>              &geometry,
+        const unsigned int                            k,
+        std::vector<dealii::types::global_dof_index> &face_indices,
+        const Visit                                  &visit)
+      {
+        const auto        &minus = geometry[k].dof_indices;
+        const unsigned int n     = minus.size();
+        for (unsigned int f = 0; f < geometry[k].faces.size(); ++f)
+        {
+          const auto &face = geometry[k].faces[f];
+          if (face.neighbor == dealii::numbers::invalid_unsigned_int
+              || !face.computed_here)
+            continue;
+          const auto &plus = geometry[face.neighbor].dof_indices;
+          face_indices.resize(2 * n);
+          for (unsigned int i = 0; i < n; ++i)
+          {
+            face_indices[i]     = minus[i];
+            face_indices[n + i] = plus[i];
+          }
+          visit(f, face.neighbor, face.neighbor_face);
+        }
       }
     } // namespace internal
   }   // namespace transport

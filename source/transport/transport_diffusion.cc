@@ -5,6 +5,8 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/transport/transport_solver.h>
 
+#include "face_state.h"
+
 namespace grainflow
 {
   namespace transport
@@ -109,61 +111,58 @@ namespace grainflow
         // penalty (p + 1)^2 max(D-, D+) / h_f, h_f = min(|K-|, |K+|) / |f|.
         // No boundary terms: walls and free surfaces have zero diffusive
         // flux. Each face once, on the rank that owns its computing side.
-        for (unsigned int f = 0; f < 2 * dim; ++f)
-        {
-          const FaceGeometry &face = g.faces[f];
-          if (face.neighbor == numbers::invalid_unsigned_int
-              || !face.computed_here)
-            continue;
-          const unsigned int  k_plus       = face.neighbor;
-          const unsigned int  f_plus       = face.neighbor_face;
-          const CellGeometry &h_plus       = operator_geometry[k_plus];
-          const FaceGeometry &other        = h_plus.faces[f_plus];
-          double              face_measure = 0.;
-          for (unsigned int q = 0; q < n_f; ++q)
-            face_measure += face.JxW[q];
-          const double h = std::min(g.measure, h_plus.measure) / face_measure;
-          for (unsigned int i = 0; i < n; ++i)
+        internal::for_each_computed_face(
+          operator_geometry,
+          k,
+          face_indices,
+          [&](const unsigned int f,
+              const unsigned int k_plus,
+              const unsigned int f_plus)
           {
-            face_indices[i]     = g.dof_indices[i];
-            face_indices[n + i] = h_plus.dof_indices[i];
-          }
-          face_matrix = 0.;
-          for (unsigned int q = 0; q < n_f; ++q)
-          {
-            const auto  &flow_minus = flow_cache[k].faces[f][q];
-            const auto  &flow_plus  = flow_cache[k_plus].faces[f_plus][q];
-            const double values[2]
-              = {value_at(k, face.shape, q), value_at(k_plus, other.shape, q)};
-            const double D_minus
-              = weight(flow_minus)
-                * diffusivity_at(values[0],
-                                 flow_minus,
-                                 kinetic_stress_cache[k].faces[f][q]);
-            const double D_plus
-              = weight(flow_plus)
-                * diffusivity_at(values[1],
-                                 flow_plus,
-                                 kinetic_stress_cache[k_plus].faces[f_plus][q]);
-            const double D = 0.5 * (D_minus + D_plus);
-            const double penalty
-              = (degree + 1.) * (degree + 1.) * std::max(D_minus, D_plus) / h;
-            const Tensor<1, dim> &normal = face.normals[q];
-            for (unsigned int i = 0; i < n; ++i)
+            const FaceGeometry &face         = g.faces[f];
+            const CellGeometry &h_plus       = operator_geometry[k_plus];
+            const FaceGeometry &other        = h_plus.faces[f_plus];
+            double              face_measure = 0.;
+            for (unsigned int q = 0; q < n_f; ++q)
+              face_measure += face.JxW[q];
+            const double h = std::min(g.measure, h_plus.measure) / face_measure;
+            face_matrix    = 0.;
+            for (unsigned int q = 0; q < n_f; ++q)
             {
-              jump[i]     = face.shape[q * n + i];
-              jump[n + i] = -other.shape[q * n + i];
-              flux[i]     = D * 0.5 * (face.shape_grad[q * n + i] * normal);
-              flux[n + i] = D * 0.5 * (other.shape_grad[q * n + i] * normal);
+              const auto  &flow_minus = flow_cache[k].faces[f][q];
+              const auto  &flow_plus  = flow_cache[k_plus].faces[f_plus][q];
+              const double values[2]  = {value_at(k, face.shape, q),
+                                         value_at(k_plus, other.shape, q)};
+              const double D_minus
+                = weight(flow_minus)
+                  * diffusivity_at(values[0],
+                                   flow_minus,
+                                   kinetic_stress_cache[k].faces[f][q]);
+              const double D_plus
+                = weight(flow_plus)
+                  * diffusivity_at(
+                    values[1],
+                    flow_plus,
+                    kinetic_stress_cache[k_plus].faces[f_plus][q]);
+              const double D = 0.5 * (D_minus + D_plus);
+              const double penalty
+                = (degree + 1.) * (degree + 1.) * std::max(D_minus, D_plus) / h;
+              const Tensor<1, dim> &normal = face.normals[q];
+              for (unsigned int i = 0; i < n; ++i)
+              {
+                jump[i]     = face.shape[q * n + i];
+                jump[n + i] = -other.shape[q * n + i];
+                flux[i]     = D * 0.5 * (face.shape_grad[q * n + i] * normal);
+                flux[n + i] = D * 0.5 * (other.shape_grad[q * n + i] * normal);
+              }
+              for (unsigned int i = 0; i < 2 * n; ++i)
+                for (unsigned int j = 0; j < 2 * n; ++j)
+                  face_matrix(i, j) += (-flux[j] * jump[i] - flux[i] * jump[j]
+                                        + penalty * jump[i] * jump[j])
+                                       * face.JxW[q];
             }
-            for (unsigned int i = 0; i < 2 * n; ++i)
-              for (unsigned int j = 0; j < 2 * n; ++j)
-                face_matrix(i, j) += (-flux[j] * jump[i] - flux[i] * jump[j]
-                                      + penalty * jump[i] * jump[j])
-                                     * face.JxW[q];
-          }
-          diffusion_matrix.add(face_indices, face_matrix);
-        }
+            diffusion_matrix.add(face_indices, face_matrix);
+          });
       }
       mass_matrix.compress(VectorOperation::add);
       diffusion_matrix.compress(VectorOperation::add);

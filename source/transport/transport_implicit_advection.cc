@@ -109,71 +109,67 @@ namespace grainflow
         }
         advection_matrix.add(g.dof_indices, cell_matrix);
 
-        for (unsigned int f = 0; f < 2 * dim; ++f)
-        {
-          const FaceGeometry &face = g.faces[f];
-          if (face.neighbor == numbers::invalid_unsigned_int
-              || !face.computed_here)
-            continue;
-          const unsigned int  k_plus   = face.neighbor;
-          const unsigned int  f_plus   = face.neighbor_face;
-          const CellGeometry &g_plus   = operator_geometry[k_plus];
-          const FaceGeometry &other    = g_plus.faces[f_plus];
-          const auto         &ks_minus = kinetic_stress_cache[k];
-          const auto         &ks_plus  = kinetic_stress_cache[k_plus];
-          for (unsigned int i = 0; i < n; ++i)
+        internal::for_each_computed_face(
+          operator_geometry,
+          k,
+          face_indices,
+          [&](const unsigned int f,
+              const unsigned int k_plus,
+              const unsigned int f_plus)
           {
-            face_indices[i]     = g.dof_indices[i];
-            face_indices[n + i] = g_plus.dof_indices[i];
-          }
-          face_matrix = 0.;
-          for (unsigned int q = 0; q < n_f; ++q)
-          {
-            const Tensor<1, dim> &normal = face.normals[q];
-            // the face's state, sigma_k and speeds as in the explicit flux
-            const auto state
-              = internal::face_state(flow_cache[k].faces[f][q],
-                                     flow_cache[k_plus].faces[f_plus][q]);
-            const auto face_sigma = internal::face_kinetic_stress<dim>(ks_minus,
-                                                                       f,
-                                                                       ks_plus,
-                                                                       f_plus,
-                                                                       q);
-            const double cm = std::clamp(value_at(k, face.shape, q), 0., 1.);
-            const double cp
-              = std::clamp(value_at(k_plus, other.shape, q), 0., 1.);
-            const auto [un, vm, vp, alpha]
-              = internal::face_speeds(closure,
-                                      state,
-                                      normal,
-                                      cm,
-                                      cp,
-                                      [&](const double c)
-                                      {
-                                        return make_point(c,
-                                                          state,
-                                                          face_sigma.first,
-                                                          face_sigma.second);
-                                      });
-            const double scale = 0.5 * weight(state) * face.JxW[q];
-            // the flux's coefficients of phi- and phi+
-            const double out = scale * (un + (1. - cm) * vm + alpha);
-            const double in  = scale * (un + (1. - cp) * vp - alpha);
-            for (unsigned int i = 0; i < n; ++i)
-              for (unsigned int j = 0; j < n; ++j)
-              {
-                const double Ni = face.shape[q * n + i];
-                const double Pi = other.shape[q * n + i];
-                const double Nj = face.shape[q * n + j];
-                const double Pj = other.shape[q * n + j];
-                face_matrix(i, j) -= out * Ni * Nj;
-                face_matrix(i, n + j) -= in * Ni * Pj;
-                face_matrix(n + i, j) += out * Pi * Nj;
-                face_matrix(n + i, n + j) += in * Pi * Pj;
-              }
-          }
-          advection_matrix.add(face_indices, face_matrix);
-        }
+            const FaceGeometry &face  = g.faces[f];
+            const FaceGeometry &other = operator_geometry[k_plus].faces[f_plus];
+            const auto         &ks_minus = kinetic_stress_cache[k];
+            const auto         &ks_plus  = kinetic_stress_cache[k_plus];
+            face_matrix                  = 0.;
+            for (unsigned int q = 0; q < n_f; ++q)
+            {
+              const Tensor<1, dim> &normal = face.normals[q];
+              // the face's state, sigma_k and speeds as in the explicit flux
+              const auto state
+                = internal::face_state(flow_cache[k].faces[f][q],
+                                       flow_cache[k_plus].faces[f_plus][q]);
+              const auto face_sigma
+                = internal::face_kinetic_stress<dim>(ks_minus,
+                                                     f,
+                                                     ks_plus,
+                                                     f_plus,
+                                                     q);
+              const double cm = std::clamp(value_at(k, face.shape, q), 0., 1.);
+              const double cp
+                = std::clamp(value_at(k_plus, other.shape, q), 0., 1.);
+              const auto [un, vm, vp, alpha]
+                = internal::face_speeds(closure,
+                                        state,
+                                        normal,
+                                        cm,
+                                        cp,
+                                        [&](const double c)
+                                        {
+                                          return make_point(c,
+                                                            state,
+                                                            face_sigma.first,
+                                                            face_sigma.second);
+                                        });
+              const double scale = 0.5 * weight(state) * face.JxW[q];
+              // the flux's coefficients of phi- and phi+
+              const double out = scale * (un + (1. - cm) * vm + alpha);
+              const double in  = scale * (un + (1. - cp) * vp - alpha);
+              for (unsigned int i = 0; i < n; ++i)
+                for (unsigned int j = 0; j < n; ++j)
+                {
+                  const double Ni = face.shape[q * n + i];
+                  const double Pi = other.shape[q * n + i];
+                  const double Nj = face.shape[q * n + j];
+                  const double Pj = other.shape[q * n + j];
+                  face_matrix(i, j) -= out * Ni * Nj;
+                  face_matrix(i, n + j) -= in * Ni * Pj;
+                  face_matrix(n + i, j) += out * Pi * Nj;
+                  face_matrix(n + i, n + j) += in * Pi * Pj;
+                }
+            }
+            advection_matrix.add(face_indices, face_matrix);
+          });
       }
       advection_matrix.compress(VectorOperation::add);
     }
@@ -345,6 +341,30 @@ namespace grainflow
       else if (model.diffusivity_varies() && stats.time_steps > 0)
         assemble_diffusion();
 
+      // the fixed mesh's omega-weighted mass blocks, the same at every
+      // stage and in every attempt
+      if (!motion)
+      {
+        CellMasses        &fixed = stage_masses[0];
+        const unsigned int n     = fe.n_dofs_per_cell();
+        fixed.mass.resize(triangulation.n_active_cells());
+        for (const unsigned int k : owned_cells)
+        {
+          const CellGeometry &g = operator_geometry[k];
+          fixed.mass[k].reinit(n, n);
+          for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
+          {
+            const double  wJxW = weight(flow_cache[k].volume[q]) * g.JxW[q];
+            const double *N    = &volume_shape[q * n];
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = 0; j < n; ++j)
+                fixed.mass[k](i, j) += N[i] * N[j] * wJxW;
+          }
+        }
+        fixed.shape_integrals = weighted_shape_integrals;
+        fixed.volumes         = weighted_volumes;
+      }
+
       // One step from `time` over `dt`; false, with phi as it was, if a
       // stage's averages leave [0, 1].
       const auto attempt = [&](const double time, const double dt)
@@ -365,8 +385,8 @@ namespace grainflow
         // The cells' masses at the stages' times c = gamma and 1 (the
         // motion's M(t), linear in t, with R(1) = dM/dt 1: a uniform phi
         // solves every stage), or the fixed mesh's omega-weighted ones.
-        const CellMasses *at_stage = &stage_masses[1],
-                         *at_end   = &stage_masses[2];
+        const CellMasses *at_stage = &stage_masses[motion ? 1 : 0],
+                         *at_end   = &stage_masses[motion ? 2 : 0];
         const auto set_masses      = [&](const CellMasses &m)
         {
           for (const unsigned int k : owned_cells)
@@ -380,28 +400,6 @@ namespace grainflow
           masses_at(time, stage_masses[0]);
           masses_at(time + gamma * dt, stage_masses[1]);
           masses_at(time + dt, stage_masses[2]);
-        }
-        else
-        {
-          CellMasses        &fixed = stage_masses[0];
-          const unsigned int n     = fe.n_dofs_per_cell();
-          fixed.mass.resize(triangulation.n_active_cells());
-          for (const unsigned int k : owned_cells)
-          {
-            const CellGeometry &g = operator_geometry[k];
-            fixed.mass[k].reinit(n, n);
-            for (unsigned int q = 0; q < cell_quadrature.size(); ++q)
-            {
-              const double  wJxW = weight(flow_cache[k].volume[q]) * g.JxW[q];
-              const double *N    = &volume_shape[q * n];
-              for (unsigned int i = 0; i < n; ++i)
-                for (unsigned int j = 0; j < n; ++j)
-                  fixed.mass[k](i, j) += N[i] * N[j] * wJxW;
-            }
-          }
-          fixed.shape_integrals = weighted_shape_integrals;
-          fixed.volumes         = weighted_volumes;
-          at_stage = at_end = &fixed;
         }
         apply_blocks(stage_masses[0].mass, phi, start_moments);
 

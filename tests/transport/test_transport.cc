@@ -13,9 +13,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <string>
 
 using grainflow::testing::gravity_partition_parameters;
 using grainflow::testing::observed_order;
@@ -229,6 +231,49 @@ namespace
       *phi = c.solver->solution();
     return c.solver->l2_error(exact);
   }
+
+
+
+  /// || phi(dt) - phi_ref ||_L2 at t = 1/4 on 16 x 16 Q1 cells for dt =
+  /// dt_0, dt_0 / 2, dt_0 / 4, each run with the Transport subsection
+  /// `transport(dt)`, the reference phi_ref in the default scheme at dt_0 /
+  /// `refinement`; printed after `label` with the two observed orders
+  std::vector<double>
+  step_differences(const Manufactured                       &m,
+                   const double                              dt_0,
+                   const double                              refinement,
+                   const std::function<std::string(double)> &transport,
+                   const std::string                        &label)
+  {
+    grainflow::LA::MPI::Vector reference, phi;
+    run_t3(m, 1, 4, dt_0 / refinement, &reference);
+    std::vector<double> differences;
+    for (const double dt : {dt_0, dt_0 / 2, dt_0 / 4})
+    {
+      run_t3(m, 1, 4, dt, &phi, transport(dt));
+      phi -= reference;
+      differences.push_back(phi.l2_norm());
+    }
+    std::cout << label << ": differences " << differences[0] << ' '
+              << differences[1] << ' ' << differences[2] << " orders "
+              << observed_order(differences[0], differences[1]) << ' '
+              << observed_order(differences[1], differences[2]) << std::endl;
+    return differences;
+  }
+
+  /// the Transport subsection of one time integration at step `dt`
+  std::function<std::string(double)>
+  time_integration(const std::string &scheme)
+  {
+    return [scheme](const double dt)
+    {
+      std::ostringstream text;
+      text << std::setprecision(17) << "subsection Transport\n"
+           << " set Time integration = " << scheme << "\n"
+           << " set Splitting interval = " << dt << "\nend\n";
+      return text.str();
+    };
+  }
 } // namespace
 
 
@@ -261,29 +306,24 @@ TEST(T3, ManufacturedOrderInSpace)
 TEST(T3, ManufacturedOrderInTime)
 {
   // fixed mesh (Q1, 16 x 16), a fast oscillation in time; the differences
-  // from a run with a 16 times smaller step cancel the spatial error:
+  // from a run with a 64 times smaller step cancel the spatial error:
   // order 3 for SSP-RK3 (D = 0), 2 for IMEX ARS(2,3,2) (D > 0).
   for (const double D : {0., 0.01})
   {
     Manufactured m;
-    m.D     = D;
-    m.omega = 4.;
-    grainflow::LA::MPI::Vector reference, phi;
-    const double               dt_0 = 0.25 / 64;
-    run_t3(m, 1, 4, dt_0 / 64, &reference);
-    std::vector<double> differences;
-    for (const double dt : {dt_0, dt_0 / 2, dt_0 / 4})
-    {
-      run_t3(m, 1, 4, dt, &phi);
-      phi -= reference;
-      differences.push_back(phi.l2_norm());
-    }
-    const double order = observed_order(differences[1], differences[2]);
-    std::cout << "T3 time D " << D << " differences " << differences[0] << ' '
-              << differences[1] << ' ' << differences[2] << " orders "
-              << observed_order(differences[0], differences[1]) << ' ' << order
-              << std::endl;
-    EXPECT_GT(order, (D > 0. ? 2. : 3.) - 0.2);
+    m.D                    = D;
+    m.omega                = 4.;
+    const auto differences = step_differences(
+      m,
+      0.25 / 64,
+      64,
+      [](double)
+      {
+        return std::string();
+      },
+      "T3 time D " + std::to_string(D));
+    EXPECT_GT(observed_order(differences[1], differences[2]),
+              (D > 0. ? 2. : 3.) - 0.2);
   }
 }
 
@@ -296,28 +336,14 @@ TEST(T3, SplitSchemeFirstOrderInItsInterval)
   // splitting and backward Euler are both first order, so the difference
   // from the small-step IMEX reference falls at least as the interval.
   Manufactured m;
-  m.D     = 0.01;
-  m.omega = 4.;
-  grainflow::LA::MPI::Vector reference, phi;
-  const double               dt_0 = 0.25 / 16;
-  run_t3(m, 1, 4, dt_0 / 256, &reference);
-  std::vector<double> differences;
-  for (const double interval : {dt_0, dt_0 / 2, dt_0 / 4})
-  {
-    std::ostringstream split;
-    split << std::setprecision(17) << "subsection Transport\n"
-          << " set Time integration = split\n"
-          << " set Splitting interval = " << interval << "\nend\n";
-    run_t3(m, 1, 4, interval, &phi, split.str());
-    phi -= reference;
-    differences.push_back(phi.l2_norm());
-  }
-  const double order = observed_order(differences[1], differences[2]);
-  std::cout << "T3 split: differences " << differences[0] << ' '
-            << differences[1] << ' ' << differences[2] << " orders "
-            << observed_order(differences[0], differences[1]) << ' ' << order
-            << std::endl;
-  EXPECT_GT(order, 1. - 0.2);
+  m.D                    = 0.01;
+  m.omega                = 4.;
+  const auto differences = step_differences(m,
+                                            0.25 / 16,
+                                            256,
+                                            time_integration("split"),
+                                            "T3 split");
+  EXPECT_GT(observed_order(differences[1], differences[2]), 1. - 0.2);
 }
 
 
@@ -337,26 +363,12 @@ TEST(T3, ImplicitAdvectionOrderInTime)
     Manufactured m;
     m.q = q;
     m.D = 0.01;
-    grainflow::LA::MPI::Vector reference, phi;
-    const double               dt_0 = 0.25 / 8;
-    run_t3(m, 1, 4, dt_0 / 256, &reference);
-    std::vector<double> differences;
-    for (const double dt : {dt_0, dt_0 / 2, dt_0 / 4})
-    {
-      std::ostringstream implicit;
-      implicit << std::setprecision(17) << "subsection Transport\n"
-               << " set Time integration = implicit advection\n"
-               << " set Splitting interval = " << dt << "\nend\n";
-      run_t3(m, 1, 4, dt, &phi, implicit.str());
-      phi -= reference;
-      differences.push_back(phi.l2_norm());
-    }
-    const double order = observed_order(differences[1], differences[2]);
-    std::cout << "T3 implicit advection q " << q << ": differences "
-              << differences[0] << ' ' << differences[1] << ' '
-              << differences[2] << " orders "
-              << observed_order(differences[0], differences[1]) << ' ' << order
-              << std::endl;
-    EXPECT_GT(order, 2. - 0.2);
+    const auto differences
+      = step_differences(m,
+                         0.25 / 8,
+                         256,
+                         time_integration("implicit advection"),
+                         "T3 implicit advection q " + std::to_string(q));
+    EXPECT_GT(observed_order(differences[1], differences[2]), 2. - 0.2);
   }
 }
