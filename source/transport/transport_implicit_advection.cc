@@ -320,15 +320,25 @@ namespace grainflow
         assemble_hyperbolic_residual(ghosted_phi, t, R, false);
       };
 
+      // phi extrapolated `ahead` seconds from phi_n along the last step's
+      // slope (phi_n - phi_(n-1)) / dt_(n-1); phi_n without a last step
+      const auto extrapolate = [&](const double ahead, LA::MPI::Vector &result)
+      {
+        result = phi;
+        if (previous_step > 0.)
+        {
+          result.add(-1., previous_phi);
+          result.sadd(ahead / previous_step, 1., phi);
+        }
+      };
+
       // sigma_k and D, which a step holds fixed, at phi extrapolated to its
       // middle (second order, as the midpoint rule), or at phi_n in the
       // first step
       if (previous_step > 0.)
       {
         LA::MPI::Vector &middle = work[6];
-        middle                  = phi;
-        middle.add(-1., previous_phi);
-        middle.sadd(0.5 * time_step / previous_step, 1., phi);
+        extrapolate(0.5 * time_step, middle);
         for (auto value = middle.begin(); value != middle.end(); ++value)
           *value = std::clamp(*value, 0., 1.);
         ghosted_phi = middle;
@@ -373,12 +383,7 @@ namespace grainflow
         // A at phi* = phi_n + c dt (phi_n - phi_(n-1)) / dt_(n-1), t + c dt
         const auto linearise_at = [&](const double c)
         {
-          linearisation = phi;
-          if (previous_step > 0.)
-          {
-            linearisation.add(-1., previous_phi);
-            linearisation.sadd(c * dt / previous_step, 1., phi);
-          }
+          extrapolate(c * dt, linearisation);
           ghosted_phi = linearisation;
           assemble_advection_matrix(ghosted_phi);
         };
