@@ -156,7 +156,7 @@ namespace grainflow
       const LA::MPI::Vector &phi_ghosted,
       const double           time,
       LA::MPI::Vector       &residual,
-      const bool             interior_fluxes)
+      const bool             fluxes)
     {
       using namespace dealii;
       const SegregationClosure<dim> &closure = *model.closure;
@@ -185,7 +185,7 @@ namespace grainflow
       // div u_h's share of the surface's net flux).
       const bool advective            = !mixture_boundaries.empty();
       double     inflow_concentration = 0., outflow_scale = 1.;
-      if (advective)
+      if (advective && fluxes)
       {
         double out[2] = {0., 0.}; // S_out, Q_in
         for (const unsigned int k : owned_cells)
@@ -212,8 +212,9 @@ namespace grainflow
         // down to what returns, so the balance and the bounds both hold
         inflow_concentration = out[1] > 0. ? std::min(1., out[0] / out[1]) : 0.;
         outflow_scale        = out[0] > out[1] ? out[1] / out[0] : 1.;
-        cell_mixed.assign(cell_values.size(), 0.);
       }
+      if (advective)
+        cell_mixed.assign(cell_values.size(), 0.);
 
       // Face pass, interior and periodic faces: local Lax-Friedrichs flux
       //   F^ = (F(phi-) + F(phi+)) . n / 2 + alpha (phi- - phi+) / 2,
@@ -263,7 +264,7 @@ namespace grainflow
         }
       };
       for (const unsigned int k : owned_cells)
-        for (unsigned int f = 0; f < 2 * dim && interior_fluxes; ++f)
+        for (unsigned int f = 0; f < 2 * dim && fluxes; ++f)
         {
           const FaceGeometry &face = operator_geometry[k].faces[f];
           if (face.neighbor == numbers::invalid_unsigned_int)
@@ -308,9 +309,8 @@ namespace grainflow
               * ((source == nullptr ? 0. : source->value(g.points[q]))
                  + (advective ? c * flow[q].divergence : 0.));
           for (unsigned int i = 0; i < n; ++i)
-            local[i]
-              += (interior_fluxes ? flux * g.shape_grad_JxW[q * n + i] : 0.)
-                 + s * volume_shape[q * n + i] * g.JxW[q];
+            local[i] += (fluxes ? flux * g.shape_grad_JxW[q * n + i] : 0.)
+                        + s * volume_shape[q * n + i] * g.JxW[q];
           if (advective)
           {
             const double mixed = omega * std::max(c * (1. - c), 0.);
@@ -328,6 +328,8 @@ namespace grainflow
         for (unsigned int f = 0; f < 2 * dim; ++f)
         {
           const FaceGeometry &face = g.faces[f];
+          if (face.crossed && !fluxes)
+            continue;
           if (face.crossed)
           {
             const auto &flow_here = flow_cache[k].faces[f];
@@ -343,8 +345,7 @@ namespace grainflow
             }
             continue;
           }
-          if (face.neighbor == numbers::invalid_unsigned_int
-              || !interior_fluxes)
+          if (face.neighbor == numbers::invalid_unsigned_int || !fluxes)
             continue;
           // the flux out of this cell, or minus the flux out of the other
           const double *flux
@@ -467,18 +468,17 @@ namespace grainflow
 
     template <int dim>
     double
-    TransportSolver<dim>::stable_time_step(const bool interior_fluxes) const
+    TransportSolver<dim>::stable_time_step(const bool fluxes) const
     {
       using namespace dealii;
+      if (!fluxes)
+        return explicit_part_time_step();
       // Zhang & Shu (2010): the averages stay in [0, 1] if
       //   dt sum_faces alpha_f |f| / |K| <= 2 w_1
       // on every cell (w_1 the Gauss-Lobatto end weight). With a weight
       // omega = f(I)/f the face rates are taken with the face's largest
       // omega over the cell's smallest (a margin, not Zhang & Shu's proof,
       // which is for omega = 1; the limiter keeps the points' bounds).
-      // Without the interior fluxes (what the implicit advection leaves
-      // explicit) only the faces the mixture crosses count, with u.n (the
-      // segregation flux is zero there).
       const SegregationClosure<dim> &closure = *model.closure;
       const unsigned int             n       = fe.n_dofs_per_cell();
       double                         rate    = 0.;
@@ -495,8 +495,6 @@ namespace grainflow
           const FaceGeometry &face  = operator_geometry[k].faces[f];
           const auto         &flow  = flow_cache[k].faces[f];
           double              alpha = 0., length = 0.;
-          if (!interior_fluxes && !face.crossed)
-            continue;
           for (unsigned int q = 0; q < face.JxW.size(); ++q)
           {
             double value = 0.;
@@ -507,14 +505,11 @@ namespace grainflow
                                           flow[q],
                                           kinetic.faces[f][q],
                                           kinetic.faces_gradient[f][q]);
-            const double          segregation
-              = interior_fluxes
-                  ? std::abs(closure.velocity_scale(point) * normal)
-                  : 0.;
-            alpha = std::max(alpha,
+            alpha                        = std::max(alpha,
                              weight(flow[q])
                                * (std::abs(flow[q].velocity * normal)
-                                  + segregation));
+                                  + std::abs(closure.velocity_scale(point)
+                                             * normal)));
             length += face.JxW[q];
           }
           sum += alpha * length;
@@ -526,6 +521,38 @@ namespace grainflow
         return std::numeric_limits<double>::infinity();
       return parameters.courant_number * 2. * lobatto_end_weight(fe.degree)
              / rate;
+    }
+
+
+
+    template <int dim>
+    double
+    TransportSolver<dim>::explicit_part_time_step() const
+    {
+      using namespace dealii;
+      // What the implicit advection leaves explicit: phi div u_h (with a
+      // free surface) and the source. phi div u_h is a rate proportional to
+      // phi; a forward-Euler stage keeps phi >= 0 while dt omega |div u_h|
+      // <= omega_min, the cell's weights as in stable_time_step(). The mass
+      // it makes is taken back in proportion to phi (1 - phi), which keeps
+      // the bounds.
+      double rate = 0.;
+      if (!mixture_boundaries.empty())
+        for (const unsigned int k : owned_cells)
+        {
+          double lightest = std::numeric_limits<double>::max(), largest = 0.;
+          for (const auto &state : flow_cache[k].volume)
+          {
+            lightest = std::min(lightest, weight(state));
+            largest
+              = std::max(largest, weight(state) * std::abs(state.divergence));
+          }
+          rate = std::max(rate, largest / lightest);
+        }
+      rate = Utilities::MPI::max(rate, communicator);
+      if (rate == 0.)
+        return std::numeric_limits<double>::infinity();
+      return parameters.courant_number / rate;
     }
 
 
@@ -660,6 +687,8 @@ namespace grainflow
       const std::vector<double> &);
     template double
     TransportSolver<2>::stable_time_step(const bool) const;
+    template double
+    TransportSolver<2>::explicit_part_time_step() const;
     template void
     TransportSolver<2>::explicit_step(const double, const double);
     template double

@@ -43,6 +43,24 @@ namespace grainflow
 
       /// round-off allowed on a cell average before the step is taken again
       constexpr double average_round_off = 1e-13;
+
+      /// M - a dt (A - K) with A's rank-one part b c^T, as GMRES applies
+      /// it: the sparse part, then - a dt (c . x) b
+      struct StageOperator
+      {
+        const LA::MPI::SparseMatrix &sparse;
+        const LA::MPI::Vector       &b;
+        const LA::MPI::Vector       &c;
+        double                       a_dt;
+
+        void
+        vmult(LA::MPI::Vector &dst, const LA::MPI::Vector &src) const
+        {
+          sparse.vmult(dst, src);
+          if (b.size() > 0)
+            dst.add(-a_dt * (c * src), b);
+        }
+      };
     } // namespace
 
 
@@ -66,21 +84,22 @@ namespace grainflow
 
       // T1's flux F(phi) = phi u + phi (1 - phi) V(phi) written as phi g
       // with g = u + (1 - phi*) V(phi*) taken at phi* (linearly implicit:
-      // A(phi) phi is the explicit residual's volume and interior-face
-      // terms exactly). Volume: integral of omega phi g . grad v. Faces: the
-      // explicit scheme's local Lax-Friedrichs flux,
+      // A(phi) phi is the explicit residual's flux terms exactly). Volume:
+      // integral of omega phi g . grad v. Faces: the explicit scheme's local
+      // Lax-Friedrichs flux,
       //   omega [phi- (g-.n + alpha) + phi+ (g+.n - alpha)] / 2,
       // alpha = |u.n| + max |V.n| >= |g.n| on both sides, so the outflow
       // coefficient is >= 0 and the inflow one <= 0. Column sums vanish
       // (1^T A = 0: grad 1 = 0, and a face's flux leaves one side as it
-      // enters the other), which is phi's mass balance. Walls carry no
-      // flux; the faces the mixture crosses and the phi div u_h term stay
-      // explicit.
+      // enters the other; the crossed faces' outflow returns as inflow,
+      // assemble_crossing_weights), which is phi's mass balance. Walls carry
+      // no flux; the phi div u_h term stays explicit.
       const SegregationClosure<dim> &closure = *model.closure;
       const unsigned int             n       = fe.n_dofs_per_cell();
       const unsigned int             n_q     = cell_quadrature.size();
       const unsigned int             n_f     = face_quadrature.size();
       gather_cell_values(linearisation_point);
+      const double       outflow_scale = assemble_crossing_weights();
       FullMatrix<double> cell_matrix(n, n), face_matrix(2 * n, 2 * n);
       std::vector<types::global_dof_index> face_indices(2 * n);
       for (const unsigned int k : owned_cells)
@@ -89,6 +108,27 @@ namespace grainflow
         const auto         &flow    = flow_cache[k].volume;
         const auto         &kinetic = kinetic_stress_cache[k];
         cell_matrix                 = 0.;
+        // the outflow where the mixture crosses a free surface, phi- u.n
+        // scaled as in the explicit residual
+        for (unsigned int f = 0; f < 2 * dim; ++f)
+        {
+          const FaceGeometry &face = g.faces[f];
+          if (!face.crossed)
+            continue;
+          const auto &flow_here = flow_cache[k].faces[f];
+          for (unsigned int q = 0; q < n_f; ++q)
+          {
+            const double un = flow_here[q].velocity * face.normals[q];
+            if (un <= 0.)
+              continue;
+            const double c
+              = outflow_scale * un * weight(flow_here[q]) * face.JxW[q];
+            const double *N = &face.shape[q * n];
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = 0; j < n; ++j)
+                cell_matrix(i, j) -= c * N[i] * N[j];
+          }
+        }
         for (unsigned int q = 0; q < n_q; ++q)
         {
           const double c     = std::clamp(value_at(k, volume_shape, q), 0., 1.);
@@ -177,6 +217,87 @@ namespace grainflow
 
 
     template <int dim>
+    double
+    TransportSolver<dim>::assemble_crossing_weights()
+    {
+      using namespace dealii;
+      // Where the mixture crosses a free surface, the explicit residual's
+      // boundary terms (assemble_hyperbolic_residual): what flows out
+      // leaves at phi-, scaled by s = min(1, Q_in / S_out), and flows back
+      // in at phi_in = s S_out / Q_in (S_out the outflow of phi, Q_in the
+      // mixture's inflow). Linear in phi with s taken at phi*: the outflow
+      // is a block of A on its cell, the inflow the rank-one
+      //   b (s a / Q_in)^T phi,  a_j = sum_out u.n v_j, b_i = sum_in |u.n|
+      // v_i,
+      // whose column sums, s a^T, cancel the outflow's: phi's mass is kept
+      // exactly, and A(phi*) phi* is the explicit terms at phi*.
+      if (mixture_boundaries.empty())
+      {
+        crossing_inflow.clear();
+        crossing_outflow.clear();
+        return 1.;
+      }
+      if (crossing_inflow.size() != ones.size())
+      {
+        crossing_inflow.reinit(ones);
+        crossing_outflow.reinit(ones);
+      }
+      const unsigned int n   = fe.n_dofs_per_cell();
+      const unsigned int n_f = face_quadrature.size();
+      crossing_inflow        = 0.;
+      crossing_outflow       = 0.;
+      double out[2]          = {0., 0.}; // S_out(phi*), Q_in
+      for (const unsigned int k : owned_cells)
+        for (unsigned int f = 0; f < 2 * dim; ++f)
+        {
+          const FaceGeometry &face = operator_geometry[k].faces[f];
+          if (!face.crossed)
+            continue;
+          const auto &flow_here = flow_cache[k].faces[f];
+          const auto &positions = operator_geometry[k].owned_positions;
+          for (unsigned int q = 0; q < n_f; ++q)
+          {
+            const double un = flow_here[q].velocity * face.normals[q];
+            const double c  = un * weight(flow_here[q]) * face.JxW[q];
+            if (un > 0.)
+              out[0] += std::clamp(value_at(k, face.shape, q), 0., 1.) * c;
+            else
+              out[1] -= c;
+            LA::MPI::Vector &weights
+              = un > 0. ? crossing_outflow : crossing_inflow;
+            for (unsigned int i = 0; i < n; ++i)
+              weights.begin()[positions[i]]
+                += std::abs(c) * face.shape[q * n + i];
+          }
+        }
+      crossing_inflow.compress(VectorOperation::insert);
+      crossing_outflow.compress(VectorOperation::insert);
+      Utilities::MPI::sum(ArrayView<const double>(out, 2),
+                          communicator,
+                          ArrayView<double>(out, 2));
+      // nothing comes back without an inflow: then nothing leaves
+      const double scale = out[1] <= 0.      ? 0.
+                           : out[0] > out[1] ? out[1] / out[0]
+                                             : 1.;
+      crossing_outflow *= out[1] > 0. ? scale / out[1] : 0.;
+      return scale;
+    }
+
+
+
+    template <int dim>
+    void
+    TransportSolver<dim>::apply_advection_matrix(const LA::MPI::Vector &src,
+                                                 LA::MPI::Vector &dst) const
+    {
+      advection_matrix.vmult(dst, src);
+      if (crossing_inflow.size() > 0)
+        dst.add(crossing_outflow * src, crossing_inflow);
+    }
+
+
+
+    template <int dim>
     void
     TransportSolver<dim>::assemble_advection_system(
       const double                                   a_dt,
@@ -186,8 +307,9 @@ namespace grainflow
       TimerOutput::Scope scope(timer, "transport: implicit assembly");
       // masses - a dt (A - K): the mass blocks of the cells, then the
       // operators (the three matrices share the flux sparsity)
-      advection_system     = 0.;
-      advection_lu_current = false;
+      advection_system      = 0.;
+      advection_lu_current  = false;
+      advection_system_a_dt = a_dt;
       for (const unsigned int k : owned_cells)
         advection_system.add(operator_geometry[k].dof_indices, masses[k]);
       advection_system.compress(VectorOperation::add);
@@ -210,13 +332,19 @@ namespace grainflow
       SolverGMRES<LA::MPI::Vector>::AdditionalData gmres_data;
       // right preconditioning: the residual GMRES tests is the system's
       gmres_data.right_preconditioning = true;
-      const auto gmres
+      // the stage matrix with A's rank-one part, -a dt b (s a / Q_in)^T;
+      // the preconditioner factorises the sparse part only
+      const StageOperator system{advection_system,
+                                 crossing_inflow,
+                                 crossing_outflow,
+                                 advection_system_a_dt};
+      const auto          gmres
         = [&](const auto &preconditioner, const unsigned int limit)
       {
         SolverControl                control(limit,
                               parameters.diffusion_tolerance * b.l2_norm());
         SolverGMRES<LA::MPI::Vector> solver(control, gmres_data);
-        solver.solve(advection_system, x, b, preconditioner);
+        solver.solve(system, x, b, preconditioner);
         stats.implicit_iterations += control.last_step();
         return control.last_step();
       };
@@ -276,22 +404,92 @@ namespace grainflow
 
     template <int dim>
     bool
-    TransportSolver<dim>::averages_in_bounds(
-      const LA::MPI::Vector                     &v,
+    TransportSolver<dim>::repair_averages(
+      LA::MPI::Vector                           &v,
       const std::vector<dealii::Vector<double>> &integrals,
-      const std::vector<double>                 &volumes) const
+      const std::vector<double>                 &volumes)
     {
-      const unsigned int n      = fe.n_dofs_per_cell();
-      double             excess = 0.;
+      // The implicit step is not bound preserving: where the mixture
+      // crosses the free surface at its contact points (the surface's
+      // flux and div u_h are largest there) a few cell averages leave
+      // [0, 1] by up to about 1e-2. Halving the step until they do not
+      // costs more than the step gains, so what lies beyond the bound is
+      // handed to the cell's face neighbours in proportion to what each
+      // holds (below 0) or has room for (above 1): m_K = |K| a_K of each
+      // cell is kept in the sum, no neighbour leaves [0, 1], and only cells
+      // next to an out-of-bounds average change, by a constant (the shape
+      // functions sum to 1, so the integral moves by the constant times
+      // |K|). A cell whose neighbours cannot take it all takes the rest in
+      // the next sweep, after its neighbours have been repaired in turn.
+      const unsigned int  n = fe.n_dofs_per_cell();
+      std::vector<double> average(operator_geometry.size(), 0.);
       for (const unsigned int k : owned_cells)
       {
         const auto &positions = operator_geometry[k].owned_positions;
         double      integral  = 0.;
         for (unsigned int i = 0; i < n; ++i)
           integral += v.begin()[positions[i]] * integrals[k](i);
-        const double average = integral / volumes[k];
-        excess               = std::max({excess, -average, average - 1.});
+        average[k] = integral / volumes[k];
       }
+      const std::vector<double> before        = average;
+      const auto                out_of_bounds = [&](const double a)
+      {
+        return a < -average_round_off || a > 1. + average_round_off;
+      };
+      constexpr unsigned int sweeps = 4;
+      for (unsigned int sweep = 0; sweep < sweeps; ++sweep)
+      {
+        bool repaired_all = true;
+        for (const unsigned int k : owned_cells)
+        {
+          if (!out_of_bounds(average[k]))
+            continue;
+          const bool low = average[k] < 0.;
+          // what each owned neighbour can take: its mass above 0, or its
+          // room below 1
+          double available = 0.;
+          for (const auto &face : operator_geometry[k].faces)
+            if (face.neighbor != dealii::numbers::invalid_unsigned_int
+                && face.neighbor_owned)
+            {
+              const double a = average[face.neighbor];
+              available
+                += std::max(low ? a : 1. - a, 0.) * volumes[face.neighbor];
+            }
+          const double need
+            = (low ? -average[k] : average[k] - 1.) * volumes[k];
+          if (!(available > 0.))
+          {
+            repaired_all = false;
+            continue;
+          }
+          const double share = std::min(1., need / available);
+          for (const auto &face : operator_geometry[k].faces)
+            if (face.neighbor != dealii::numbers::invalid_unsigned_int
+                && face.neighbor_owned)
+            {
+              double &a = average[face.neighbor];
+              a -= (low ? 1. : -1.) * share * std::max(low ? a : 1. - a, 0.);
+            }
+          average[k] += (low ? 1. : -1.) * share * available / volumes[k];
+          if (share < 1.)
+            repaired_all = false;
+          else
+            ++stats.repaired_averages;
+        }
+        if (repaired_all)
+          break;
+      }
+      double excess = 0.;
+      for (const unsigned int k : owned_cells)
+      {
+        excess             = std::max({excess, -average[k], average[k] - 1.});
+        const double shift = average[k] - before[k];
+        if (shift != 0.)
+          for (const auto position : operator_geometry[k].owned_positions)
+            v.begin()[position] += shift;
+      }
+      v.compress(dealii::VectorOperation::insert);
       return dealii::Utilities::MPI::max(excess, communicator)
              <= average_round_off;
     }
@@ -309,9 +507,8 @@ namespace grainflow
       auto &R1 = work[0], &R2 = work[1], &AU2 = work[2], &rhs = work[3];
       auto &U2 = work[4], &linearisation = work[6];
 
-      // the explicit part: the faces the mixture crosses, phi div u_h and
-      // the source (assemble_hyperbolic_residual without its interior
-      // fluxes)
+      // the explicit part: phi div u_h and the source
+      // (assemble_hyperbolic_residual without its fluxes)
       const auto explicit_rate
         = [&](const LA::MPI::Vector &U, const double t, LA::MPI::Vector &R)
       {
@@ -417,16 +614,15 @@ namespace grainflow
         rhs.add(gamma * dt, R1);
         U2 = phi;
         solve_advection_system(U2, rhs, masses, rhs * ones);
-        bool in_bounds = averages_in_bounds(U2,
-                                            at_stage->shape_integrals,
-                                            at_stage->volumes);
+        bool in_bounds
+          = repair_averages(U2, at_stage->shape_integrals, at_stage->volumes);
         if (in_bounds)
         {
           apply_limiter(U2, at_stage->shape_integrals, at_stage->volumes);
 
           // stage 3: (M_3 - gamma dt (A_3 - K)) U3 = M_1 phi + dt [delta
           // R_E(phi) + (1 - delta) R_E(U2) + (1 - gamma) (A_2 - K) U2]
-          advection_matrix.vmult(AU2, U2);
+          apply_advection_matrix(U2, AU2);
           if (diffusion_active)
           {
             LA::MPI::Vector &KU2 = work[5];
@@ -443,7 +639,7 @@ namespace grainflow
           phi = U2;
           solve_advection_system(phi, rhs, masses, rhs * ones);
           in_bounds
-            = averages_in_bounds(phi, at_end->shape_integrals, at_end->volumes);
+            = repair_averages(phi, at_end->shape_integrals, at_end->volumes);
         }
         if (!in_bounds)
         {
@@ -460,10 +656,11 @@ namespace grainflow
         return true;
       };
 
-      // Bounds first. A step whose averages leave [0, 1] is taken again in
-      // two halves (the Courant number, hence the implicit scheme's
-      // overshoot, halves), down to an eighth; what still leaves them is
-      // taken in SSP-RK3 sub-steps, which keep them.
+      // Bounds first. A step whose averages leave [0, 1] beyond what their
+      // neighbours can take (repair_averages) is taken again in two halves (the
+      // Courant number, hence the implicit scheme's overshoot, halves), down to
+      // an eighth; what still leaves them is taken in SSP-RK3 sub-steps, which
+      // keep them.
       const std::function<void(double, double, unsigned int)> advance_over
         = [&](const double t, const double dt, const unsigned int halvings)
       {
@@ -471,6 +668,7 @@ namespace grainflow
           return;
         if (halvings < 3)
         {
+          ++stats.implicit_halvings;
           advance_over(t, 0.5 * dt, halvings + 1);
           advance_over(t + 0.5 * dt, 0.5 * dt, halvings + 1);
           return;
@@ -503,6 +701,11 @@ namespace grainflow
 
     template void
     TransportSolver<2>::assemble_advection_matrix(const LA::MPI::Vector &);
+    template double
+    TransportSolver<2>::assemble_crossing_weights();
+    template void
+    TransportSolver<2>::apply_advection_matrix(const LA::MPI::Vector &,
+                                               LA::MPI::Vector &) const;
     template void
     TransportSolver<2>::assemble_advection_system(
       const double,
@@ -513,10 +716,10 @@ namespace grainflow
                                                const LA::MPI::Vector &,
                                                const double);
     template bool
-    TransportSolver<2>::averages_in_bounds(
-      const LA::MPI::Vector &,
+    TransportSolver<2>::repair_averages(
+      LA::MPI::Vector &,
       const std::vector<dealii::Vector<double>> &,
-      const std::vector<double> &) const;
+      const std::vector<double> &);
     template void
     TransportSolver<2>::implicit_advection_step(const double, const double);
   } // namespace transport

@@ -44,10 +44,10 @@ namespace grainflow
         "backward-Euler diffusion solve; first order in the interval. "
         "implicit advection: IMEX ARS(2,2,2) over the Splitting interval "
         "(the flow's step), the flux phi u + phi (1 - phi) V linearly "
-        "implicit (V and 1 - phi taken at the latest stage) with the "
-        "diffusion, only the faces a free surface crosses explicit; second "
-        "order where the flux is linear in phi, first order in the lag of "
-        "the segregation coefficient; a step whose cell averages leave "
+        "implicit (V and 1 - phi taken at phi extrapolated from the last "
+        "step to each stage), with the diffusion and the flux through a "
+        "free surface; only phi div u_h and sources explicit; second "
+        "order; a step whose cell averages leave "
         "[0, 1] is halved, up to 3 times, then taken in SSP-RK3 sub-steps.");
       prm.declare_entry("Splitting interval",
                         "0.01",

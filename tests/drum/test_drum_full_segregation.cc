@@ -11,6 +11,8 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <string>
+#include <utility>
 
 using grainflow::testing::set_entry;
 
@@ -42,15 +44,20 @@ namespace
 // and the mesh moves the most. The budget is the accuracy target
 // for S(t), 2 % of it, taken at seed 003 Table 3's S_f = 0.40 for D2: a
 // uniform mixture must not show more segregation than that, at the shipped
-// 0.01 s flow step and at 0.04 s with the surface sub-cycled. The mass of
-// phi is kept to round-off (every step conserves it exactly).
+// 0.01 s flow step and at 0.04 s with the surface sub-cycled, split and with
+// the implicit advection (whose flux through the surface is implicit). The
+// mass of phi is kept to round-off (every step conserves it exactly).
 TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
 {
-  constexpr double budget = 0.02 * 0.40;
-  for (const std::string step : {"0.01", "0.04"})
+  constexpr double                          budget = 0.02 * 0.40;
+  const std::pair<std::string, std::string> cases[]
+    = {{"0.01", "split"}, {"0.04", "split"}, {"0.04", "implicit advection"}};
+  for (const auto &[step, scheme] : cases)
   {
+    const std::string name
+      = "uniform on the moving mesh, flow step " + step + " s, " + scheme;
     const auto s
-      = run_full("uniform on the moving mesh, flow step " + step + " s",
+      = run_full(name,
                  "prm/drum_size_segregation_full.prm",
                  "1",
                  set_entry("Mixture/Particle diameters", "2e-3, 2e-3")
@@ -60,7 +67,8 @@ TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
                    + set_entry("Time stepping/Time step", step)
                    + set_entry("Time stepping/Time step error tolerance", "0")
                    + set_entry("Time stepping/Surface sub-cycling",
-                               step == "0.01" ? "false" : "true"));
+                               step == "0.01" ? "false" : "true")
+                   + set_entry("Transport/Time integration", scheme));
     double deviation = 0., largest_S = 0.;
     for (const auto &sample : s.segregation)
     {
@@ -68,8 +76,7 @@ TEST(DrumALE, UniformMixtureStaysUniformAndMassIsKept)
       for (const double b : sample.bins)
         deviation = std::max(deviation, std::abs(b - 0.5));
     }
-    std::cout << "uniform on the moving mesh, flow step " << step
-              << " s: max |bin - 1/2| = " << deviation
+    std::cout << name << ": max |bin - 1/2| = " << deviation
               << ", largest S = " << largest_S << std::endl;
     // the surface has moved: the start-up avalanche lowers the angle
     EXPECT_LT(s.free_surface.back().angle, 29.5);

@@ -44,13 +44,16 @@ namespace grainflow
       unsigned int limited_cells           = 0;
       unsigned int solids_fraction_updates = 0;
       /// implicit advection: its steps, their linear solves, LU
-      /// factorisations and GMRES iterations, and the steps taken again in
-      /// SSP-RK3
-      /// sub-steps (averages out of [0, 1])
+      /// factorisations and GMRES iterations, the cell averages brought
+      /// back into [0, 1] from their neighbours, the attempts halved and
+      /// the steps taken again in SSP-RK3 sub-steps (averages out of
+      /// [0, 1] that their neighbours could not take)
       unsigned int implicit_steps          = 0;
       unsigned int implicit_solves         = 0;
       unsigned int implicit_factorisations = 0;
       unsigned int implicit_iterations     = 0;
+      unsigned int repaired_averages       = 0;
+      unsigned int implicit_halvings       = 0;
       unsigned int implicit_fallbacks      = 0;
     };
 
@@ -162,10 +165,11 @@ namespace grainflow
       set_source(dealii::Function<dim> *source);
 
       /// The largest step the bound-preserving condition allows, times the
-      /// Courant number; with `interior_fluxes` false, that of what the
-      /// implicit advection leaves explicit (the faces the mixture crosses).
+      /// Courant number; with `fluxes` false, that of what the implicit
+      /// advection leaves explicit (phi div u_h, where the mixture crosses a
+      /// free surface).
       double
-      stable_time_step(const bool interior_fluxes = true) const;
+      stable_time_step(const bool fluxes = true) const;
 
       /// The largest step advance() takes: stable_time_step() for IMEX
       /// ARS(2,3,2), the splitting interval for the split scheme (which
@@ -272,14 +276,14 @@ namespace grainflow
 
       /// R(phi): the hyperbolic residual (volume and face integrals) at
       /// `time`; the explicit rate is M^{-1} R
-      /// (with `interior_fluxes` false, without the flux F(phi) in the
-      /// volume and on interior faces: the implicit advection's explicit
-      /// part, the faces the mixture crosses, phi div u_h and the source)
+      /// (with `fluxes` false, without the flux F(phi) in the volume, on
+      /// interior faces and on the faces the mixture crosses: the implicit
+      /// advection's explicit part, phi div u_h and the source)
       void
       assemble_hyperbolic_residual(const LA::MPI::Vector &ghosted_phi,
                                    const double           time,
                                    LA::MPI::Vector       &residual,
-                                   const bool interior_fluxes = true);
+                                   const bool             fluxes = true);
       /// v <- M_omega^{-1} v, block by block (M_omega the mass weighted by
       /// omega = f(I)/f)
       void
@@ -324,17 +328,32 @@ namespace grainflow
       void
       split_step(const double time, const double interval);
       /// IMEX ARS(2,2,2): the flux F = phi u + phi (1 - phi) V and the
-      /// diffusion linearly implicit, the rest of R explicit; halved if a
-      /// stage's averages leave [0, 1], then taken as split_step() (or
+      /// diffusion linearly implicit, the rest of R explicit; a stage's
+      /// averages brought back into [0, 1] by repair_averages(), the step
+      /// halved where that does not suffice, then taken as split_step() (or
       /// SSP-RK3 sub-steps with D = 0)
       void
       implicit_advection_step(const double time, const double time_step);
-      /// A(phi*) with A(phi) phi = the volume and interior-face terms of
-      /// R(phi): the local Lax-Friedrichs flux of phi (u + (1 - phi*) V(phi*))
-      /// with the explicit scheme's alpha, linear in phi; phi* (ghosted) is
-      /// clamped to [0, 1]
+      /// stable_time_step(false): the step the implicit advection's
+      /// explicit part (phi div u_h) allows
+      double
+      explicit_part_time_step() const;
+      /// A(phi*) with A(phi) phi = the flux terms of R(phi): the local
+      /// Lax-Friedrichs flux of phi (u + (1 - phi*) V(phi*)) with the
+      /// explicit scheme's alpha, linear in phi, and where the mixture
+      /// crosses a free surface its outflow (in advection_matrix) and the
+      /// inflow that brings it back (the rank-one crossing_inflow
+      /// crossing_outflow^T); phi* (ghosted) is clamped to [0, 1]
       void
       assemble_advection_matrix(const LA::MPI::Vector &linearisation_point);
+      /// the crossing_inflow and crossing_outflow of A at phi* (gathered
+      /// into cell_values); the outflow's scale s
+      double
+      assemble_crossing_weights();
+      /// dst = A src, the rank-one part included
+      void
+      apply_advection_matrix(const LA::MPI::Vector &src,
+                             LA::MPI::Vector       &dst) const;
       /// masses - a_dt (A - K) into advection_system, `masses` the cells'
       /// mass blocks
       void
@@ -350,12 +369,15 @@ namespace grainflow
                              const LA::MPI::Vector &b,
                              const LA::MPI::Vector &masses,
                              const double           target);
-      /// true if every cell average (with the shape integrals and volumes
-      /// given) lies in [0, 1] up to round-off
+      /// Brings every cell average (with the shape integrals and volumes
+      /// given) into [0, 1]: what lies beyond is moved to the cell's owned
+      /// face neighbours within their bounds, each cell's values shifted by
+      /// a constant; false, with v partly repaired, if some average stays
+      /// out beyond round-off
       bool
-      averages_in_bounds(const LA::MPI::Vector                     &v,
-                         const std::vector<dealii::Vector<double>> &integrals,
-                         const std::vector<double> &volumes) const;
+      repair_averages(LA::MPI::Vector                           &v,
+                      const std::vector<dealii::Vector<double>> &integrals,
+                      const std::vector<double>                 &volumes);
       /// sigma_k again if phi moved beyond the refresh tolerance
       void
       refresh_kinetic_stress();
@@ -500,6 +522,13 @@ namespace grainflow
       /// the stage matrix's LU factors, valid while it stays
       LA::MPI::SparseMatrix advection_matrix;
       LA::MPI::SparseMatrix advection_system;
+      /// the rank-one part of A where the mixture crosses a free surface:
+      /// the inflow faces' integrals of |u.n| v, and the outflow's of
+      /// u.n v over the inflow Q_in, times the outflow's scale at phi*
+      /// (empty without such faces); the stage matrix's a dt
+      LA::MPI::Vector crossing_inflow;
+      LA::MPI::Vector crossing_outflow;
+      double          advection_system_a_dt = 0.;
 #if !defined(GRAINFLOW_USE_PETSC)
       SparseLU advection_lu;
 #endif

@@ -277,6 +277,9 @@ namespace grainflow
                   << " steps (" << stats.implicit_solves << " linear solves, "
                   << stats.implicit_factorisations << " LU factorisations, "
                   << stats.implicit_iterations << " GMRES iterations), "
+                  << stats.repaired_averages
+                  << " cell averages brought back into [0, 1], "
+                  << stats.implicit_halvings << " steps halved, "
                   << stats.implicit_fallbacks
                   << " taken again in SSP-RK3 sub-steps (out of bounds)";
           pcout << std::endl;
