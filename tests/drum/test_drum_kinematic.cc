@@ -41,7 +41,7 @@ namespace
 {
   /// |value - reference| within `mesh` + `step`: the discretisation error
   /// of the reference, estimated by the same case on 1696 cells and at
-  /// half the Courant number (doc/scenes/drum.md, "Regression references")
+  /// half the step (doc/scenes/drum.md, "Regression references")
   void
   expect_within_discretisation_error(const std::string &what,
                                      const double       value,
@@ -68,25 +68,25 @@ TEST(D2, RegressionOfTheKinematicPattern)
   const auto s = run_drum("D2 kinematic", "prm/drum_size_segregation.prm", "8");
   const auto &first = s.segregation.front(), &last = s.segregation.back();
   EXPECT_EQ(s.n_flow_solves, 0u);
-  // level 0 / level 1 / C = 0.125: 1.197524 / 1.199735 / 1.197523;
-  // 0.802476 / 0.800265 / 0.802477; S 0.273083 / 0.271765 / 0.273083
+  // level 0 / level 1 / steps of 0.01 s: 1.197939 / 1.199371 / 1.197721;
+  // 0.802061 / 0.800629 / 0.802279; S 0.274195 / 0.272209 / 0.273776
   expect_within_discretisation_error("mean r^2 of the large grains, end/start",
                                      last.radial_moments.first
                                        / first.radial_moments.first,
-                                     1.197524,
-                                     0.002211,
-                                     1e-6);
+                                     1.197939,
+                                     0.001433,
+                                     0.000217);
   expect_within_discretisation_error("mean r^2 of the small grains, end/start",
                                      last.radial_moments.second
                                        / first.radial_moments.second,
-                                     0.802476,
-                                     0.002211,
-                                     1e-6);
+                                     0.802061,
+                                     0.001433,
+                                     0.000217);
   expect_within_discretisation_error("S(8 s)",
                                      last.segregation_index,
-                                     0.273083,
-                                     0.001318,
-                                     2e-7);
+                                     0.274195,
+                                     0.001986,
+                                     0.000419);
   EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
 }
 
@@ -96,25 +96,25 @@ TEST(D3, RegressionOfTheKinematicReversal)
 {
   const auto s = run_drum("D3 kinematic", "prm/drum_density_reversal.prm", "8");
   const auto &first = s.segregation.front(), &last = s.segregation.back();
-  // level 0 / level 1 / C = 0.125: 0.955425 / 0.957088 / 0.955432;
-  // 1.004953 / 1.004768 / 1.004952; S 0.012835 / 0.012302 / 0.012835
+  // level 0 / level 1 / steps of 0.01 s: 0.955921 / 0.957291 / 0.956077;
+  // 1.004898 / 1.004745 / 1.004880; S 0.012876 / 0.012221 / 0.012876
   expect_within_discretisation_error("mean r^2 of the large grains, end/start",
                                      last.radial_moments.first
                                        / first.radial_moments.first,
-                                     0.955425,
-                                     0.001663,
-                                     7e-6);
+                                     0.955921,
+                                     0.001370,
+                                     0.000156);
   expect_within_discretisation_error("mean r^2 of the small grains, end/start",
                                      last.radial_moments.second
                                        / first.radial_moments.second,
-                                     1.004953,
-                                     0.000185,
-                                     1e-6);
+                                     1.004898,
+                                     0.000152,
+                                     0.000017);
   expect_within_discretisation_error("S(8 s)",
                                      last.segregation_index,
-                                     0.012835,
-                                     0.000533,
-                                     2e-7);
+                                     0.012876,
+                                     0.000655,
+                                     1e-6);
   EXPECT_LT(std::abs(last.mass - first.mass) / first.mass, 1e-10);
 }
 
