@@ -75,6 +75,8 @@ namespace grainflow
       }
       mass_matrix      = 0.;
       diffusion_matrix = 0.;
+      mass_blocks.start(mass_matrix);
+      diffusion_blocks.start(diffusion_matrix);
 
       const double       degree = fe.degree;
       FullMatrix<double> mass(n, n), stiffness(n, n), face_matrix(2 * n, 2 * n);
@@ -104,8 +106,8 @@ namespace grainflow
               stiffness(i, j) += D * (GJ[i] * GJ[j]) / g.JxW[q];
             }
         }
-        mass_matrix.add(g.dof_indices, mass);
-        diffusion_matrix.add(g.dof_indices, stiffness);
+        mass_blocks.add(g.dof_indices, mass);
+        diffusion_blocks.add(g.dof_indices, stiffness);
 
         // Symmetric interior penalty on interior and periodic faces, with the
         // penalty (p + 1)^2 max(D-, D+) / h_f, h_f = min(|K-|, |K+|) / |f|.
@@ -161,7 +163,7 @@ namespace grainflow
                                         + penalty * jump[i] * jump[j])
                                        * face.JxW[q];
             }
-            diffusion_matrix.add(face_indices, face_matrix);
+            diffusion_blocks.add(face_indices, face_matrix);
           });
       }
       mass_matrix.compress(VectorOperation::add);

@@ -81,6 +81,7 @@ namespace grainflow
 #endif
       }
       advection_matrix = 0.;
+      advection_blocks.start(advection_matrix);
 
       // T1's flux F(phi) = phi u + phi (1 - phi) V(phi) written as phi g
       // with g = u + (1 - phi*) V(phi*) taken at phi* (linearly implicit:
@@ -147,7 +148,7 @@ namespace grainflow
               cell_matrix(i, j) += g_grad_v * N[j];
           }
         }
-        advection_matrix.add(g.dof_indices, cell_matrix);
+        advection_blocks.add(g.dof_indices, cell_matrix);
 
         internal::for_each_computed_face(
           operator_geometry,
@@ -208,7 +209,7 @@ namespace grainflow
                   face_matrix(n + i, n + j) += in * Pi * Pj;
                 }
             }
-            advection_matrix.add(face_indices, face_matrix);
+            advection_blocks.add(face_indices, face_matrix);
           });
       }
       advection_matrix.compress(VectorOperation::add);
@@ -310,8 +311,9 @@ namespace grainflow
       advection_system      = 0.;
       advection_lu_current  = false;
       advection_system_a_dt = a_dt;
+      system_blocks.start(advection_system);
       for (const unsigned int k : owned_cells)
-        advection_system.add(operator_geometry[k].dof_indices, masses[k]);
+        system_blocks.add(operator_geometry[k].dof_indices, masses[k]);
       advection_system.compress(VectorOperation::add);
       advection_system.add(-a_dt, advection_matrix);
       if (diffusion_active)

@@ -18,6 +18,7 @@
 #include <grainflow/core/slab_window.h>
 #include <grainflow/core/sparse_lu.h>
 #include <grainflow/rheology/mixture.h>
+#include <grainflow/transport/block_adder.h>
 #include <grainflow/transport/flow_field.h>
 #include <grainflow/transport/segregation_closure.h>
 #include <grainflow/transport/transport_parameters.h>
@@ -522,6 +523,8 @@ namespace grainflow
       /// the stage matrix's LU factors, valid while it stays
       LA::MPI::SparseMatrix advection_matrix;
       LA::MPI::SparseMatrix advection_system;
+      /// the cell and face blocks' positions in the flux-sparsity matrices
+      BlockAdder advection_blocks, system_blocks, mass_blocks, diffusion_blocks;
       /// the rank-one part of A where the mixture crosses a free surface:
       /// the inflow faces' integrals of |u.n| v, and the outflow's of
       /// u.n v over the inflow Q_in, times the outflow's scale at phi*
