@@ -77,6 +77,39 @@ namespace grainflow
       }
 
       /**
+       * visit(k, face, q, flux) at each quadrature point q of the faces the
+       * mixture crosses (FaceGeometry::crossed) of the cells `cells`, with
+       * flux = u.n omega JxW, u the cached flow there (`flow_cache` and
+       * `weight` are TransportSolver's): positive where it leaves.
+       */
+      template <typename CellGeometry,
+                typename CellFlow,
+                typename Weight,
+                typename Visit>
+      void
+      for_each_crossing_point(const std::vector<unsigned int> &cells,
+                              const std::vector<CellGeometry> &geometry,
+                              const std::vector<CellFlow>     &flow_cache,
+                              const Weight                    &weight,
+                              const Visit                     &visit)
+      {
+        for (const unsigned int k : cells)
+          for (unsigned int f = 0; f < geometry[k].faces.size(); ++f)
+          {
+            const auto &face = geometry[k].faces[f];
+            if (!face.crossed)
+              continue;
+            const auto &flow = flow_cache[k].faces[f];
+            for (unsigned int q = 0; q < face.JxW.size(); ++q)
+              visit(k,
+                    face,
+                    q,
+                    flow[q].velocity * face.normals[q] * weight(flow[q])
+                      * face.JxW[q]);
+          }
+      }
+
+      /**
        * visit(f, k_plus, f_plus) for each interior or periodic face f of
        * cell k that k computes (FaceGeometry::computed_here: each face
        * once, on the rank that owns that side), with `face_indices` set to

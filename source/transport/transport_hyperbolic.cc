@@ -188,21 +188,24 @@ namespace grainflow
       if (advective && fluxes)
       {
         double out[2] = {0., 0.}; // S_out, Q_in
-        for (const unsigned int k : owned_cells)
-          for (unsigned int f = 0; f < 2 * dim; ++f)
+        internal::for_each_crossing_point(
+          owned_cells,
+          operator_geometry,
+          flow_cache,
+          [&](const FlowPointState<dim> &state)
           {
-            const FaceGeometry &face = operator_geometry[k].faces[f];
-            if (!face.crossed)
-              continue;
-            const auto &flow_here = flow_cache[k].faces[f];
-            for (unsigned int q = 0; q < n_f; ++q)
-            {
-              const double un = flow_here[q].velocity * face.normals[q];
-              out[un > 0. ? 0 : 1]
-                += (un > 0. ? value_at(k, face.shape, q) : -1.) * un
-                   * weight(flow_here[q]) * face.JxW[q];
-            }
-          }
+            return weight(state);
+          },
+          [&](const unsigned int  k,
+              const FaceGeometry &face,
+              const unsigned int  q,
+              const double        flux)
+          {
+            if (flux > 0.)
+              out[0] += value_at(k, face.shape, q) * flux;
+            else
+              out[1] -= flux;
+          });
         Utilities::MPI::sum(ArrayView<const double>(out, 2),
                             communicator,
                             ArrayView<double>(out, 2));

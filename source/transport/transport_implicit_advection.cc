@@ -243,34 +243,34 @@ namespace grainflow
         crossing_inflow.reinit(ones);
         crossing_outflow.reinit(ones);
       }
-      const unsigned int n   = fe.n_dofs_per_cell();
-      const unsigned int n_f = face_quadrature.size();
-      crossing_inflow        = 0.;
-      crossing_outflow       = 0.;
-      double out[2]          = {0., 0.}; // S_out(phi*), Q_in
-      for (const unsigned int k : owned_cells)
-        for (unsigned int f = 0; f < 2 * dim; ++f)
+      const unsigned int n = fe.n_dofs_per_cell();
+      crossing_inflow      = 0.;
+      crossing_outflow     = 0.;
+      double out[2]        = {0., 0.}; // S_out(phi*), Q_in
+      internal::for_each_crossing_point(
+        owned_cells,
+        operator_geometry,
+        flow_cache,
+        [&](const FlowPointState<dim> &state)
         {
-          const FaceGeometry &face = operator_geometry[k].faces[f];
-          if (!face.crossed)
-            continue;
-          const auto &flow_here = flow_cache[k].faces[f];
+          return weight(state);
+        },
+        [&](const unsigned int  k,
+            const FaceGeometry &face,
+            const unsigned int  q,
+            const double        flux)
+        {
+          if (flux > 0.)
+            out[0] += std::clamp(value_at(k, face.shape, q), 0., 1.) * flux;
+          else
+            out[1] -= flux;
+          LA::MPI::Vector &weights
+            = flux > 0. ? crossing_outflow : crossing_inflow;
           const auto &positions = operator_geometry[k].owned_positions;
-          for (unsigned int q = 0; q < n_f; ++q)
-          {
-            const double un = flow_here[q].velocity * face.normals[q];
-            const double c  = un * weight(flow_here[q]) * face.JxW[q];
-            if (un > 0.)
-              out[0] += std::clamp(value_at(k, face.shape, q), 0., 1.) * c;
-            else
-              out[1] -= c;
-            LA::MPI::Vector &weights
-              = un > 0. ? crossing_outflow : crossing_inflow;
-            for (unsigned int i = 0; i < n; ++i)
-              weights.begin()[positions[i]]
-                += std::abs(c) * face.shape[q * n + i];
-          }
-        }
+          for (unsigned int i = 0; i < n; ++i)
+            weights.begin()[positions[i]]
+              += std::abs(flux) * face.shape[q * n + i];
+        });
       crossing_inflow.compress(VectorOperation::insert);
       crossing_outflow.compress(VectorOperation::insert);
       Utilities::MPI::sum(ArrayView<const double>(out, 2),
