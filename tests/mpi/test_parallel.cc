@@ -236,14 +236,17 @@ TEST(DrumFlowParallel, MeshSequencingOnTwoRanksEqualsOneRank)
   // tolerance is met at the second step on purpose (the start-up's change
   // is 0.07-0.19 per step), the mesh refined there, and the run goes on on
   // 864 cells: the flow's solution transfer and the moved mesh's refinement
-  // across the partition
+  // across the partition. With the viscosity cap at 1e3 Pa s: the first
+  // step's change is 0.083, the second's 0.074 (at the shipped 1e5 the
+  // first is already 0.070, and the changes grow after it)
   ASSERT_EQ(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD), 2u)
     << "run this test with mpirun -np 2";
-  const auto drums
-    = run_full_drums(set_entry("Scene/Rotating drum/Cells along radius", "3")
-                     + set_entry("Time stepping/Steady-state tolerance", "0.08")
-                     + set_entry("Time stepping/Steady-state refinements", "1")
-                     + set_entry("Time stepping/End time", "0.06"));
+  const auto drums = run_full_drums(
+    set_entry("Scene/Rotating drum/Cells along radius", "3")
+    + set_entry("Rheology/Regularisation/Maximum viscosity", "1e3")
+    + set_entry("Time stepping/Steady-state tolerance", "0.08")
+    + set_entry("Time stepping/Steady-state refinements", "1")
+    + set_entry("Time stepping/End time", "0.06"));
   for (const auto *s : {&drums.parallel, &drums.serial})
   {
     ASSERT_EQ(s->mesh_stages.size(), 2u);
