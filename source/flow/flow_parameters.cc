@@ -91,6 +91,19 @@ namespace grainflow
                         "with that V-cycle to this relative tolerance, which "
                         "costs more per outer iteration but keeps the outer "
                         "FGMRES count independent of the mesh.");
+      prm.declare_entry(
+        "Inertial Schur complement",
+        "true",
+        Patterns::Bool(),
+        "Iterative solver, transient flows with inertia: approximate the "
+        "inverse Schur complement by M_p(1/eta)^-1 + L_p(1/(rho a0))^-1 "
+        "(Cahouet and Chabard 1988), L_p a pressure Laplacian, Dirichlet on "
+        "the free surface and traction boundaries, a0 the BDF2 coefficient "
+        "of u^(n+1); where rho/dt outweighs eta/h^2 (near a free surface, "
+        "where p -> 0 makes eta small) the viscous mass matrix alone "
+        "underestimates the inverse. Needs a boundary the flow may cross "
+        "(free surface, traction, confining wall): in a closed domain L_p "
+        "is singular and the term is left out.");
       prm.declare_entry("Initial viscosity",
                         "1",
                         Patterns::Double(0.),
@@ -149,6 +162,7 @@ namespace grainflow
       p.linear_tolerance         = prm.get_double("Linear solver tolerance");
       p.max_linear_iterations    = prm.get_integer("Maximum linear iterations");
       p.velocity_block_tolerance = prm.get_double("Velocity block tolerance");
+      p.inertial_schur           = prm.get_bool("Inertial Schur complement");
       p.initial_viscosity        = prm.get_double("Initial viscosity");
       p.continuation             = prm.get_bool("Regularisation continuation");
       p.continuation_factor      = prm.get_double("Continuation factor");

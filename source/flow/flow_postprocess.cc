@@ -1,13 +1,18 @@
+#include <deal.II/base/bounding_box.h>
 #include <deal.II/base/function_lib.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/boost_adaptors/bounding_box.h>
+#include <deal.II/boost_adaptors/point.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/matrix_free/fe_point_evaluation.h>
+#include <deal.II/numerics/rtree.h>
 #include <deal.II/numerics/vector_tools.h>
 
 #include <grainflow/flow/flow_solver.h>
 
+#include <iterator>
 #include <limits>
 
 namespace grainflow
@@ -148,22 +153,51 @@ namespace grainflow
       FEPointEvaluation<1, dim>   pressure(mapping_q, fe, update_values, dim);
       Vector<double>              cell_values(fe.n_dofs_per_cell());
 
+      // Only this rank's cells are searched, through an R-tree of their
+      // bounding boxes (extended: a curved cell may bulge past its support
+      // points). GridTools::find_active_cell_around_point walks the whole
+      // mesh, and for a point in another rank's (artificial) cells it falls
+      // back to trying every cell, which made the surface profile of a drum
+      // on 2 ranks cost as much as its flow solve (doc/flow_solver.md).
+      using CellBox = std::pair<BoundingBox<dim>,
+                                typename DoFHandler<dim>::active_cell_iterator>;
+      std::vector<CellBox> boxes;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->is_locally_owned())
+        {
+          BoundingBox<dim> box = mapping_q.get_bounding_box(cell);
+          box.extend(0.1
+                     * box.get_boundary_points().first.distance(
+                       box.get_boundary_points().second));
+          boxes.emplace_back(box, cell);
+        }
+      const auto tree = pack_rtree(boxes);
+
       for (unsigned int k = 0; k < points.size(); ++k)
       {
+        std::vector<CellBox> candidates;
+        tree.query(boost::geometry::index::intersects(points[k]),
+                   std::back_inserter(candidates));
         std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>>
           found;
-        try
+        for (const auto &candidate : candidates)
         {
-          found = GridTools::find_active_cell_around_point(mapping_q,
-                                                           dofs,
-                                                           points[k]);
+          try
+          {
+            const Point<dim> unit
+              = mapping_q.transform_real_to_unit_cell(candidate.second,
+                                                      points[k]);
+            if (GeometryInfo<dim>::is_inside_unit_cell(unit, 1e-10))
+            {
+              found = {candidate.second, unit};
+              break;
+            }
+          }
+          catch (const typename Mapping<dim>::ExcTransformationFailed &)
+          {
+          }
         }
-        catch (...)
-        {
-          continue;
-        }
-        if (found.first.state() != IteratorState::valid
-            || !found.first->is_locally_owned())
+        if (found.first.state() != IteratorState::valid)
           continue;
         const Point<dim> unit
           = GeometryInfo<dim>::project_to_unit_cell(found.second);

@@ -30,7 +30,9 @@ namespace grainflow
        * one AMG V-cycle, or, when `inner_tolerance` > 0, GMRES with that
        * V-cycle to that relative tolerance; M_p^{-1} is one ILU sweep of the
        * viscosity-weighted pressure mass matrix (FGMRES tolerates the
-       * inexact, even variable, inner solves).
+       * inexact, even variable, inner solves). With `inertial` (one AMG
+       * V-cycle of L_p(1/(rho_b a0)), see assemble_inertial_schur()) the
+       * Schur inverse is Cahouet-Chabard's sum M_p(1/eta)^{-1} + L_p^{-1}.
        */
       class BlockSchurPreconditioner
       {
@@ -38,10 +40,12 @@ namespace grainflow
         BlockSchurPreconditioner(const LA::MPI::BlockSparseMatrix &system,
                                  const LA::MPI::PreconditionAMG   &velocity,
                                  const MassMatrixPreconditioner   &schur,
+                                 const LA::MPI::PreconditionAMG   *inertial,
                                  const double inner_tolerance)
             : system(system)
             , velocity(velocity)
             , schur(schur)
+            , inertial(inertial)
             , inner_tolerance(inner_tolerance)
         {
         }
@@ -50,6 +54,12 @@ namespace grainflow
         vmult(LA::MPI::BlockVector &dst, const LA::MPI::BlockVector &src) const
         {
           schur.vmult(dst.block(1), src.block(1));
+          if (inertial != nullptr)
+          {
+            LA::MPI::Vector inertial_part(src.block(1));
+            inertial->vmult(inertial_part, src.block(1));
+            dst.block(1) += inertial_part;
+          }
           dst.block(1) *= -1.;
           LA::MPI::Vector tmp(src.block(0));
           system.block(0, 1).vmult(tmp, dst.block(1));
@@ -83,6 +93,7 @@ namespace grainflow
         const LA::MPI::BlockSparseMatrix &system;
         const LA::MPI::PreconditionAMG   &velocity;
         const MassMatrixPreconditioner   &schur;
+        const LA::MPI::PreconditionAMG   *inertial;
         const double                      inner_tolerance;
       };
     } // namespace
@@ -122,11 +133,15 @@ namespace grainflow
       }
       MassMatrixPreconditioner schur_preconditioner;
       schur_preconditioner.initialize(preconditioner_matrix.block(1, 1));
+      const bool inertial = uses_inertial_schur();
+      if (inertial && inertial_schur_stale)
+        assemble_inertial_schur();
 
       const BlockSchurPreconditioner preconditioner(
         system_matrix,
         velocity_preconditioner,
         schur_preconditioner,
+        inertial ? inertial_schur_amg.get() : nullptr,
         parameters.velocity_block_tolerance);
       SolverControl control(parameters.max_linear_iterations, tolerance);
       SolverFGMRES<LA::MPI::BlockVector> solver(
@@ -211,6 +226,8 @@ namespace grainflow
       // the first iteration tries the factorisation of the last solve
       bool chord_allowed = reuse;
 
+      // the mesh, rho_b and the BDF coefficients may have changed
+      inertial_schur_stale = true;
       assemble(Linearisation::picard, false);
       double load_scale = load_vector.l2_norm();
       double residual   = residual_norm();

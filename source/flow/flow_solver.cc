@@ -9,6 +9,8 @@
 
 #include <grainflow/flow/flow_solver.h>
 
+#include <algorithm>
+
 namespace grainflow
 {
   namespace flow
@@ -349,11 +351,25 @@ namespace grainflow
       }
       make_matrix(system_matrix, system_coupling);
       // preconditioner: the weighted pressure mass matrix only
-      make_matrix(preconditioner_matrix,
-                  [](unsigned int c, unsigned int d)
-                  {
-                    return c == dim && d == dim;
-                  });
+      const auto pressure_coupling = [](unsigned int c, unsigned int d)
+      {
+        return c == dim && d == dim;
+      };
+      make_matrix(preconditioner_matrix, pressure_coupling);
+      inertial_schur_matrix.clear();
+      inertial_schur_amg.reset();
+      inertial_schur_stale = true;
+      if (parameters.inertial_schur && parameters.inertia)
+      {
+        bool local_open = false;
+        for (const auto &face : triangulation.active_face_iterators())
+          if (face->at_boundary() && is_open_boundary(face->boundary_id()))
+            local_open = true;
+        has_open_boundary
+          = Utilities::MPI::max(local_open ? 1 : 0, mpi_communicator) > 0;
+        if (has_open_boundary)
+          make_matrix(inertial_schur_matrix, pressure_coupling);
+      }
     }
 
 

@@ -123,6 +123,56 @@ TEST(D1, FullFlowSettlesToASteadyLayer)
 
 
 
+// The iterative solver on the drum (FGMRES, AMG on the velocity block, the
+// Schur approximation with the viscosity-weighted pressure mass matrix and
+// the inertial pressure Laplacian): it converges on the drum's contrast (the
+// plug's 1e5 Pa s cap, the surface's p_min), and
+// - reproduces the direct solver's flow: both solve each step to the
+//   relative residual 1e-6 (the prm's Nonlinear tolerance), so the surface's
+//   angle, layer and speed after three steps agree to 100 times that;
+// - its outer iterations stay bounded under refinement: the median per
+//   linear solve on 1696 cells within 30 % of that on 424 (the bound of
+//   VALIDATION.md F4).
+TEST(DrumIterativeSolver, MatchesTheDirectOneAndScales)
+{
+  const std::string steps
+    = set_entry("Time stepping/Time step", "0.0025")
+      + set_entry("Flow solver/Maximum linear iterations", "3000");
+  const auto iterative
+    = set_entry("Flow solver/Linear solver", "iterative") + steps;
+  const auto direct = run_d1("D1 direct", 6, 0, "0.0075", steps);
+  const auto coarse = run_d1("D1 iterative", 6, 0, "0.0075", iterative);
+  const auto fine   = run_d1("D1 iterative", 6, 1, "0.0075", iterative);
+
+  const auto &a = coarse.free_surface.back();
+  const auto &b = direct.free_surface.back();
+  EXPECT_NEAR(a.angle, b.angle, 1e-4 * b.angle);
+  EXPECT_NEAR(a.layer_thickness, b.layer_thickness, 1e-4 * b.layer_thickness);
+  EXPECT_NEAR(a.peak_surface_speed,
+              b.peak_surface_speed,
+              1e-4 * b.peak_surface_speed);
+
+  const auto median = [](const grainflow::simulator::RunSummary &s)
+  {
+    std::vector<unsigned int> counts;
+    for (const auto &solve : s.solves)
+      counts.insert(counts.end(),
+                    solve.linear_iterations.begin(),
+                    solve.linear_iterations.end());
+    std::sort(counts.begin(), counts.end());
+    return counts.size() % 2
+             ? double(counts[counts.size() / 2])
+             : 0.5
+                 * (counts[counts.size() / 2 - 1] + counts[counts.size() / 2]);
+  };
+  const double m0 = median(coarse), m1 = median(fine);
+  std::cout << "D1 iterative: median FGMRES iterations per linear solve " << m0
+            << " (424 cells), " << m1 << " (1696 cells)" << std::endl;
+  EXPECT_LT(std::max(m0, m1) / std::min(m0, m1), 1.3);
+}
+
+
+
 // The steady state does not remember the start (FreeSurfaceMesh: the end
 // regions' mass balance). Without it the contact points only followed their
 // neighbours, the steady shape was one condition short at each end, and

@@ -49,6 +49,9 @@ namespace grainflow
       /// 0: one AMG V-cycle for the velocity block; > 0: inner GMRES to
       /// this relative tolerance
       double velocity_block_tolerance;
+      /// iterative solver, transient with inertia: add rho_b a0's pressure
+      /// Laplacian to the Schur approximation (Cahouet-Chabard)
+      bool inertial_schur;
 
       /// continuation in the shear-rate floor gdot_min for steady solves
       bool   continuation;

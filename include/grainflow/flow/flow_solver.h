@@ -245,6 +245,20 @@ namespace grainflow
       double
       residual_norm() const;
 
+      /// whether the Schur approximation takes the inertial term: the
+      /// parameter asks, the iterative solver runs a transient step with
+      /// inertia, and the mesh has a boundary where L_p is Dirichlet
+      bool
+      uses_inertial_schur() const;
+      /// a boundary through which the velocity may flow (none of: all
+      /// velocity components prescribed, a friction wall, periodic): the
+      /// free surface, a traction, a confining wall; L_p is Dirichlet there
+      bool
+      is_open_boundary(const dealii::types::boundary_id boundary) const;
+      /// L_p(1/(rho_b a0)) into inertial_schur_matrix and its AMG
+      void
+      assemble_inertial_schur();
+
       /// a steady solve has converged: the next starts from its solution
       bool has_steady_solution = false;
 
@@ -275,6 +289,13 @@ namespace grainflow
       /// the iterative solver's operator and Schur approximation
       LA::MPI::BlockSparseMatrix system_matrix;
       LA::MPI::BlockSparseMatrix preconditioner_matrix;
+      /// the Schur approximation's pressure Laplacian (Cahouet-Chabard),
+      /// assembled once per nonlinear solve (the mesh, rho_b and a0 do not
+      /// change within one), and its AMG
+      LA::MPI::BlockSparseMatrix                inertial_schur_matrix;
+      std::unique_ptr<LA::MPI::PreconditionAMG> inertial_schur_amg;
+      bool                                      inertial_schur_stale = true;
+      bool                                      has_open_boundary    = false;
       /// the direct solver's operator: the whole system in one matrix
       LA::MPI::SparseMatrix direct_matrix;
       /// the direct solver's last factorisation (Reuse factorisation);
