@@ -77,7 +77,7 @@ namespace grainflow
       const KineticStressModel<dim> &kinetic = *model.kinetic_stress;
       const unsigned int             n       = fe.n_dofs_per_cell();
       // the operator only with a new flow or mesh; the source every time
-      const bool assemble_operator = geometric_preconditioner == nullptr;
+      const bool assemble_operator = geometric_solver == nullptr;
       if (geometric_matrix.m() == 0)
         reinit_flux_matrix(geometric_matrix);
       if (assemble_operator)
@@ -230,20 +230,31 @@ namespace grainflow
                               boundary_worker,
                               face_worker);
         geometric_matrix.compress(VectorOperation::add);
-        geometric_preconditioner
-          = std::make_unique<LA::PreconditionIncompleteLU>();
-        geometric_preconditioner->initialize(geometric_matrix);
+#if !defined(GRAINFLOW_USE_PETSC)
+        geometric_solver = std::make_unique<SparseLU>();
+        geometric_solver->factorise(geometric_matrix);
+#else
+        geometric_solver = std::make_unique<LA::PreconditionIncompleteLU>();
+        geometric_solver->initialize(geometric_matrix);
+#endif
       }
 
       LA::MPI::Vector solution(owned_dofs, communicator);
-      SolverControl   control(1000, 1e-12 * rhs.l2_norm());
+#if !defined(GRAINFLOW_USE_PETSC)
+      // the operator changes only with the flow or the mesh, the source at
+      // every evaluation: one back substitution with the kept factors of
+      // the 2D DG upwind matrix instead of a GMRES solve to 1e-12 from zero
+      geometric_solver->solve(solution, rhs);
+#else
+      SolverControl control(1000, 1e-12 * rhs.l2_norm());
       // right preconditioning: the residual the test reads is b - A w itself,
       // not its image under the (block-)ILU, which on several ranks is far
       // from A^-1 and let the left-preconditioned iteration stop early
       SolverGMRES<LA::MPI::Vector> gmres(
         control,
         SolverGMRES<LA::MPI::Vector>::AdditionalData(30, true));
-      gmres.solve(geometric_matrix, solution, rhs, *geometric_preconditioner);
+      gmres.solve(geometric_matrix, solution, rhs, *geometric_solver);
+#endif
       w = solution;
     }
 

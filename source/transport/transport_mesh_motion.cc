@@ -29,7 +29,7 @@ namespace grainflow
                     && JxW_before_motion.size()
                          == triangulation.n_active_cells(),
                   ExcMessage("mesh_moved() without prepare_for_mesh_motion()"));
-      geometric_preconditioner.reset();
+      geometric_solver.reset();
       // R is taken on the middle of the motion (the mapping now): the
       // midpoint rule integrates the area a cell sweeps exactly for
       // straight vertex paths, so dt R(1) = M(end) 1 - M(start) 1 and a
@@ -63,7 +63,7 @@ namespace grainflow
     void
     TransportSolver<dim>::mesh_motion_finished()
     {
-      geometric_preconditioner.reset();
+      geometric_solver.reset();
       compute_cell_geometry();
       motion.reset();
       have_flow = false;

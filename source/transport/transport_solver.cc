@@ -135,7 +135,7 @@ namespace grainflow
     void
     TransportSolver<dim>::setup()
     {
-      geometric_preconditioner.reset();
+      geometric_solver.reset();
       implicit_preconditioner.reset();
       using namespace dealii;
       dofs.distribute_dofs(fe);
@@ -421,7 +421,7 @@ namespace grainflow
     void
     TransportSolver<dim>::set_flow(const FlowField<dim> &flow)
     {
-      geometric_preconditioner.reset();
+      geometric_solver.reset();
       using namespace dealii;
       // the section times the cache alone: sigma_k and D have their own
       TimerOutput::Scope scope(timer, "transport: flow cache");

@@ -501,10 +501,16 @@ namespace grainflow
       /// phi when sigma_k was last evaluated
       LA::MPI::Vector       phi_at_kinetic_stress;
       LA::MPI::SparseMatrix geometric_matrix;
-      /// K2's ILU, kept with its matrix while the flow and the mesh stay
-      /// (the matrix reads only n = -grad p/|grad p|; phi enters the source)
-      std::unique_ptr<LA::PreconditionIncompleteLU> geometric_preconditioner;
-      bool                                          have_flow = false;
+      /// K2's factors (sparse LU; ILU for GMRES in the PETSc build), kept
+      /// with its matrix while the flow and the mesh stay (the matrix reads
+      /// only n = -grad p/|grad p|; phi enters the source); null: the
+      /// operator is to be assembled
+#if !defined(GRAINFLOW_USE_PETSC)
+      std::unique_ptr<SparseLU> geometric_solver;
+#else
+      std::unique_ptr<LA::PreconditionIncompleteLU> geometric_solver;
+#endif
+      bool have_flow = false;
 
       /// flux-sparsity matrices of the diffusion step: mass M, SIPG K
       LA::MPI::SparseMatrix                     mass_matrix;
