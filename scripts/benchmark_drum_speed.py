@@ -6,10 +6,11 @@ first REVOLUTIONS revolutions of the shipped files, start-up included):
 - the DEM of seed 003's drum, prm/dem_rotating_drum.prm (`grainflow dem`,
   one thread), wall time of the whole run;
 - full D2, prm/drum_size_segregation_full.prm (flow + segregation under the
-  ALE free surface), and full D1, prm/drum_flow.prm at level 1 (864 cells,
-  flow only): the wall time of each revolution, read from drum_flow.csv's
-  wall-time column, so that the first (start-up) and the last (settled)
-  revolution are reported apart;
+  ALE free surface) on its 424 cells and on the 864 of doc/scenes/drum.md's
+  mesh sequence (3 cells along the radius, level 1), and full D1,
+  prm/drum_flow.prm at level 1 (1696 cells, flow only): the wall time of
+  each revolution, read from drum_flow.csv's wall-time column, so that the
+  first (start-up) and the last (settled) revolution are reported apart;
 - kinematic D2, prm/drum_size_segregation.prm (no flow solve);
 and the continuum/DEM ratio per revolution, with where the full D2's time
 goes (the run's TimerOutput sections).
@@ -82,6 +83,8 @@ def dem(revolutions):
 
 
 CASES = (("full D2, flow + segregation", "prm/drum_size_segregation_full.prm", {}, True),
+         ("full D2, flow + segregation", "prm/drum_size_segregation_full.prm",
+          {"Scene/Refinement level": "1", "Scene/Rotating drum/Cells along radius": "3"}, True),
          ("full D1, flow only", "prm/drum_flow.prm",
           {"Scene/Refinement level": "1", "Time stepping/Steady-state tolerance": "0"}, True),
          ("kinematic D2", "prm/drum_size_segregation.prm", {}, False))
