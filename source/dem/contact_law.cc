@@ -32,27 +32,49 @@ namespace grainflow
                 const double    restitution,
                 const double    friction)
       {
-        // PHYSICS.md section 4
-        PairConstants p;
-        p.effective_radius = effective_radius;
-        p.effective_mass   = effective_mass;
-        p.effective_modulus
-          = 1. / (normal_compliance(a) + normal_compliance(b));
-        const double shear_modulus
-          = 1. / (shear_compliance(a) + shear_compliance(b));
-        p.normal_stiffness
-          = 4. / 3. * std::sqrt(effective_radius) * p.effective_modulus;
-        p.tangential_stiffness
-          = 8. * std::sqrt(effective_radius) * shear_modulus;
-        const double alpha = damping_from_restitution(restitution);
-        p.normal_damping
-          = alpha * std::sqrt(effective_mass * p.normal_stiffness);
-        p.tangential_damping
-          = alpha * std::sqrt(effective_mass * p.tangential_stiffness);
-        p.friction = friction;
-        return p;
+        return MaterialPair::of(a, b, restitution, friction)
+          .contact(effective_radius, effective_mass);
       }
     } // namespace
+
+
+
+    MaterialPair
+    MaterialPair::of(const Material &a,
+                     const Material &b,
+                     const double    restitution,
+                     const double    friction)
+    {
+      // PHYSICS.md section 4
+      MaterialPair m;
+      m.effective_modulus = 1. / (normal_compliance(a) + normal_compliance(b));
+      m.shear_modulus     = 1. / (shear_compliance(a) + shear_compliance(b));
+      m.damping           = damping_from_restitution(restitution);
+      m.friction          = friction;
+      return m;
+    }
+
+
+
+    PairConstants
+    MaterialPair::contact(const double effective_radius,
+                          const double effective_mass) const
+    {
+      // PHYSICS.md section 4: k_n = (4/3) sqrt(R_eff) E_eff,
+      // k_t = 8 sqrt(R_eff) G_eff, eta = alpha sqrt(m_eff k)
+      PairConstants p;
+      p.effective_radius  = effective_radius;
+      p.effective_mass    = effective_mass;
+      p.effective_modulus = effective_modulus;
+      p.normal_stiffness
+        = 4. / 3. * std::sqrt(effective_radius) * effective_modulus;
+      p.tangential_stiffness = 8. * std::sqrt(effective_radius) * shear_modulus;
+      p.normal_damping = damping * std::sqrt(effective_mass * p.normal_stiffness);
+      p.tangential_damping
+        = damping * std::sqrt(effective_mass * p.tangential_stiffness);
+      p.friction = friction;
+      return p;
+    }
 
 
 

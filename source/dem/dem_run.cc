@@ -18,6 +18,35 @@ namespace grainflow
 {
   namespace dem
   {
+    namespace
+    {
+      /// the loop's wall time by phase, each with its share
+      void
+      print_phase_times(const DemRunSummary &summary)
+      {
+        const PhaseTimes &t     = summary.phases;
+        const double                 total = summary.loop_seconds;
+        const double rest = total - t.open_step - t.list_build - t.pair_forces
+                            - t.close_step;
+        const auto share = [total](const double seconds)
+        {
+          std::ostringstream text;
+          text << std::setprecision(3) << seconds << " s ("
+               << std::setprecision(2)
+               << (total > 0. ? 100. * seconds / total : 0.) << " %)";
+          return text.str();
+        };
+        std::ostringstream line;
+        line << "  where the loop's " << std::setprecision(4) << total
+             << " s went: kick, drift and neighbour-list check "
+             << share(t.open_step) << ", " << t.list_builds
+             << " neighbour-list builds " << share(t.list_build)
+             << ", contact forces " << share(t.pair_forces)
+             << ", sums, wall contacts and kick " << share(t.close_step)
+             << ", sampling and coarse graining " << share(rest);
+        std::cout << line.str() << std::endl;
+      }
+    } // namespace
 
 
 
@@ -128,8 +157,15 @@ namespace grainflow
                                              / summary.time_step));
       double time = 0., window_start = 0.;
       summary.n_steps = 0;
+      // the chutes' samples read the contacts of the step before them (the
+      // drum's read the grains alone)
+      const auto sampled_next = [&]()
+      {
+        return !drum && (summary.n_steps + 1) % sample_every == 0;
+      };
       while (time < p.end_time * (1. - 1e-12))
       {
+        system.set_contact_recording(sampled_next());
         system.step(summary.time_step);
         time += summary.time_step;
         ++summary.n_steps;
@@ -184,6 +220,9 @@ namespace grainflow
       summary.loop_seconds = std::chrono::duration<double>(
                                std::chrono::steady_clock::now() - loop_start)
                                .count();
+      summary.phases = system.phase_times();
+      if (verbose)
+        print_phase_times(summary);
       if (drum)
       {
         drum_observer->finish();

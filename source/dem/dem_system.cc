@@ -3,14 +3,30 @@
 
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 namespace grainflow
 {
   namespace dem
   {
+    namespace
+    {
+      using Clock = std::chrono::steady_clock;
+
+      /// seconds from `start` to now, added to `total`; returns now
+      Clock::time_point
+      add_elapsed(const Clock::time_point start, double &total)
+      {
+        const Clock::time_point now = Clock::now();
+        total += std::chrono::duration<double>(now - start).count();
+        return now;
+      }
+    } // namespace
+
+
+
     Wall
     Wall::plane(const Vector3 &point, const Vector3 &normal)
     {
@@ -75,6 +91,19 @@ namespace grainflow
         , gravity(gravity)
         , box(box)
     {
+      const unsigned int n = species.size();
+      for (unsigned int a = 0; a < n; ++a)
+      {
+        for (unsigned int b = 0; b < n; ++b)
+          species_pairs.push_back(MaterialPair::of(species[a].material,
+                                                   species[b].material,
+                                                   coefficients.restitution,
+                                                   coefficients.friction));
+        wall_pairs.push_back(MaterialPair::of(species[a].material,
+                                              wall_material,
+                                              coefficients.wall_restitution,
+                                              coefficients.wall_friction));
+      }
     }
 
 
@@ -107,25 +136,16 @@ namespace grainflow
         return grains.frozen[k] ? std::numeric_limits<double>::infinity()
                                 : grains.mass[k];
       };
-      return PairConstants::particle_pair(species[a].material,
-                                          grains.radius[i],
-                                          mass(i),
-                                          species[b].material,
-                                          grains.radius[j],
-                                          mass(j),
-                                          coefficients.restitution,
-                                          coefficients.friction);
+      return species_pairs[a * species.size() + b].contact(
+        1. / (1. / grains.radius[i] + 1. / grains.radius[j]),
+        1. / (1. / mass(i) + 1. / mass(j)));
     }
 
     PairConstants
     DemSystem::wall_constants(const unsigned int i) const
     {
-      return PairConstants::wall_pair(species[grains.species[i]].material,
-                                      grains.radius[i],
-                                      grains.mass[i],
-                                      wall_material,
-                                      coefficients.wall_restitution,
-                                      coefficients.wall_friction);
+      return wall_pairs[grains.species[i]].contact(grains.radius[i],
+                                                   grains.mass[i]);
     }
 
 
@@ -134,13 +154,25 @@ namespace grainflow
     DemSystem::rebuild_neighbour_list()
     {
       const unsigned int n = grains.size();
-      // carry the springs of the open contacts over to the new list
-      std::unordered_map<std::uint64_t, Vector3> open_springs;
-      for (unsigned int k = 0; k < neighbour_pairs.size(); ++k)
-        if (dot(neighbour_springs[k], neighbour_springs[k]) > 0.)
-          open_springs[std::uint64_t(neighbour_pairs[k].first) * n
-                       + neighbour_pairs[k].second]
-            = neighbour_springs[k];
+      // the springs of the closed contacts go over to the new list: the old
+      // list holds each grain's pairs (i, j > i) together, in increasing i,
+      // so first_pair[i] .. first_pair[i + 1] are i's and a few compares
+      // find (i, j) there
+      old_pairs.swap(neighbour_pairs);
+      old_springs.swap(neighbour_springs);
+      first_pair.assign(n + 1, 0);
+      for (const auto &[i, j] : old_pairs)
+        if (i < n)
+          ++first_pair[i + 1];
+      for (unsigned int i = 0; i < n; ++i)
+        first_pair[i + 1] += first_pair[i];
+      const auto old_spring = [&](const unsigned int i, const unsigned int j)
+      {
+        for (unsigned int k = first_pair[i]; k < first_pair[i + 1]; ++k)
+          if (old_pairs[k].second == j)
+            return old_springs[k];
+        return Vector3();
+      };
 
       double smallest = std::numeric_limits<double>::max();
       for (const double r : grains.radius)
@@ -164,9 +196,7 @@ namespace grainflow
         const Vector3 gap = grains.position[i] - grains.position[j];
         neighbour_shifts.push_back(box.nearest_image(gap) - gap);
         neighbour_constants.push_back(pair_constants(i, j));
-        const auto found = open_springs.find(std::uint64_t(i) * n + j);
-        neighbour_springs.push_back(
-          found == open_springs.end() ? Vector3() : found->second);
+        neighbour_springs.push_back(old_spring(i, j));
       }
       if (wall_springs.size() != n * walls.size())
         wall_springs.assign(n * walls.size(), Vector3());
@@ -180,14 +210,13 @@ namespace grainflow
 
 
     bool
-    DemSystem::neighbour_list_outdated() const
+    DemSystem::moved_beyond_skin(const unsigned int begin,
+                                 const unsigned int end) const
     {
       // no pair can have closed by more than the skin while no grain has
       // moved by more than half of it
-      if (!list_current || reference_positions.size() != grains.size())
-        return true;
       const double limit = 0.25 * skin * skin;
-      for (unsigned int i = 0; i < grains.size(); ++i)
+      for (unsigned int i = begin; i < end; ++i)
       {
         const Vector3 moved = grains.position[i] - reference_positions[i];
         if (dot(moved, moved) > limit)
@@ -198,121 +227,134 @@ namespace grainflow
 
 
 
-    void
-    DemSystem::compute_forces(const double time_step)
+    std::pair<unsigned int, unsigned int>
+    DemSystem::share(const std::size_t count, const unsigned int t) const
     {
-      const unsigned int n = grains.size();
-      if (neighbour_list_outdated())
-        rebuild_neighbour_list();
-      for (unsigned int i = 0; i < n; ++i)
+      return {static_cast<unsigned int>(count * t / n_threads),
+              static_cast<unsigned int>(count * (t + 1) / n_threads)};
+    }
+
+
+
+    void
+    DemSystem::in_parallel(const std::function<void(unsigned int)> &job)
+    {
+      if (n_threads == 1)
+        return job(0);
+      if (!workers || workers->size() != n_threads)
+        workers = std::make_shared<WorkerPool>(n_threads);
+      workers->run(job);
+    }
+
+
+
+    bool
+    DemSystem::open_step(const unsigned int t,
+                         const double       dt,
+                         const bool         list_valid)
+    {
+      const auto [begin, end] = share(grains.size(), t);
+      for (unsigned int i = begin; i < end; ++i)
       {
+        if (dt > 0.)
+        {
+          if (!grains.frozen[i])
+          {
+            grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
+            grains.angular_velocity[i] += (0.5 * dt / grains.moment_of_inertia[i])
+                                          * grains.torque[i];
+          }
+          grains.position[i] += dt * grains.velocity[i];
+        }
         grains.force[i]  = grains.mass[i] * gravity;
         grains.torque[i] = Vector3();
       }
-      // the pairs in one contiguous share per thread: thread 0 adds into
-      // the grains' forces (so one thread is the serial loop exactly), the
-      // others into buffers summed afterwards in thread order, so the
-      // result does not depend on the scheduling
-      const unsigned int n_pairs = neighbour_pairs.size();
-      // every array through a local pointer: the threads then share no
-      // written cache line (the vector headers of this object sit next to
-      // the ones thread 0 appends to)
-      const auto pair_loop = [&](const unsigned int    t,
-                                 std::vector<Vector3> &force_sum,
-                                 std::vector<Vector3> &torque_sum,
-                                 double               &elastic_sum,
-                                 std::vector<Contact> &contacts)
-      {
-        const unsigned int begin = std::uint64_t(n_pairs) * t / n_threads,
-                           end   = std::uint64_t(n_pairs) * (t + 1) / n_threads;
-        const auto *const           pairs     = neighbour_pairs.data();
-        const auto *const           shifts    = neighbour_shifts.data();
-        const auto *const           constants = neighbour_constants.data();
-        Vector3 *const              springs   = neighbour_springs.data();
-        const Vector3 *const        position  = grains.position.data(),
-                             *const velocity  = grains.velocity.data(),
-                             *const spin      = grains.angular_velocity.data();
-        const double *const         radius    = grains.radius.data();
-        Vector3 *const              force     = force_sum.data();
-        Vector3 *const              torque    = torque_sum.data();
-        double                      energy    = 0.;
-        std::vector<Contact>        found;
-        for (unsigned int k = begin; k < end; ++k)
-        {
-          const auto [i, j]   = pairs[k];
-          const Vector3 gap   = position[i] - position[j] + shifts[k];
-          const double  reach = radius[i] + radius[j];
-          if (dot(gap, gap) >= reach * reach)
-          {
-            springs[k] = Vector3(); // open: the history is gone
-            continue;
-          }
-          const double  distance = norm(gap);
-          const double  overlap  = reach - distance;
-          const Vector3 normal   = (1. / distance) * gap; // from j to i
-          // contact point: the middle of the overlap
-          const Vector3 arm_i    = -(radius[i] - 0.5 * overlap) * normal;
-          const Vector3 arm_j    = (radius[j] - 0.5 * overlap) * normal;
-          const Vector3 relative = (velocity[i] + cross(spin[i], arm_i))
-                                   - (velocity[j] + cross(spin[j], arm_j));
-          const PairConstants &pair = constants[k];
-          const Vector3        f    = contact_force(pair,
-                                          normal,
-                                          overlap,
-                                          relative,
-                                          time_step,
-                                          springs[k]);
-          force[i] += f;
-          force[j] -= f;
-          torque[i] += cross(arm_i, f);
-          torque[j] -= cross(arm_j, f);
-          energy += normal_elastic_energy(pair, overlap);
-          found.push_back({i, static_cast<int>(j), f, gap});
-        }
-        elastic_sum += energy;
-        contacts.insert(contacts.end(), found.begin(), found.end());
-      };
-      elastic = 0.;
-      open_contacts.clear();
-      thread_buffers.resize(n_threads - 1);
-      if (n_threads == 1)
-        pair_loop(0, grains.force, grains.torque, elastic, open_contacts);
-      else
-      {
-        if (!workers || workers->size() != n_threads)
-          workers = std::make_shared<WorkerPool>(n_threads);
-        workers->run(
-          [&](const unsigned int t)
-          {
-            if (t == 0)
-              return pair_loop(0,
-                               grains.force,
-                               grains.torque,
-                               elastic,
-                               open_contacts);
-            ThreadBuffer &b = thread_buffers[t - 1];
-            b.force.assign(n, Vector3());
-            b.torque.assign(n, Vector3());
-            b.elastic = 0.;
-            b.contacts.clear();
-            pair_loop(t, b.force, b.torque, b.elastic, b.contacts);
-          });
-      }
-      for (const ThreadBuffer &b : thread_buffers)
-      {
-        for (unsigned int i = 0; i < n; ++i)
-        {
-          grains.force[i] += b.force[i];
-          grains.torque[i] += b.torque[i];
-        }
-        elastic += b.elastic;
-        open_contacts.insert(open_contacts.end(),
-                             b.contacts.begin(),
-                             b.contacts.end());
-      }
+      return list_valid && moved_beyond_skin(begin, end);
+    }
 
+
+
+    void
+    DemSystem::add_pair_forces(const unsigned int t, const double time_step)
+    {
+      ThreadSums &sums = thread_sums[t];
+      // thread 0 adds into the grains' forces (so one thread is the serial
+      // loop exactly), the others into their buffers, summed in thread
+      // order afterwards, so that the result does not depend on the
+      // scheduling; every array through a local pointer, so that the threads
+      // share no written cache line
+      const auto [begin, end]              = share(neighbour_pairs.size(), t);
+      const auto *const    pairs           = neighbour_pairs.data();
+      const auto *const    shifts          = neighbour_shifts.data();
+      const auto *const    constants       = neighbour_constants.data();
+      Vector3 *const       springs         = neighbour_springs.data();
+      const Vector3 *const position        = grains.position.data(),
+                    *const velocity        = grains.velocity.data(),
+                    *const spin            = grains.angular_velocity.data();
+      const double *const  radius          = grains.radius.data();
+      Vector3 *const force  = t == 0 ? grains.force.data() : sums.force.data();
+      Vector3 *const torque = t == 0 ? grains.torque.data() : sums.torque.data();
+      std::vector<Contact> &contacts = t == 0 ? open_contacts : sums.contacts;
+      const bool            record   = recording;
+      double                energy   = 0.;
+      for (unsigned int k = begin; k < end; ++k)
+      {
+        const auto [i, j]  = pairs[k];
+        const Vector3 gap  = position[i] - position[j] + shifts[k];
+        const double reach = radius[i] + radius[j];
+        if (dot(gap, gap) >= reach * reach)
+        {
+          springs[k] = Vector3(); // open: the history is gone
+          continue;
+        }
+        const double  distance = norm(gap);
+        const double  overlap  = reach - distance;
+        const Vector3 normal   = (1. / distance) * gap; // from j to i
+        // contact point: the middle of the overlap
+        const Vector3 arm_i    = -(radius[i] - 0.5 * overlap) * normal;
+        const Vector3 arm_j    = (radius[j] - 0.5 * overlap) * normal;
+        const Vector3 relative = (velocity[i] + cross(spin[i], arm_i))
+                                 - (velocity[j] + cross(spin[j], arm_j));
+        const PairConstants &pair = constants[k];
+        const Vector3        f
+          = contact_force(pair, normal, overlap, relative, time_step, springs[k]);
+        force[i] += f;
+        force[j] -= f;
+        torque[i] += cross(arm_i, f);
+        torque[j] -= cross(arm_j, f);
+        if (record)
+        {
+          energy += normal_elastic_energy(pair, overlap);
+          contacts.push_back({i, static_cast<int>(j), f, gap});
+        }
+      }
+      sums.elastic = energy;
+    }
+
+
+
+    void
+    DemSystem::close_step(const unsigned int t,
+                          const double       time_step,
+                          const double       dt)
+    {
+      ThreadSums &sums        = thread_sums[t];
+      const auto [begin, end] = share(grains.size(), t);
+      // the other threads' pair sums, in thread order, each buffer left
+      // zero for the next step
+      for (unsigned int u = 1; u < n_threads; ++u)
+      {
+        ThreadSums &other = thread_sums[u];
+        for (unsigned int i = begin; i < end; ++i)
+        {
+          grains.force[i] += other.force[i];
+          grains.torque[i] += other.torque[i];
+          other.force[i]  = Vector3();
+          other.torque[i] = Vector3();
+        }
+      }
       for (unsigned int w = 0; w < walls.size(); ++w)
-        for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int i = begin; i < end; ++i)
         {
           if (grains.frozen[i])
             continue;
@@ -334,9 +376,90 @@ namespace grainflow
             = contact_force(pair, normal, overlap, relative, time_step, spring);
           grains.force[i] += force;
           grains.torque[i] += cross(arm, force);
-          elastic += normal_elastic_energy(pair, overlap);
-          open_contacts.push_back({i, -1 - static_cast<int>(w), force, -arm});
+          if (recording)
+          {
+            sums.elastic += normal_elastic_energy(pair, overlap);
+            sums.wall_contacts.push_back(
+              {i, -1 - static_cast<int>(w), force, -arm});
+          }
         }
+      if (dt > 0.)
+        for (unsigned int i = begin; i < end; ++i)
+          if (!grains.frozen[i])
+          {
+            grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
+            grains.angular_velocity[i] += (0.5 * dt / grains.moment_of_inertia[i])
+                                          * grains.torque[i];
+          }
+    }
+
+
+
+    void
+    DemSystem::evaluate_forces(const double time_step, const double dt)
+    {
+      // the grains in one contiguous share per thread (kicks, drift,
+      // gravity, the list check, the wall contacts, the sums), the pairs in
+      // another: three passes, the list rebuilt between the first two
+      const unsigned int n = grains.size();
+      if (thread_sums.size() != n_threads)
+        thread_sums.assign(n_threads, ThreadSums());
+      for (unsigned int t = 1; t < n_threads; ++t)
+        if (thread_sums[t].force.size() != n)
+        {
+          thread_sums[t].force.assign(n, Vector3());
+          thread_sums[t].torque.assign(n, Vector3());
+        }
+      Clock::time_point  start = Clock::now();
+      const bool         valid = list_current && reference_positions.size() == n;
+      std::vector<char> &moved = moved_flags;
+      moved.assign(n_threads, 0);
+      in_parallel(
+        [&](const unsigned int t)
+        {
+          moved[t] = open_step(t, dt, valid);
+        });
+      start = add_elapsed(start, times.open_step);
+      if (!valid || std::find(moved.begin(), moved.end(), 1) != moved.end())
+      {
+        rebuild_neighbour_list();
+        ++times.list_builds;
+        start = add_elapsed(start, times.list_build);
+      }
+      open_contacts.clear();
+      for (ThreadSums &sums : thread_sums)
+      {
+        sums.contacts.clear();
+        sums.wall_contacts.clear();
+      }
+      in_parallel(
+        [&](const unsigned int t)
+        {
+          add_pair_forces(t, time_step);
+        });
+      start = add_elapsed(start, times.pair_forces);
+      in_parallel(
+        [&](const unsigned int t)
+        {
+          close_step(t, time_step, dt);
+        });
+      add_elapsed(start, times.close_step);
+      // the energy and the contacts in thread order: the pairs', then the
+      // walls'
+      elastic = 0.;
+      for (const ThreadSums &sums : thread_sums)
+        elastic += sums.elastic;
+      if (recording)
+      {
+        for (unsigned int t = 1; t < n_threads; ++t)
+          open_contacts.insert(open_contacts.end(),
+                               thread_sums[t].contacts.begin(),
+                               thread_sums[t].contacts.end());
+        for (const ThreadSums &sums : thread_sums)
+          open_contacts.insert(open_contacts.end(),
+                               sums.wall_contacts.begin(),
+                               sums.wall_contacts.end());
+      }
     }
 
 
@@ -344,27 +467,13 @@ namespace grainflow
     void
     DemSystem::step(const double dt)
     {
-      const unsigned int n    = grains.size();
-      const auto         kick = [&]()
-      {
-        for (unsigned int i = 0; i < n; ++i)
-          if (!grains.frozen[i])
-          {
-            grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
-            grains.angular_velocity[i]
-              += (0.5 * dt / grains.moment_of_inertia[i]) * grains.torque[i];
-          }
-      };
       // the forces of the previous step are those at the current positions,
       // unless the grains were changed since: then evaluate them there, with
       // no tangential increment (no time passes)
       if (!forces_current)
-        compute_forces(0.);
-      kick();
-      for (unsigned int i = 0; i < n; ++i)
-        grains.position[i] += dt * grains.velocity[i];
-      compute_forces(dt);
-      kick();
+        evaluate_forces(0., 0.);
+      // half kick and drift, the forces at the new positions, half kick
+      evaluate_forces(dt, dt);
       forces_current = true;
     }
 
@@ -382,6 +491,12 @@ namespace grainflow
                         * dot(grains.angular_velocity[i],
                               grains.angular_velocity[i]);
       return energy;
+    }
+
+    void
+    DemSystem::set_contact_recording(const bool record)
+    {
+      recording = record;
     }
 
     void

@@ -72,6 +72,32 @@ namespace grainflow
     };
 
     /**
+     * What the contacts between two materials share, whatever the sizes and
+     * masses of the grains: E_eff, G_eff, the Tsuji alpha of the
+     * restitution and the friction coefficient (PHYSICS.md section 4). A
+     * contact's constants follow from these and its R_eff and m_eff, so a
+     * neighbour list computes them per species pair once.
+     */
+    struct MaterialPair
+    {
+      double effective_modulus; ///< E_eff
+      double shear_modulus;     ///< G_eff
+      double damping;           ///< Tsuji alpha
+      double friction;          ///< Coulomb mu
+
+      static MaterialPair
+      of(const Material &a,
+         const Material &b,
+         const double    restitution,
+         const double    friction);
+
+      /// the constants of a contact of effective radius and mass R_eff,
+      /// m_eff
+      PairConstants
+      contact(const double effective_radius, const double effective_mass) const;
+    };
+
+    /**
      * One evaluation of the contact force on grain i from its partner j.
      * `normal` is the unit vector from j to i at the current (full-step)
      * positions, `overlap` > 0, `relative_velocity` v_i - v_j at the contact

@@ -3,6 +3,7 @@
 
 #include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/dem_parameters.h>
+#include <grainflow/dem/dem_system.h>
 #include <grainflow/dem/drum_observer.h>
 #include <grainflow/dem/grid_average.h>
 #include <grainflow/transport/segregation_measures.h>
@@ -24,6 +25,9 @@ namespace grainflow
       double       rayleigh_time;
       double       hertz_time;
       double       loop_seconds; ///< wall time of the time loop
+      /// where the steps' time went (the rest of the loop: sampling and
+      /// coarse graining)
+      PhaseTimes phases;
       /// averaged from the averaging start to the end
       SlabProfiles profiles;
       /// the profiles of each time window, with the window's mid time

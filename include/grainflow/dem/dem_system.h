@@ -5,7 +5,9 @@
 #include <grainflow/dem/neighbour_search.h>
 #include <grainflow/dem/particles.h>
 
+#include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 namespace grainflow
@@ -86,6 +88,24 @@ namespace grainflow
       Vector3 branch;
     };
 
+    /// Wall time of the phases of the steps taken so far [s] (steady
+    /// clock around each pass; its cost, some 50 ns a pass, is small
+    /// against a step of 1e3 grains)
+    struct PhaseTimes
+    {
+      /// the first half kick, the drift, gravity and the neighbour-list
+      /// check (has a grain moved by half the skin since the last build?)
+      double open_step = 0.;
+      /// neighbour-list builds: the cell search, the pairs' constants and
+      /// the springs carried over
+      double list_build = 0.;
+      /// the grain-grain contact loop
+      double pair_forces = 0.;
+      /// the threads' sums, the wall contacts and the second half kick
+      double close_step = 0.;
+      unsigned int list_builds = 0;
+    };
+
     /**
      * Soft-sphere DEM: Hertz-Mindlin contacts with Tsuji damping and
      * Coulomb sliding between grains and with planar walls, velocity Verlet
@@ -116,14 +136,28 @@ namespace grainflow
       void
       set_threads(const unsigned int threads);
 
+      /// keep the contacts and the elastic energy of each force evaluation
+      /// (on by default); a run that samples them now and then turns it on
+      /// for the steps before a sample only, sparing the contact loop a
+      /// store per contact
+      void
+      set_contact_recording(const bool record);
+
       /// one velocity-Verlet step
       void
       step(const double time_step);
 
+      /// where the steps' time went
+      const PhaseTimes &
+      phase_times() const
+      {
+        return times;
+      }
+
       /// translational and rotational kinetic energy
       double
       kinetic_energy() const;
-      /// the contacts of the last force evaluation
+      /// the contacts of the last force evaluation (empty unless recorded)
       const std::vector<Contact> &
       contacts() const;
       const PeriodicBox &
@@ -132,7 +166,7 @@ namespace grainflow
       boundary_walls() const;
 
       /// Hertz normal-spring energy of the contacts at the last force
-      /// evaluation
+      /// evaluation (0 unless recorded)
       double
       elastic_energy() const;
       /// -sum m g . x
@@ -152,10 +186,34 @@ namespace grainflow
       wall_constants(const unsigned int i) const;
 
     private:
+      /// the forces at the current positions, after a half kick of dt and a
+      /// drift when dt > 0, and then the closing half kick; `time_step`
+      /// increments the tangential springs (0: none)
       void
-      compute_forces(const double time_step);
+      evaluate_forces(const double time_step, const double dt);
+      /// the passes of evaluate_forces, each over thread t's share of the
+      /// grains or of the pairs
+      bool
+      open_step(const unsigned int t, const double dt, const bool list_valid);
+      void
+      add_pair_forces(const unsigned int t, const double time_step);
+      void
+      close_step(const unsigned int t, const double time_step, const double dt);
+      /// has a grain in [begin, end) moved by half the skin since the last
+      /// neighbour-list build?
+      bool
+      moved_beyond_skin(const unsigned int begin, const unsigned int end) const;
+      /// thread t's contiguous share [begin, end) of `count` items
+      std::pair<unsigned int, unsigned int>
+      share(const std::size_t count, const unsigned int t) const;
+      /// job(t) for every thread t, on the pool (job(0) on the caller)
+      void
+      in_parallel(const std::function<void(unsigned int)> &job);
 
       std::vector<Species> species;
+      /// what the contacts of species a and b share (a * n + b), and of
+      /// species a and the walls
+      std::vector<MaterialPair> species_pairs, wall_pairs;
       Material             wall_material;
       ContactCoefficients  coefficients;
       std::vector<Wall>    walls;
@@ -170,14 +228,17 @@ namespace grainflow
       /// the skin
       void
       rebuild_neighbour_list();
-      bool
-      neighbour_list_outdated() const;
       std::vector<std::pair<unsigned int, unsigned int>> neighbour_pairs;
       std::vector<PairConstants>                         neighbour_constants;
       std::vector<Vector3>                               neighbour_springs;
       /// the periodic image shift of each pair: gap = x_i - x_j + shift
       std::vector<Vector3> neighbour_shifts;
       std::vector<Vector3> reference_positions;
+      /// the last list and its springs while the new one is built, and the
+      /// start of each grain's pairs in it
+      std::vector<std::pair<unsigned int, unsigned int>> old_pairs;
+      std::vector<Vector3>                               old_springs;
+      std::vector<unsigned int>                          first_pair;
       double               skin         = 0.;
       bool                 list_current = false;
       /// per grain and wall
@@ -185,18 +246,22 @@ namespace grainflow
       std::vector<PairConstants> wall_pair_constants;
       double                     elastic        = 0.;
       bool                       forces_current = false;
-      /// the contact-loop sums of threads 1, 2, ...
-      struct ThreadBuffer
+      bool                       recording      = true;
+      /// per thread: the pair forces of threads 1, 2, ... (zero between
+      /// steps), the elastic energy and the recorded contacts
+      struct ThreadSums
       {
         std::vector<Vector3> force, torque;
         double               elastic = 0.;
-        std::vector<Contact> contacts;
+        std::vector<Contact> contacts, wall_contacts;
       };
-      unsigned int              n_threads = 1;
-      std::vector<ThreadBuffer> thread_buffers;
+      unsigned int            n_threads = 1;
+      std::vector<ThreadSums> thread_sums;
+      std::vector<char>       moved_flags;
       /// kept across steps (a copy of the system shares it: both run on
       /// the caller's thread)
       std::shared_ptr<WorkerPool> workers;
+      PhaseTimes                  times;
     };
   } // namespace dem
 } // namespace grainflow
