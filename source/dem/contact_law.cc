@@ -69,7 +69,8 @@ namespace grainflow
       p.normal_stiffness
         = 4. / 3. * std::sqrt(effective_radius) * effective_modulus;
       p.tangential_stiffness = 8. * std::sqrt(effective_radius) * shear_modulus;
-      p.normal_damping = damping * std::sqrt(effective_mass * p.normal_stiffness);
+      p.normal_damping
+        = damping * std::sqrt(effective_mass * p.normal_stiffness);
       p.tangential_damping
         = damping * std::sqrt(effective_mass * p.tangential_stiffness);
       p.friction = friction;
@@ -131,63 +132,6 @@ namespace grainflow
                           / (effective_radius * effective_modulus
                              * effective_modulus * impact_speed),
                         0.2);
-    }
-
-
-
-    Vector3
-    contact_force(const PairConstants &pair,
-                  const Vector3       &normal,
-                  const double         overlap,
-                  const Vector3       &relative_velocity,
-                  const double         time_step,
-                  Vector3             &tangential_spring)
-    {
-      const double  root      = std::sqrt(overlap);
-      const double  quarter   = std::sqrt(root);
-      const double  v_normal  = dot(relative_velocity, normal);
-      const Vector3 v_tangent = relative_velocity - v_normal * normal;
-
-      // normal: Hertz spring and Tsuji dashpot; the overlap grows at
-      // -v_normal (normal points from the partner to this grain)
-      const double normal_force = pair.normal_stiffness * overlap * root
-                                  - pair.normal_damping * quarter * v_normal;
-
-      // tangential history: rotate onto the current contact plane keeping
-      // its length, then add this step's tangential displacement
-      const double spring_length = norm(tangential_spring);
-      tangential_spring -= dot(tangential_spring, normal) * normal;
-      const double projected_length = norm(tangential_spring);
-      if (projected_length > 0.)
-        tangential_spring *= spring_length / projected_length;
-      tangential_spring += time_step * v_tangent;
-
-      const double stiffness = pair.tangential_stiffness * root;
-      const double damping   = pair.tangential_damping * quarter;
-      Vector3      tangential_force
-        = -stiffness * tangential_spring - damping * v_tangent;
-      // Coulomb: no friction while the dashpot pulls (the end of a damped
-      // contact, where the normal force is tensile)
-      const double limit     = pair.friction * std::max(normal_force, 0.);
-      const double magnitude = norm(tangential_force);
-      if (magnitude > limit)
-      {
-        // sliding: the force at the Coulomb limit, the spring cut back to
-        // what gives it (so that a stick resumes from the limit)
-        tangential_force *= magnitude > 0. ? limit / magnitude : 0.;
-        tangential_spring
-          = (-1. / stiffness) * (tangential_force + damping * v_tangent);
-      }
-      return normal_force * normal + tangential_force;
-    }
-
-
-
-    double
-    normal_elastic_energy(const PairConstants &pair, const double overlap)
-    {
-      return 0.4 * pair.normal_stiffness * overlap * overlap
-             * std::sqrt(overlap);
     }
 
 

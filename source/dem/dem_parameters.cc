@@ -164,9 +164,17 @@ namespace grainflow
       prm.declare_entry("Threads",
                         "1",
                         Integer(1),
-                        "Threads sharing the contact loop (the result "
-                        "changes with them only in the order of the force "
-                        "sums).");
+                        "Threads sharing the step: each integrates its share "
+                        "of the grains and evaluates its share of the "
+                        "contacts (the result changes with them only in "
+                        "the order of the force sums).");
+      prm.declare_entry("Neighbour skin",
+                        "0.1",
+                        Double(0.),
+                        "The neighbour list holds the pairs within their "
+                        "contact distance plus this fraction of the "
+                        "smallest grain diameter, and is rebuilt once a "
+                        "grain has moved by half of it.");
       prm.leave_subsection();
       prm.enter_subsection("Output");
       prm.declare_entry("Directory",
@@ -341,6 +349,7 @@ namespace grainflow
       p.averaging_start    = prm.get_double("Averaging start");
       p.seed               = prm.get_integer("Random seed");
       p.threads            = prm.get_integer("Threads");
+      p.skin_fraction      = prm.get_double("Neighbour skin");
       prm.leave_subsection();
       require_input(p.time_step_fraction > 0. && p.time_step_fraction <= 0.2,
                     "DEM/Time stepping/Time step",

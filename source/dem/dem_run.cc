@@ -25,9 +25,9 @@ namespace grainflow
       print_phase_times(const DemRunSummary &summary)
       {
         const PhaseTimes &t     = summary.phases;
-        const double                 total = summary.loop_seconds;
-        const double rest = total - t.open_step - t.list_build - t.pair_forces
-                            - t.close_step;
+        const double      total = summary.loop_seconds;
+        const double      rest
+          = total - t.open_step - t.list_build - t.pair_forces - t.close_step;
         const auto share = [total](const double seconds)
         {
           std::ostringstream text;

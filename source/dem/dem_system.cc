@@ -51,31 +51,6 @@ namespace grainflow
       return w;
     }
 
-    double
-    Wall::distance(const Vector3 &x, Vector3 &normal) const
-    {
-      if (shape == Shape::plane)
-      {
-        normal = direction;
-        return dot(x - point, direction);
-      }
-      // the part of x - point across the axis
-      const Vector3 from_axis
-        = (x - point) - dot(x - point, direction) * direction;
-      const double r = norm(from_axis);
-      // on the axis every direction is as near: take any across it
-      normal = r > 0. ? (-1. / r) * from_axis : Vector3();
-      return radius - r;
-    }
-
-    Vector3
-    Wall::velocity(const Vector3 &surface_point) const
-    {
-      if (shape == Shape::plane)
-        return Vector3();
-      return angular_velocity * cross(direction, surface_point - point);
-    }
-
 
 
     DemSystem::DemSystem(const std::vector<Species> &species,
@@ -177,12 +152,14 @@ namespace grainflow
       double smallest = std::numeric_limits<double>::max();
       for (const double r : grains.radius)
         smallest = std::min(smallest, r);
-      skin = 0.2 * smallest; // a tenth of the smallest diameter
+      skin = skin_fraction * 2. * smallest;
 
       // grains come back into the periodic box only here, so that between
       // two builds every pair keeps the image it was found with
       for (Vector3 &x : grains.position)
         x = box.wrap(x);
+      const bool periodic
+        = box.periodic[0] || box.periodic[1] || box.periodic[2];
       neighbour_pairs.clear();
       neighbour_constants.clear();
       neighbour_springs.clear();
@@ -194,7 +171,8 @@ namespace grainflow
           continue;
         neighbour_pairs.emplace_back(i, j);
         const Vector3 gap = grains.position[i] - grains.position[j];
-        neighbour_shifts.push_back(box.nearest_image(gap) - gap);
+        if (periodic)
+          neighbour_shifts.push_back(box.nearest_image(gap) - gap);
         neighbour_constants.push_back(pair_constants(i, j));
         neighbour_springs.push_back(old_spring(i, j));
       }
@@ -261,8 +239,8 @@ namespace grainflow
           if (!grains.frozen[i])
           {
             grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
-            grains.angular_velocity[i] += (0.5 * dt / grains.moment_of_inertia[i])
-                                          * grains.torque[i];
+            grains.angular_velocity[i]
+              += (0.5 * dt / grains.moment_of_inertia[i]) * grains.torque[i];
           }
           grains.position[i] += dt * grains.velocity[i];
         }
@@ -283,25 +261,29 @@ namespace grainflow
       // order afterwards, so that the result does not depend on the
       // scheduling; every array through a local pointer, so that the threads
       // share no written cache line
-      const auto [begin, end]              = share(neighbour_pairs.size(), t);
-      const auto *const    pairs           = neighbour_pairs.data();
-      const auto *const    shifts          = neighbour_shifts.data();
-      const auto *const    constants       = neighbour_constants.data();
-      Vector3 *const       springs         = neighbour_springs.data();
-      const Vector3 *const position        = grains.position.data(),
-                    *const velocity        = grains.velocity.data(),
-                    *const spin            = grains.angular_velocity.data();
-      const double *const  radius          = grains.radius.data();
-      Vector3 *const force  = t == 0 ? grains.force.data() : sums.force.data();
-      Vector3 *const torque = t == 0 ? grains.torque.data() : sums.torque.data();
+      const auto [begin, end]    = share(neighbour_pairs.size(), t);
+      const auto *const    pairs = neighbour_pairs.data();
+      const Vector3 *const shifts
+        = neighbour_shifts.empty() ? nullptr : neighbour_shifts.data();
+      const auto *const           constants = neighbour_constants.data();
+      Vector3 *const              springs   = neighbour_springs.data();
+      const Vector3 *const        position  = grains.position.data(),
+                           *const velocity  = grains.velocity.data(),
+                           *const spin      = grains.angular_velocity.data();
+      const double *const         radius    = grains.radius.data();
+      Vector3 *const force = t == 0 ? grains.force.data() : sums.force.data();
+      Vector3 *const torque
+        = t == 0 ? grains.torque.data() : sums.torque.data();
       std::vector<Contact> &contacts = t == 0 ? open_contacts : sums.contacts;
       const bool            record   = recording;
       double                energy   = 0.;
       for (unsigned int k = begin; k < end; ++k)
       {
-        const auto [i, j]  = pairs[k];
-        const Vector3 gap  = position[i] - position[j] + shifts[k];
-        const double reach = radius[i] + radius[j];
+        const auto [i, j]   = pairs[k];
+        const Vector3 gap   = shifts != nullptr
+                                ? position[i] - position[j] + shifts[k]
+                                : position[i] - position[j];
+        const double  reach = radius[i] + radius[j];
         if (dot(gap, gap) >= reach * reach)
         {
           springs[k] = Vector3(); // open: the history is gone
@@ -315,9 +297,13 @@ namespace grainflow
         const Vector3 arm_j    = (radius[j] - 0.5 * overlap) * normal;
         const Vector3 relative = (velocity[i] + cross(spin[i], arm_i))
                                  - (velocity[j] + cross(spin[j], arm_j));
-        const PairConstants &pair = constants[k];
-        const Vector3        f
-          = contact_force(pair, normal, overlap, relative, time_step, springs[k]);
+        const ContactConstants &pair = constants[k];
+        const Vector3           f    = contact_force(pair,
+                                        normal,
+                                        overlap,
+                                        relative,
+                                        time_step,
+                                        springs[k]);
         force[i] += f;
         force[j] -= f;
         torque[i] += cross(arm_i, f);
@@ -388,8 +374,8 @@ namespace grainflow
           if (!grains.frozen[i])
           {
             grains.velocity[i] += (0.5 * dt / grains.mass[i]) * grains.force[i];
-            grains.angular_velocity[i] += (0.5 * dt / grains.moment_of_inertia[i])
-                                          * grains.torque[i];
+            grains.angular_velocity[i]
+              += (0.5 * dt / grains.moment_of_inertia[i]) * grains.torque[i];
           }
     }
 
@@ -410,8 +396,8 @@ namespace grainflow
           thread_sums[t].force.assign(n, Vector3());
           thread_sums[t].torque.assign(n, Vector3());
         }
-      Clock::time_point  start = Clock::now();
-      const bool         valid = list_current && reference_positions.size() == n;
+      Clock::time_point start = Clock::now();
+      const bool        valid = list_current && reference_positions.size() == n;
       std::vector<char> &moved = moved_flags;
       moved.assign(n_threads, 0);
       in_parallel(
@@ -491,6 +477,13 @@ namespace grainflow
                         * dot(grains.angular_velocity[i],
                               grains.angular_velocity[i]);
       return energy;
+    }
+
+    void
+    DemSystem::set_skin(const double fraction_of_smallest_diameter)
+    {
+      skin_fraction = fraction_of_smallest_diameter;
+      list_current  = false;
     }
 
     void

@@ -86,14 +86,26 @@ namespace grainflow
         return (static_cast<std::size_t>(iz) * count[1] + iy) * count[0] + ix;
       };
 
-      // counting sort of the grains by cell
+      // counting sort of the grains by cell, their positions and radii
+      // copied in that order so that the search reads them contiguously
       const std::size_t n_cells
         = static_cast<std::size_t>(count[0]) * count[1] * count[2];
       cell_start.assign(n_cells + 1, 0);
       cell_of.resize(n);
+      // along a periodic axis of three cells or more, with every grain
+      // inside the box, the image of a grain in a neighbouring cell is the
+      // one that cell's offset gives (the nearest, for any pair within the
+      // reach); otherwise each gap is taken to its nearest image
+      bool known_images = true;
+      for (unsigned int d = 0; d < 3; ++d)
+        if (box.periodic[d] && count[d] < 3)
+          known_images = false;
       for (unsigned int i = 0; i < n; ++i)
       {
         const Vector3 &x = positions[i];
+        for (unsigned int d = 0; d < 3; ++d)
+          if (box.periodic[d] && (x[d] < box.lower[d] || x[d] >= box.upper[d]))
+            known_images = false;
         cell_of[i]
           = flat(index_along(x, 0), index_along(x, 1), index_along(x, 2));
         ++cell_start[cell_of[i] + 1];
@@ -101,46 +113,68 @@ namespace grainflow
       for (std::size_t c = 0; c < n_cells; ++c)
         cell_start[c + 1] += cell_start[c];
       sorted.resize(n);
+      sorted_position.resize(n);
+      sorted_radius.resize(n);
       std::vector<unsigned int> fill(cell_start.begin(), cell_start.end() - 1);
       for (unsigned int i = 0; i < n; ++i)
-        sorted[fill[cell_of[i]]++] = i;
+      {
+        const unsigned int k = fill[cell_of[i]]++;
+        sorted[k]            = i;
+        sorted_position[k]   = positions[i];
+        sorted_radius[k]     = radii[i];
+      }
 
-      std::vector<std::size_t> neighbours;
+      std::vector<std::pair<std::size_t, Vector3>> neighbours;
       for (unsigned int i = 0; i < n; ++i)
       {
         const Vector3 &x = positions[i];
-        // the cells around i's, wrapped along periodic axes, each once
-        int around[3][3], n_around[3];
+        // the cells around i's, wrapped along periodic axes, each once,
+        // with the shift of the image a wrapped one holds
+        int    around[3][3], n_around[3];
+        double shift[3][3];
         for (unsigned int d = 0; d < 3; ++d)
         {
           const int c = index_along(x, d), m = count[d];
           n_around[d] = 0;
           for (int o = -1; o <= 1; ++o)
           {
-            int k = c + o;
+            int    k = c + o;
+            double s = 0.;
             if (box.periodic[d])
-              k = (k + m) % m;
+            {
+              const double length = box.upper[d] - box.lower[d];
+              s                   = k < 0 ? -length : k >= m ? length : 0.;
+              k                   = (k + m) % m;
+            }
             else if (k < 0 || k >= m)
               continue;
             if (std::find(around[d], around[d] + n_around[d], k)
                 == around[d] + n_around[d])
+            {
+              shift[d][n_around[d]]    = s;
               around[d][n_around[d]++] = k;
+            }
           }
         }
         neighbours.clear();
         for (int a = 0; a < n_around[0]; ++a)
           for (int b = 0; b < n_around[1]; ++b)
             for (int c = 0; c < n_around[2]; ++c)
-              neighbours.push_back(
-                flat(around[0][a], around[1][b], around[2][c]));
-        for (const std::size_t cell : neighbours)
+              neighbours.emplace_back(
+                flat(around[0][a], around[1][b], around[2][c]),
+                Vector3{shift[0][a], shift[1][b], shift[2][c]});
+        const double r = radii[i];
+        for (const auto &[cell, image] : neighbours)
           for (unsigned int k = cell_start[cell]; k < cell_start[cell + 1]; ++k)
           {
             const unsigned int j = sorted[k];
             if (j <= i)
               continue;
-            const double  contact = radii[i] + radii[j] + skin;
-            const Vector3 gap     = box.nearest_image(x - positions[j]);
+            const double contact = r + sorted_radius[k] + skin;
+            // x - (x_j + image): the gap to the image of j next to i
+            const Vector3 gap = known_images
+                                  ? (x - sorted_position[k]) - image
+                                  : box.nearest_image(x - sorted_position[k]);
             if (dot(gap, gap) < contact * contact)
               pairs.emplace_back(i, j);
           }

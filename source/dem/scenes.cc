@@ -304,6 +304,7 @@ namespace grainflow
           : p.scene == DemScene::rotating_drum ? build_rotating_drum(p)
                                                : build_inclined_chute(p);
       system.set_threads(p.threads);
+      system.set_skin(p.skin_fraction);
       return system;
     }
   } // namespace dem

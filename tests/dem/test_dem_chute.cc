@@ -156,31 +156,64 @@ TEST(M5, SteadyChuteCarriesTanThetaAtEveryDepth)
 
 
 
+namespace
+{
+  /// the small chute landed on its base (30000 steps of a tenth of the
+  /// Rayleigh time, 0.23 s)
+  DemSystem
+  landed_chute(const std::string &name, double &dt)
+  {
+    DemSystem system = build_scene(small_dem_chute("1", "0.5", name));
+    dt               = 0.1 * system.rayleigh_time();
+    for (unsigned int k = 0; k < 30000; ++k)
+      system.step(dt);
+    return system;
+  }
+
+  /// both systems stepped on by `steps` steps of dt
+  void
+  step_both(DemSystem &a, DemSystem &b, const double dt, const unsigned steps)
+  {
+    for (unsigned int k = 0; k < steps; ++k)
+    {
+      a.step(dt);
+      b.step(dt);
+    }
+  }
+
+  /// the largest distance between a grain of a and the same grain of b, as
+  /// periodic images (a grain comes back into the box only when its system
+  /// rebuilds the neighbour list)
+  double
+  largest_position_difference(const DemSystem &a, const DemSystem &b)
+  {
+    double largest = 0.;
+    for (unsigned int i = 0; i < a.particles().size(); ++i)
+      largest
+        = std::max(largest,
+                   norm(a.periodic_box().nearest_image(
+                     a.particles().position[i] - b.particles().position[i])));
+    return largest;
+  }
+} // namespace
+
+
+
 TEST(Threads, TwoThreadsFollowOneThread)
 {
-  // the chute landed on its base (30000 steps, 0.23 s), then copied, and
-  // both copies stepped 200 more with the contact loop on one and on two
-  // threads: the same system to the rounding of the force sums (over
-  // longer times the chaos of the packing amplifies any rounding to the
-  // size of a grain, so trajectories are compared over a short time)
-  const DemParameters p   = small_dem_chute("1", "0.5", "dem_threads");
-  DemSystem           one = build_scene(p);
-  const double        dt  = 0.1 * one.rayleigh_time();
-  for (unsigned int k = 0; k < 30000; ++k)
-    one.step(dt);
+  // the landed chute copied, and both copies stepped 200 more on one and
+  // on two threads: the same system to the rounding of the force sums
+  // (over longer times the chaos of the packing amplifies any rounding to
+  // the size of a grain, so trajectories are compared over a short time)
+  double    dt  = 0.;
+  DemSystem one = landed_chute("dem_threads", dt);
   DemSystem two = one;
   two.set_threads(2);
-  for (unsigned int k = 0; k < 200; ++k)
-  {
-    one.step(dt);
-    two.step(dt);
-  }
-  double largest = 0., largest_force = 0., force_scale = 0.;
+  step_both(one, two, dt, 200);
+  const double largest       = largest_position_difference(one, two);
+  double       largest_force = 0., force_scale = 0.;
   for (unsigned int i = 0; i < one.particles().size(); ++i)
   {
-    largest = std::max(largest,
-                       norm(one.particles().position[i]
-                            - two.particles().position[i]));
     largest_force
       = std::max(largest_force,
                  norm(one.particles().force[i] - two.particles().force[i]));
@@ -194,4 +227,29 @@ TEST(Threads, TwoThreadsFollowOneThread)
   EXPECT_EQ(one.contacts().size(), two.contacts().size());
   EXPECT_LT(largest, 1e-12);
   EXPECT_LT(largest_force, 1e-9 * force_scale);
+}
+
+
+
+TEST(NeighbourSkin, AWiderSkinKeepsTheContacts)
+{
+  // the landed chute stepped 200 more with the skin at a tenth and at half
+  // the smallest diameter: a wider skin only lists more pairs that are not
+  // touching and rebuilds the list less often, so the two runs have the
+  // same contacts and differ in the order of the force sums alone
+  // (compared over a short time, as above)
+  double    dt   = 0.;
+  DemSystem one  = landed_chute("dem_skin", dt);
+  DemSystem wide = one;
+  wide.set_skin(0.5);
+  step_both(one, wide, dt, 200);
+  // the lists are rebuilt at other steps: positions compared as images
+  const double largest = largest_position_difference(one, wide);
+  std::cout << "NeighbourSkin: " << one.contacts().size() << " and "
+            << wide.contacts().size()
+            << " contacts; largest position difference " << largest << " m"
+            << std::endl;
+  EXPECT_GT(one.contacts().size(), 300u);
+  EXPECT_EQ(one.contacts().size(), wide.contacts().size());
+  EXPECT_LT(largest, 1e-12);
 }

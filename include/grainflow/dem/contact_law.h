@@ -3,6 +3,8 @@
 
 #include <grainflow/dem/vector3.h>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace grainflow
@@ -28,24 +30,33 @@ namespace grainflow
     damping_from_restitution(const double restitution);
 
     /**
-     * The constants of one contact pair of the Hertz-Mindlin law with Tsuji
-     * damping and Coulomb sliding (PHYSICS.md section 4, seed 001 [2a, 2b]):
+     * What the force of one contact of the Hertz-Mindlin law with Tsuji
+     * damping and Coulomb sliding reads (PHYSICS.md section 4, seed 001
+     * [2a, 2b]):
      *   F_n = k_n d^{3/2} + eta_n d^{1/4} (-d_dot)   (repulsive along n)
      *   F_t = -k_t d^{1/2} delta_t - eta_t d^{1/4} v_t, |F_t| <= mu F_n
-     * with k_n = (4/3) sqrt(R_eff) E_eff, k_t = 8 sqrt(R_eff) G_eff,
-     * eta = alpha sqrt(m_eff k). A wall has infinite radius and mass: pass
-     * the grain's alone (`wall_pair`).
+     * (kept per neighbour pair: the contact loop streams them)
      */
-    struct PairConstants
+    struct ContactConstants
     {
       double normal_stiffness;     ///< k_n [N/m^{3/2}]
       double tangential_stiffness; ///< k_t [N/m^{3/2}]
       double normal_damping;       ///< eta_n [kg^{1/2} N^{1/2} / m^{3/4}]
       double tangential_damping;   ///< eta_t
       double friction;             ///< Coulomb mu
-      double effective_radius;     ///< R_eff
-      double effective_mass;       ///< m_eff
-      double effective_modulus;    ///< E_eff
+    };
+
+    /**
+     * The constants of one contact pair, with k_n = (4/3) sqrt(R_eff) E_eff,
+     * k_t = 8 sqrt(R_eff) G_eff, eta = alpha sqrt(m_eff k) (PHYSICS.md
+     * section 4). A wall has infinite radius and mass: pass the grain's
+     * alone (`wall_pair`).
+     */
+    struct PairConstants : ContactConstants
+    {
+      double effective_radius;  ///< R_eff
+      double effective_mass;    ///< m_eff
+      double effective_modulus; ///< E_eff
 
       static PairConstants
       particle_pair(const Material &a,
@@ -107,18 +118,63 @@ namespace grainflow
      * (objective, Vyas et al. CPC 2025), incremented by v_t dt, and cut back
      * to the Coulomb limit when the contact slides.
      */
-    Vector3
-    contact_force(const PairConstants &pair,
-                  const Vector3       &normal,
-                  const double         overlap,
-                  const Vector3       &relative_velocity,
-                  const double         time_step,
-                  Vector3             &tangential_spring);
+    inline Vector3
+    contact_force(const ContactConstants &pair,
+                  const Vector3          &normal,
+                  const double            overlap,
+                  const Vector3          &relative_velocity,
+                  const double            time_step,
+                  Vector3                &tangential_spring)
+    {
+      const double  root      = std::sqrt(overlap);
+      const double  quarter   = std::sqrt(root);
+      const double  v_normal  = dot(relative_velocity, normal);
+      const Vector3 v_tangent = relative_velocity - v_normal * normal;
+
+      // normal: Hertz spring and Tsuji dashpot; the overlap grows at
+      // -v_normal (normal points from the partner to this grain)
+      const double normal_force = pair.normal_stiffness * overlap * root
+                                  - pair.normal_damping * quarter * v_normal;
+
+      // tangential history: rotate onto the current contact plane keeping
+      // its length, then add this step's tangential displacement
+      const double spring_length = norm(tangential_spring);
+      tangential_spring -= dot(tangential_spring, normal) * normal;
+      const double projected_length = norm(tangential_spring);
+      if (projected_length > 0.)
+        tangential_spring *= spring_length / projected_length;
+      tangential_spring += time_step * v_tangent;
+
+      const double stiffness = pair.tangential_stiffness * root;
+      const double damping   = pair.tangential_damping * quarter;
+      Vector3      tangential_force
+        = -stiffness * tangential_spring - damping * v_tangent;
+      // Coulomb: no friction while the dashpot pulls (the end of a damped
+      // contact, where the normal force is tensile)
+      const double limit     = pair.friction * std::max(normal_force, 0.);
+      const double magnitude = norm(tangential_force);
+      if (magnitude > limit)
+      {
+        // sliding: the force at the Coulomb limit, the spring cut back to
+        // what gives it (so that a stick resumes from the limit)
+        tangential_force *= magnitude > 0. ? limit / magnitude : 0.;
+        tangential_spring
+          = (-1. / stiffness) * (tangential_force + damping * v_tangent);
+      }
+      return normal_force * normal + tangential_force;
+    }
+
+
 
     /// The elastic energy (2/5) k_n d^{5/2} of the normal spring (the
     /// tangential one is not counted: energy tests run frictionless)
-    double
-    normal_elastic_energy(const PairConstants &pair, const double overlap);
+    inline double
+    normal_elastic_energy(const ContactConstants &pair, const double overlap)
+    {
+      return 0.4 * pair.normal_stiffness * overlap * overlap
+             * std::sqrt(overlap);
+    }
+
 
     /// Rayleigh time pi r sqrt(rho / G) / (0.1631 nu + 0.8766) of a grain
     /// (PHYSICS.md section 4): the time step must be 0.1-0.2 of it

@@ -87,7 +87,9 @@ namespace grainflow
       /// alpha(t) is taken relative to the centres at this time [s]
       double       alpha_reference;
       unsigned int threads;
-      std::string  directory;
+      /// the neighbour list's skin over the smallest grain diameter
+      double      skin_fraction;
+      std::string directory;
       /// the whole parameter file as parsed, written next to the output
       /// (dem_parameters.prm) so that `grainflow calibrate` knows the run
       std::string echo;

@@ -5,6 +5,7 @@
 #include <grainflow/dem/neighbour_search.h>
 #include <grainflow/dem/particles.h>
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <utility>
@@ -76,6 +77,33 @@ namespace grainflow
       velocity(const Vector3 &surface_point) const;
     };
 
+    inline double
+    Wall::distance(const Vector3 &x, Vector3 &normal) const
+    {
+      if (shape == Shape::plane)
+      {
+        normal = direction;
+        return dot(x - point, direction);
+      }
+      // the part of x - point across the axis
+      const Vector3 from_axis
+        = (x - point) - dot(x - point, direction) * direction;
+      const double r = norm(from_axis);
+      // on the axis every direction is as near: take any across it
+      normal = r > 0. ? (-1. / r) * from_axis : Vector3();
+      return radius - r;
+    }
+
+    inline Vector3
+    Wall::velocity(const Vector3 &surface_point) const
+    {
+      if (shape == Shape::plane)
+        return Vector3();
+      return angular_velocity * cross(direction, surface_point - point);
+    }
+
+
+
     /// A contact of the last force evaluation: the force on grain i and the
     /// branch vector from its partner's centre (or, for a wall, from the
     /// contact point) to i's centre, nearest image taken
@@ -102,7 +130,7 @@ namespace grainflow
       /// the grain-grain contact loop
       double pair_forces = 0.;
       /// the threads' sums, the wall contacts and the second half kick
-      double close_step = 0.;
+      double       close_step  = 0.;
       unsigned int list_builds = 0;
     };
 
@@ -135,6 +163,11 @@ namespace grainflow
       /// the force sums
       void
       set_threads(const unsigned int threads);
+
+      /// the neighbour list's skin over the smallest grain diameter
+      /// (default 0.1); the list is rebuilt at the next step
+      void
+      set_skin(const double fraction_of_smallest_diameter);
 
       /// keep the contacts and the elastic energy of each force evaluation
       /// (on by default); a run that samples them now and then turns it on
@@ -214,14 +247,14 @@ namespace grainflow
       /// what the contacts of species a and b share (a * n + b), and of
       /// species a and the walls
       std::vector<MaterialPair> species_pairs, wall_pairs;
-      Material             wall_material;
-      ContactCoefficients  coefficients;
-      std::vector<Wall>    walls;
-      Vector3              gravity;
-      PeriodicBox          box;
-      std::vector<Contact> open_contacts;
-      Particles            grains;
-      CellList             search;
+      Material                  wall_material;
+      ContactCoefficients       coefficients;
+      std::vector<Wall>         walls;
+      Vector3                   gravity;
+      PeriodicBox               box;
+      std::vector<Contact>      open_contacts;
+      Particles                 grains;
+      CellList                  search;
       /// Verlet list: the pairs within the contact distance plus a skin at
       /// the last build, their constants and their tangential springs
       /// delta_t (zero while open); rebuilt once a grain has moved by half
@@ -229,9 +262,10 @@ namespace grainflow
       void
       rebuild_neighbour_list();
       std::vector<std::pair<unsigned int, unsigned int>> neighbour_pairs;
-      std::vector<PairConstants>                         neighbour_constants;
+      std::vector<ContactConstants>                      neighbour_constants;
       std::vector<Vector3>                               neighbour_springs;
       /// the periodic image shift of each pair: gap = x_i - x_j + shift
+      /// (empty without a periodic axis)
       std::vector<Vector3> neighbour_shifts;
       std::vector<Vector3> reference_positions;
       /// the last list and its springs while the new one is built, and the
@@ -239,8 +273,9 @@ namespace grainflow
       std::vector<std::pair<unsigned int, unsigned int>> old_pairs;
       std::vector<Vector3>                               old_springs;
       std::vector<unsigned int>                          first_pair;
-      double               skin         = 0.;
-      bool                 list_current = false;
+      double                                             skin          = 0.;
+      double                                             skin_fraction = 0.1;
+      bool                                               list_current  = false;
       /// per grain and wall
       std::vector<Vector3>       wall_springs;
       std::vector<PairConstants> wall_pair_constants;

@@ -47,6 +47,8 @@ namespace grainflow
       std::vector<unsigned int>                          cell_start;
       std::vector<unsigned int>                          sorted;
       std::vector<unsigned int>                          cell_of;
+      std::vector<Vector3>                               sorted_position;
+      std::vector<double>                                sorted_radius;
       std::vector<std::pair<unsigned int, unsigned int>> pairs;
     };
   } // namespace dem
