@@ -160,21 +160,54 @@ namespace grainflow
         x = box.wrap(x);
       const bool periodic
         = box.periodic[0] || box.periodic[1] || box.periodic[2];
-      neighbour_pairs.clear();
-      neighbour_constants.clear();
-      neighbour_springs.clear();
-      neighbour_shifts.clear();
-      for (const auto &[i, j] :
-           search.find_pairs(grains.position, grains.radius, skin, box))
+      // each thread searches its share of the grains and lists their pairs
+      // with their constants and springs, thread 0 into the list itself,
+      // the others into their parts, appended in thread order: the list is
+      // the one thread's, whatever the threads
+      search.sort(grains.position, grains.radius, skin, box);
+      list_parts.resize(n_threads);
+      in_parallel(
+        [&](const unsigned int t)
+        {
+          ListPart &part      = list_parts[t];
+          auto     &out_pairs = t == 0 ? neighbour_pairs : part.pairs;
+          auto &out_constants = t == 0 ? neighbour_constants : part.constants;
+          auto &out_shifts    = t == 0 ? neighbour_shifts : part.shifts;
+          auto &out_springs   = t == 0 ? neighbour_springs : part.springs;
+          out_pairs.clear();
+          out_constants.clear();
+          out_shifts.clear();
+          out_springs.clear();
+          part.found.clear();
+          const auto [begin, end] = share(n, t);
+          search.pairs_of(begin, end, part.found);
+          for (const auto &[i, j] : part.found)
+          {
+            if (grains.frozen[i] && grains.frozen[j])
+              continue;
+            out_pairs.emplace_back(i, j);
+            const Vector3 gap = grains.position[i] - grains.position[j];
+            if (periodic)
+              out_shifts.push_back(box.nearest_image(gap) - gap);
+            out_constants.push_back(pair_constants(i, j));
+            out_springs.push_back(old_spring(i, j));
+          }
+        });
+      for (unsigned int t = 1; t < n_threads; ++t)
       {
-        if (grains.frozen[i] && grains.frozen[j])
-          continue;
-        neighbour_pairs.emplace_back(i, j);
-        const Vector3 gap = grains.position[i] - grains.position[j];
-        if (periodic)
-          neighbour_shifts.push_back(box.nearest_image(gap) - gap);
-        neighbour_constants.push_back(pair_constants(i, j));
-        neighbour_springs.push_back(old_spring(i, j));
+        const ListPart &part = list_parts[t];
+        neighbour_pairs.insert(neighbour_pairs.end(),
+                               part.pairs.begin(),
+                               part.pairs.end());
+        neighbour_constants.insert(neighbour_constants.end(),
+                                   part.constants.begin(),
+                                   part.constants.end());
+        neighbour_shifts.insert(neighbour_shifts.end(),
+                                part.shifts.begin(),
+                                part.shifts.end());
+        neighbour_springs.insert(neighbour_springs.end(),
+                                 part.springs.begin(),
+                                 part.springs.end());
       }
       if (wall_springs.size() != n * walls.size())
         wall_springs.assign(n * walls.size(), Vector3());

@@ -41,10 +41,47 @@ namespace grainflow
                          const double                skin,
                          const PeriodicBox          &box)
     {
+      sort(positions, radii, skin, box);
       pairs.clear();
+      pairs_of(0, positions.size(), pairs);
+      return pairs;
+    }
+
+
+
+    unsigned int
+    CellList::index_along(const Vector3 &x, const unsigned int d) const
+    {
+      const int k = static_cast<int>(std::floor((x[d] - lower[d]) / size[d]));
+      return static_cast<unsigned int>(
+        std::min(std::max(k, 0), static_cast<int>(count[d]) - 1));
+    }
+
+
+
+    std::size_t
+    CellList::flat(const unsigned int ix,
+                   const unsigned int iy,
+                   const unsigned int iz) const
+    {
+      return (static_cast<std::size_t>(iz) * count[1] + iy) * count[0] + ix;
+    }
+
+
+
+    void
+    CellList::sort(const std::vector<Vector3> &positions,
+                   const std::vector<double>  &radii,
+                   const double                skin,
+                   const PeriodicBox          &box)
+    {
+      grains               = &positions;
+      grain_radii          = &radii;
+      this->skin           = skin;
+      this->box            = box;
       const unsigned int n = positions.size();
       if (n < 2)
-        return pairs;
+        return;
       double r_max = 0.;
       for (const double r : radii)
         r_max = std::max(r_max, r);
@@ -53,8 +90,7 @@ namespace grainflow
       // per axis: the origin, the number of cells and their size; a periodic
       // axis is tiled exactly by cells no smaller than the reach (a box must
       // be wider than two reaches, so that a pair meets through one image)
-      Vector3      lower = positions[0], size;
-      unsigned int count[3];
+      lower = positions[0];
       for (unsigned int d = 0; d < 3; ++d)
         if (box.periodic[d])
         {
@@ -74,17 +110,6 @@ namespace grainflow
           count[d] = static_cast<unsigned int>((upper - lower[d]) / reach) + 1;
           size[d]  = reach;
         }
-      const auto index_along = [&](const Vector3 &x, const unsigned int d)
-      {
-        const int k = static_cast<int>(std::floor((x[d] - lower[d]) / size[d]));
-        return static_cast<unsigned int>(
-          std::min(std::max(k, 0), static_cast<int>(count[d]) - 1));
-      };
-      const auto flat =
-        [&](const unsigned int ix, const unsigned int iy, const unsigned int iz)
-      {
-        return (static_cast<std::size_t>(iz) * count[1] + iy) * count[0] + ix;
-      };
 
       // counting sort of the grains by cell, their positions and radii
       // copied in that order so that the search reads them contiguously
@@ -96,7 +121,7 @@ namespace grainflow
       // inside the box, the image of a grain in a neighbouring cell is the
       // one that cell's offset gives (the nearest, for any pair within the
       // reach); otherwise each gap is taken to its nearest image
-      bool known_images = true;
+      known_images = true;
       for (unsigned int d = 0; d < 3; ++d)
         if (box.periodic[d] && count[d] < 3)
           known_images = false;
@@ -123,9 +148,22 @@ namespace grainflow
         sorted_position[k]   = positions[i];
         sorted_radius[k]     = radii[i];
       }
+    }
 
+
+
+    void
+    CellList::pairs_of(
+      const unsigned int                                  begin,
+      const unsigned int                                  end,
+      std::vector<std::pair<unsigned int, unsigned int>> &found) const
+    {
+      const std::vector<Vector3> &positions = *grains;
+      const std::vector<double>  &radii     = *grain_radii;
+      if (positions.size() < 2)
+        return;
       std::vector<std::pair<std::size_t, Vector3>> neighbours;
-      for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int i = begin; i < end; ++i)
       {
         const Vector3 &x = positions[i];
         // the cells around i's, wrapped along periodic axes, each once,
@@ -176,10 +214,9 @@ namespace grainflow
                                   ? (x - sorted_position[k]) - image
                                   : box.nearest_image(x - sorted_position[k]);
             if (dot(gap, gap) < contact * contact)
-              pairs.emplace_back(i, j);
+              found.emplace_back(i, j);
           }
       }
-      return pairs;
     }
   } // namespace dem
 } // namespace grainflow

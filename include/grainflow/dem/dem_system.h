@@ -273,9 +273,18 @@ namespace grainflow
       std::vector<std::pair<unsigned int, unsigned int>> old_pairs;
       std::vector<Vector3>                               old_springs;
       std::vector<unsigned int>                          first_pair;
-      double                                             skin          = 0.;
-      double                                             skin_fraction = 0.1;
-      bool                                               list_current  = false;
+      /// what the threads 1, 2, ... add to a new list (thread 0 writes
+      /// into it), and every thread's pairs as the search found them
+      struct ListPart
+      {
+        std::vector<std::pair<unsigned int, unsigned int>> found, pairs;
+        std::vector<ContactConstants>                      constants;
+        std::vector<Vector3>                               shifts, springs;
+      };
+      std::vector<ListPart> list_parts;
+      double                skin          = 0.;
+      double                skin_fraction = 0.1;
+      bool                  list_current  = false;
       /// per grain and wall
       std::vector<Vector3>       wall_springs;
       std::vector<PairConstants> wall_pair_constants;

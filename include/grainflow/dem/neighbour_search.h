@@ -3,6 +3,7 @@
 
 #include <grainflow/dem/vector3.h>
 
+#include <cstddef>
 #include <utility>
 #include <vector>
 
@@ -43,7 +44,36 @@ namespace grainflow
                  const double                skin = 0.,
                  const PeriodicBox          &box  = PeriodicBox());
 
+      /// the same in two parts, so that threads can share the second: the
+      /// grains sorted into their cells (the arrays are kept by reference
+      /// until the search), then the pairs (i, j > i) of the grains i in
+      /// [begin, end) appended to `found`, in increasing i (ranges searched
+      /// one after the other give find_pairs' list)
+      void
+      sort(const std::vector<Vector3> &positions,
+           const std::vector<double>  &radii,
+           const double                skin,
+           const PeriodicBox          &box);
+      void
+      pairs_of(const unsigned int                                  begin,
+               const unsigned int                                  end,
+               std::vector<std::pair<unsigned int, unsigned int>> &found) const;
+
     private:
+      unsigned int
+      index_along(const Vector3 &x, const unsigned int d) const;
+      std::size_t
+      flat(const unsigned int ix,
+           const unsigned int iy,
+           const unsigned int iz) const;
+
+      const std::vector<Vector3>                        *grains      = nullptr;
+      const std::vector<double>                         *grain_radii = nullptr;
+      double                                             skin        = 0.;
+      PeriodicBox                                        box;
+      Vector3                                            lower, size;
+      unsigned int                                       count[3] = {1, 1, 1};
+      bool                                               known_images = true;
       std::vector<unsigned int>                          cell_start;
       std::vector<unsigned int>                          sorted;
       std::vector<unsigned int>                          cell_of;
