@@ -163,8 +163,17 @@ namespace grainflow
       {
         return !drum && (summary.n_steps + 1) % sample_every == 0;
       };
+      // the steps from the averaging start on (the flow landed and
+      // developing, in a chute that starts from its insertion), timed apart
+      std::optional<std::chrono::steady_clock::time_point> averaging_start;
+      unsigned int                                         steps_before = 0;
       while (time < p.end_time * (1. - 1e-12))
       {
+        if (!averaging_start && time >= p.averaging_start * (1. - 1e-12))
+        {
+          averaging_start = std::chrono::steady_clock::now();
+          steps_before    = summary.n_steps;
+        }
         system.set_contact_recording(sampled_next());
         system.step(summary.time_step);
         time += summary.time_step;
@@ -221,8 +230,25 @@ namespace grainflow
                                std::chrono::steady_clock::now() - loop_start)
                                .count();
       summary.phases = system.phase_times();
+      if (averaging_start)
+      {
+        summary.averaging_steps = summary.n_steps - steps_before;
+        summary.averaging_seconds
+          = std::chrono::duration<double>(std::chrono::steady_clock::now()
+                                          - *averaging_start)
+              .count();
+      }
       if (verbose)
+      {
         print_phase_times(summary);
+        std::cout << "  from the averaging start: " << summary.averaging_steps
+                  << " steps in " << summary.averaging_seconds << " s ("
+                  << (summary.averaging_seconds > 0.
+                        ? summary.n_grains * double(summary.averaging_steps)
+                            / summary.averaging_seconds
+                        : 0.)
+                  << " grain-steps/s)" << std::endl;
+      }
       if (drum)
       {
         drum_observer->finish();

@@ -25,6 +25,9 @@ namespace grainflow
       double       rayleigh_time;
       double       hertz_time;
       double       loop_seconds; ///< wall time of the time loop
+      /// the steps from the averaging start to the end, and their wall time
+      unsigned int averaging_steps   = 0;
+      double       averaging_seconds = 0.;
       /// where the steps' time went (the rest of the loop: sampling and
       /// coarse graining)
       PhaseTimes phases;
