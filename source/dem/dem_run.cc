@@ -242,7 +242,7 @@ namespace grainflow
       {
         print_phase_times(summary);
         std::cout << "  from the averaging start: " << summary.averaging_steps
-                  << " steps in " << summary.averaging_seconds << " s ("
+                  << " steps, " << summary.averaging_seconds << " s of wall ("
                   << (summary.averaging_seconds > 0.
                         ? summary.n_grains * double(summary.averaging_steps)
                             / summary.averaging_seconds
