@@ -116,9 +116,8 @@ namespace grainflow
       Vector3 branch;
     };
 
-    /// Wall time of the phases of the steps taken so far [s] (steady
-    /// clock around each pass; its cost, some 50 ns a pass, is small
-    /// against a step of 1e3 grains)
+    /// Wall time of the phases of the steps taken so far [s] (the steady
+    /// clock read between the passes, a few reads a step)
     struct PhaseTimes
     {
       /// the first half kick, the drift, gravity and the neighbour-list
