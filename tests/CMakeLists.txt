@@ -33,19 +33,25 @@ foreach(_case F1 F2 F3 F4)
     LABELS "regression;convergence")
 endforeach()
 
+# An exception on one rank leaves the other in a collective for ever: a
+# timeout far above the tests' own minutes turns such a hang into a failure.
+set(GRAINFLOW_MPI_TEST_TIMEOUT 900)
 grainflow_gtest(flow_mpi_tests mpi/test_parallel.cc common/run_case.cc)
 add_test(NAME mpi_F5
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
     $<TARGET_FILE:flow_mpi_tests> --gtest_filter=F5*)
-set_tests_properties(mpi_F5 PROPERTIES LABELS mpi PROCESSORS 2)
+set_tests_properties(mpi_F5 PROPERTIES LABELS mpi PROCESSORS 2
+  TIMEOUT ${GRAINFLOW_MPI_TEST_TIMEOUT})
 add_test(NAME mpi_transport
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
     $<TARGET_FILE:flow_mpi_tests> --gtest_filter=TransportParallel*)
-set_tests_properties(mpi_transport PROPERTIES LABELS mpi PROCESSORS 2)
+set_tests_properties(mpi_transport PROPERTIES LABELS mpi PROCESSORS 2
+  TIMEOUT ${GRAINFLOW_MPI_TEST_TIMEOUT})
 add_test(NAME mpi_drum_flow
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
     $<TARGET_FILE:flow_mpi_tests> --gtest_filter=DrumFlowParallel*)
-set_tests_properties(mpi_drum_flow PROPERTIES LABELS mpi PROCESSORS 2)
+set_tests_properties(mpi_drum_flow PROPERTIES LABELS mpi PROCESSORS 2
+  TIMEOUT ${GRAINFLOW_MPI_TEST_TIMEOUT})
 
 # Bad input: exit status 2, a message naming file/line/entry, nothing written.
 file(GLOB _bad_inputs ${CMAKE_SOURCE_DIR}/tests/bad_input/*.prm)
@@ -146,7 +152,8 @@ set_tests_properties(drum_FreeSurfaceMesh PROPERTIES LABELS unit)
 add_test(NAME mpi_free_surface_mesh
   COMMAND ${GRAINFLOW_MPIEXEC} ${MPIEXEC_ROOT_FLAGS} -np 2
     $<TARGET_FILE:drum_tests> --gtest_filter=FreeSurfaceMesh.*)
-set_tests_properties(mpi_free_surface_mesh PROPERTIES LABELS mpi PROCESSORS 2)
+set_tests_properties(mpi_free_surface_mesh PROPERTIES LABELS mpi PROCESSORS 2
+  TIMEOUT ${GRAINFLOW_MPI_TEST_TIMEOUT})
 
 # Benchmark drivers (not tests): run by scripts/benchmark_*.py.
 add_executable(transport_work_precision

@@ -2,6 +2,8 @@
 
 #include "common/run_case.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <sstream>
 
@@ -9,6 +11,28 @@ namespace grainflow
 {
   namespace testing
   {
+    std::string
+    own_output_directory(MPI_Comm communicator)
+    {
+      // Tests run side by side (ctest -j) and the ranks of an MPI test may
+      // each run a case alone: a shared directory would have two processes
+      // renaming the same temporary file, and the loser throws, which on
+      // one rank of an MPI test leaves the other waiting in a collective.
+      std::string directory = GRAINFLOW_TEST_OUTPUT;
+      if (const auto *info
+          = ::testing::UnitTest::GetInstance()->current_test_info())
+        directory
+          += std::string("/") + info->test_suite_name() + "." + info->name();
+      if (dealii::Utilities::MPI::n_mpi_processes(communicator)
+          < dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD))
+        directory += "_rank"
+                     + std::to_string(dealii::Utilities::MPI::this_mpi_process(
+                       MPI_COMM_WORLD));
+      return directory;
+    }
+
+
+
     std::unique_ptr<simulator::Simulator<2>>
     make_case(const std::string &prm_file,
               const std::string &overrides,
@@ -21,7 +45,8 @@ namespace grainflow
       prm.parse_input_from_string(
         set_entry("Output/VTU", "false") + set_entry("Output/HDF5", "false")
         + set_entry("Output/Profiles", "false")
-        + set_entry("Output/Directory", GRAINFLOW_TEST_OUTPUT) + overrides);
+        + set_entry("Output/Directory", own_output_directory(communicator))
+        + overrides);
       return std::make_unique<simulator::Simulator<2>>(prm,
                                                        communicator,
                                                        false);

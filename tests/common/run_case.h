@@ -12,12 +12,18 @@ namespace grainflow
   {
     /**
      * A Simulator for `prm_file` (relative to the source tree) with the
-     * parameter-file text `overrides` applied on top, writing no files.
+     * parameter-file text `overrides` applied on top, writing no field
+     * files; what it still writes goes to own_output_directory().
      */
     std::unique_ptr<simulator::Simulator<2>>
     make_case(const std::string &prm_file,
               const std::string &overrides,
               MPI_Comm           communicator = MPI_COMM_WORLD);
+
+    /// The running test's own directory under the test output, apart per
+    /// rank when `communicator` holds fewer ranks than MPI_COMM_WORLD
+    std::string
+    own_output_directory(MPI_Comm communicator);
 
     /// "subsection A\n subsection B\n set name = value\n end\n end\n"
     std::string
