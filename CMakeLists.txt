@@ -51,3 +51,9 @@ deal_ii_setup_target(grainflow-app)
 
 enable_testing()
 add_subdirectory(tests)
+# The DEM's contact loop takes square roots of what cannot be negative:
+# without errno, each is one instruction with no test and call behind it.
+set_source_files_properties(
+  ${CMAKE_SOURCE_DIR}/source/dem/dem_system.cc
+  ${CMAKE_SOURCE_DIR}/source/dem/neighbour_search.cc
+  PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -88,8 +88,9 @@ namespace grainflow
     {
       // the caller may move or add grains: the forces and the neighbour
       // list must be re-evaluated
-      forces_current = false;
-      list_current   = false;
+      forces_current    = false;
+      list_current      = false;
+      constants_current = false; // the radii or masses may change too
       return grains;
     }
 
@@ -129,24 +130,27 @@ namespace grainflow
     DemSystem::rebuild_neighbour_list()
     {
       const unsigned int n = grains.size();
-      // the springs of the closed contacts go over to the new list: the old
-      // list holds each grain's pairs (i, j > i) together, in increasing i,
-      // so first_pair[i] .. first_pair[i + 1] are i's and a few compares
-      // find (i, j) there
+      // the springs of the closed contacts and the constants of the listed
+      // pairs go over to the new list (the constants are the grains': only
+      // a new pair needs its roots): the old list holds each grain's pairs
+      // (i, j > i) together, in increasing i, so first_pair[i] ..
+      // first_pair[i + 1] are i's and a few compares find (i, j) there
       old_pairs.swap(neighbour_pairs);
       old_springs.swap(neighbour_springs);
+      old_constants.swap(neighbour_constants);
       first_pair.assign(n + 1, 0);
       for (const auto &[i, j] : old_pairs)
         if (i < n)
           ++first_pair[i + 1];
       for (unsigned int i = 0; i < n; ++i)
         first_pair[i + 1] += first_pair[i];
-      const auto old_spring = [&](const unsigned int i, const unsigned int j)
+      constexpr unsigned int not_listed = static_cast<unsigned int>(-1);
+      const auto old_index = [&](const unsigned int i, const unsigned int j)
       {
         for (unsigned int k = first_pair[i]; k < first_pair[i + 1]; ++k)
           if (old_pairs[k].second == j)
-            return old_springs[k];
-        return Vector3();
+            return k;
+        return not_listed;
       };
 
       double smallest = std::numeric_limits<double>::max();
@@ -189,8 +193,11 @@ namespace grainflow
             const Vector3 gap = grains.position[i] - grains.position[j];
             if (periodic)
               out_shifts.push_back(box.nearest_image(gap) - gap);
-            out_constants.push_back(pair_constants(i, j));
-            out_springs.push_back(old_spring(i, j));
+            const unsigned int k = old_index(i, j);
+            out_springs.push_back(k == not_listed ? Vector3() : old_springs[k]);
+            out_constants.push_back(k != not_listed && constants_current
+                                      ? old_constants[k]
+                                      : ContactConstants(pair_constants(i, j)));
           }
         });
       for (unsigned int t = 1; t < n_threads; ++t)
@@ -214,8 +221,28 @@ namespace grainflow
       wall_pair_constants.clear();
       for (unsigned int i = 0; i < n; ++i)
         wall_pair_constants.push_back(wall_constants(i));
+      // a grain more than a skin from a wall now stays clear of it while no
+      // grain moves by half a skin (the walls keep their shape); its spring
+      // is zero, as the step would have left it
+      wall_candidates.resize(walls.size());
+      for (unsigned int w = 0; w < walls.size(); ++w)
+      {
+        wall_candidates[w].clear();
+        for (unsigned int i = 0; i < n; ++i)
+        {
+          Vector3 normal;
+          if (!grains.frozen[i]
+              && walls[w].distance(grains.position[i], normal)
+                     - grains.radius[i]
+                   < skin)
+            wall_candidates[w].push_back(i);
+          else
+            wall_springs[i * walls.size() + w] = Vector3();
+        }
+      }
       reference_positions = grains.position;
       list_current        = true;
+      constants_current   = true;
     }
 
 
@@ -373,12 +400,15 @@ namespace grainflow
         }
       }
       for (unsigned int w = 0; w < walls.size(); ++w)
-        for (unsigned int i = begin; i < end; ++i)
+      {
+        const std::vector<unsigned int> &near = wall_candidates[w];
+        for (auto c = std::lower_bound(near.begin(), near.end(), begin);
+             c != near.end() && *c < end;
+             ++c)
         {
-          if (grains.frozen[i])
-            continue;
-          Vector3     &spring = wall_springs[i * walls.size() + w];
-          Vector3      normal;
+          const unsigned int i      = *c;
+          Vector3           &spring = wall_springs[i * walls.size() + w];
+          Vector3            normal;
           const double distance = walls[w].distance(grains.position[i], normal);
           const double overlap  = grains.radius[i] - distance;
           if (overlap <= 0.)
@@ -402,6 +432,7 @@ namespace grainflow
               {i, -1 - static_cast<int>(w), force, -arm});
           }
         }
+      }
       if (dt > 0.)
         for (unsigned int i = begin; i < end; ++i)
           if (!grains.frozen[i])

@@ -201,21 +201,31 @@ namespace grainflow
               neighbours.emplace_back(
                 flat(around[0][a], around[1][b], around[2][c]),
                 Vector3{shift[0][a], shift[1][b], shift[2][c]});
-        const double r = radii[i];
+        // the arrays through local pointers: `found` grows inside the loop,
+        // and the compiler would otherwise reload every member after it
+        const double        r        = radii[i];
+        const unsigned int *in_cells = sorted.data();
+        const Vector3      *x_cells  = sorted_position.data();
+        const double       *r_cells  = sorted_radius.data();
+        const double        margin   = skin;
+        const bool          images   = known_images;
         for (const auto &[cell, image] : neighbours)
-          for (unsigned int k = cell_start[cell]; k < cell_start[cell + 1]; ++k)
+        {
+          const unsigned int first = cell_start[cell],
+                             last  = cell_start[cell + 1];
+          for (unsigned int k = first; k < last; ++k)
           {
-            const unsigned int j = sorted[k];
+            const unsigned int j = in_cells[k];
             if (j <= i)
               continue;
-            const double contact = r + sorted_radius[k] + skin;
+            const double contact = r + r_cells[k] + margin;
             // x - (x_j + image): the gap to the image of j next to i
-            const Vector3 gap = known_images
-                                  ? (x - sorted_position[k]) - image
-                                  : box.nearest_image(x - sorted_position[k]);
+            const Vector3 gap = images ? (x - x_cells[k]) - image
+                                       : box.nearest_image(x - x_cells[k]);
             if (dot(gap, gap) < contact * contact)
               found.emplace_back(i, j);
           }
+        }
       }
     }
   } // namespace dem

@@ -151,12 +151,14 @@ namespace grainflow
         = -stiffness * tangential_spring - damping * v_tangent;
       // Coulomb: no friction while the dashpot pulls (the end of a damped
       // contact, where the normal force is tensile)
-      const double limit     = pair.friction * std::max(normal_force, 0.);
-      const double magnitude = norm(tangential_force);
-      if (magnitude > limit)
+      // (compared squared, so that a sticking contact takes no root)
+      const double limit = pair.friction * std::max(normal_force, 0.);
+      const double magnitude_squared = dot(tangential_force, tangential_force);
+      if (magnitude_squared > limit * limit)
       {
         // sliding: the force at the Coulomb limit, the spring cut back to
         // what gives it (so that a stick resumes from the limit)
+        const double magnitude = std::sqrt(magnitude_squared);
         tangential_force *= magnitude > 0. ? limit / magnitude : 0.;
         tangential_spring
           = (-1. / stiffness) * (tangential_force + damping * v_tangent);

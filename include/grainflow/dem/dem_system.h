@@ -271,6 +271,7 @@ namespace grainflow
       /// start of each grain's pairs in it
       std::vector<std::pair<unsigned int, unsigned int>> old_pairs;
       std::vector<Vector3>                               old_springs;
+      std::vector<ContactConstants>                      old_constants;
       std::vector<unsigned int>                          first_pair;
       /// what the threads 1, 2, ... add to a new list (thread 0 writes
       /// into it), and every thread's pairs as the search found them
@@ -284,12 +285,17 @@ namespace grainflow
       double                skin          = 0.;
       double                skin_fraction = 0.1;
       bool                  list_current  = false;
+      /// the listed pairs' constants are those of the grains as they are
+      bool constants_current = false;
       /// per grain and wall
       std::vector<Vector3>       wall_springs;
       std::vector<PairConstants> wall_pair_constants;
-      double                     elastic        = 0.;
-      bool                       forces_current = false;
-      bool                       recording      = true;
+      /// per wall, in increasing order, the mobile grains within a skin of
+      /// it at the last list build: no other can reach it before the next
+      std::vector<std::vector<unsigned int>> wall_candidates;
+      double                                 elastic        = 0.;
+      bool                                   forces_current = false;
+      bool                                   recording      = true;
       /// per thread: the pair forces of threads 1, 2, ... (zero between
       /// steps), the elastic energy and the recorded contacts
       struct ThreadSums
