@@ -1,16 +1,27 @@
 #!/usr/bin/python3
 """DEM throughput: writes doc/benchmarks/dem.md.
 
-Runs `build/grainflow dem` on prm/dem_periodic_chute.prm with the periodic
-length and width scaled so that the chute holds about 1e3, 1e4 and 1e5
-grains (same depth, same contact parameters), for END_TIME seconds from the
-insertion (the grains fall onto the base and start to flow), and reports
-grain-steps per second of the time loop (the run's own timing). The same
-initial grains, contact law, step and number of steps then run in LIGGGHTS
-(Debian package liggghts), from the loop time it prints.
-LIGGGHTS runs on one core; grainflow on one thread, then on two.
-Usage: scripts/benchmark_dem.py [END_TIME]   (default 0.05 s)
+grainflow's DEM (this checkout, and with --before DIR another built checkout
+run beside it) against LIGGGHTS 3.8 (Debian package liggghts) with the same
+grains, contact law (Hertz-Mindlin, restitution damping, tangential history,
+Coulomb), time step and neighbour skin, one core each unless a column says
+threads. grain-steps/s counts every grain, frozen base grains included.
+
+Tables:
+1. Dense flow: prm/dem_periodic_chute.prm scaled to ~1e3 and ~1e4 grains and
+   a softer-grain chute (E = 1e6 Pa), timed over FLOW_START..FLOW_END after
+   the insertion (the grains have landed and flow). grainflow now: the run's
+   own "from the averaging start" line; grainflow before (no such line):
+   the loop-time difference of a run to FLOW_END and one to FLOW_START;
+   LIGGGHTS: from the same inserted grains, `run` to FLOW_START, then the
+   loop time of a second `run` to FLOW_END. Each code at the common skin
+   (0.1 of the smallest diameter), then each at the best of SKINS.
+2. O(N): the first LANDING seconds after the insertion, 1e3 to 1e6 grains.
+3. Seed 003's drum (prm/dem_rotating_drum.prm, its coarse graining on) from
+   DRUM_START to DRUM_END, filled and turning, on 1 and 2 threads.
+Usage: scripts/benchmark_dem.py [--before DIR] [--tables 1,2,3]
 """
+import argparse
 import math
 import os
 import re
@@ -20,21 +31,36 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from grainflow_bench import ROOT, run_dem, write_benchmark  # noqa: E402
 
-CASE = os.path.join(ROOT, "prm", "dem_periodic_chute.prm")
+CHUTE = "prm/dem_periodic_chute.prm"
+DRUM = "prm/dem_rotating_drum.prm"
+FLOW_START, FLOW_END = 0.1, 0.2
+LANDING = 0.01
+DRUM_START, DRUM_END = 0.5, 1.0
+SKINS = (0.1, 0.3, 0.5)  # fractions of the smallest diameter
+# chute length and width scales for ~1e3, 1e4, 1e5, 1e6 grains (30 mm deep)
+SCALES = {1e3: 0.87, 1e4: 2.74, 1e5: 8.66, 1e6: 27.4}
 
 
-def run(scale, end_time, threads=1):
-    log, out, wall = run_dem("prm/dem_periodic_chute.prm",
-                             {"DEM/Chute/Length": 0.03 * scale,
-                              "DEM/Chute/Width": 0.015 * scale,
-                              "DEM/Time stepping/End time": end_time,
-                              "DEM/Time stepping/Averaging start": end_time / 2,
-                              "DEM/Time stepping/Threads": threads})
-    return {"grains": int(re.search(r"(\d+) grains", log).group(1)),
-            "steps": int(re.search(r"(\d+) steps in", log).group(1)),
-            "loop": float(re.search(r"steps in ([0-9.e+-]+) s", log).group(1)),
-            "dt": float(re.search(r"time step ([0-9.e+-]+) s", log).group(1)),
-            "wall": wall, "out": out, "length": 0.03 * scale, "width": 0.015 * scale}
+def number(pattern, text):
+    return float(re.search(pattern, text).group(1))
+
+
+def grainflow(prm, overrides, checkout=ROOT):
+    log, out, wall = run_dem(prm, overrides, checkout=checkout)
+    r = {"grains": int(number(r"(\d+) grains", log)), "steps": int(number(r"(\d+) steps in", log)),
+         "loop": number(r"steps in ([0-9.e+-]+) s", log), "dt": number(r"time step ([0-9.e+-]+) s", log),
+         "out": out, "log": log}
+    m = re.search(r"from the averaging start: (\d+) steps, ([0-9.e+-]+) s of wall", log)
+    if m:
+        r["flow_steps"], r["flow_loop"] = int(m.group(1)), float(m.group(2))
+    return r
+
+
+def chute_overrides(scale, end, start, extra):
+    o = {"DEM/Chute/Length": 0.03 * scale, "DEM/Chute/Width": 0.015 * scale,
+         "DEM/Time stepping/End time": end, "DEM/Time stepping/Averaging start": start}
+    o.update(extra)
+    return o
 
 
 LIGGGHTS_INPUT = """# the grainflow chute, same grains, contact law and step (written by
@@ -45,6 +71,7 @@ boundary p p f
 newton off
 communicate single vel yes
 units si
+soft_particles yes
 read_data data.chute
 neighbor {skin} bin
 neigh_modify delay 0 exclude type 3 3
@@ -58,58 +85,164 @@ timestep {dt}
 fix gravity all gravity 9.81 vector {gx} 0.0 {gz}
 group mobile type 1 2
 fix integrate mobile nve/sphere
-thermo 100000
-run {steps}
+thermo 1000000
+run {steps1}
+run {steps2}
 """
 
 
-def liggghts(out, steps, dt, angle, length, width):
-    """The same initial grains (dem_initial.csv), contact law (Hertz with
-    restitution-derived damping, tangential history, Coulomb), step and
-    number of steps in LIGGGHTS; returns its loop time."""
+def liggghts(r, length, width, youngs_modulus, skin_fraction):
+    """LIGGGHTS from grainflow's inserted grains (dem_initial.csv): the loop
+    times of its two runs, to FLOW_START and on to the end of `r`'s run."""
+    out = r["out"]
     rows = [line.split(",") for line in open(os.path.join(out, "dem_initial.csv")) if not line.startswith("#")]
-    atoms = ["%d %d %.12g %.12g %s %s %s" % (k + 1, int(r[5]) + 1, 2 * float(r[3]), float(r[4]), r[0], r[1], r[2])
-             for k, r in enumerate(rows)]
-    top = max(float(r[2]) for r in rows) + 0.01
+    atoms = ["%d %d %.12g %.12g %s %s %s" % (k + 1, int(r_[5]) + 1 if r_[6].strip() == "0" else 3,
+                                             2 * float(r_[3]), float(r_[4]), r_[0], r_[1], r_[2])
+             for k, r_ in enumerate(rows)]
+    top = max(float(r_[2]) for r_ in rows) + 0.01
+    smallest = min(2 * float(r_[3]) for r_ in rows)
     data = ["LIGGGHTS data file from grainflow", "", "%d atoms" % len(atoms), "3 atom types", "",
             "0 %.12g xlo xhi" % length, "0 %.12g ylo yhi" % width, "-0.001 %.12g zlo zhi" % top, "",
             "Atoms", ""] + atoms
     open(os.path.join(out, "data.chute"), "w").write("\n".join(data) + "\n")
-    text = open(CASE).read()
+    text = open(os.path.join(ROOT, CHUTE)).read()
     get = lambda name: float(re.search(r"set %s\s*=\s*([0-9.e+-]+)" % re.escape(name), text).group(1))
+    angle = math.radians(get("Inclination angle"))
     e, mu = get("Restitution"), get("Friction")
+    total = r["steps"]
+    first = int(round(FLOW_START / r["dt"])) if r.get("flow_steps") is None else total - r["flow_steps"]
     open(os.path.join(out, "in.chute"), "w").write(LIGGGHTS_INPUT.format(
-        skin=2e-4, E=get("Young's modulus"), nu=get("Poisson ratio"), e9=" ".join([str(e)] * 9),
-        mu9=" ".join([str(mu)] * 9), dt=dt, gx=math.sin(angle), gz=-math.cos(angle), steps=steps))
+        skin=skin_fraction * smallest, E=youngs_modulus, nu=get("Poisson ratio"), e9=" ".join([str(e)] * 9),
+        mu9=" ".join([str(mu)] * 9), dt=r["dt"], gx=math.sin(angle), gz=-math.cos(angle), steps1=first,
+        steps2=total - first))
     log = subprocess.run(["liggghts", "-in", "in.chute", "-log", "none"], cwd=out, capture_output=True,
                          text=True, check=True).stdout
-    return float(re.search(r"Loop time of ([0-9.e+-]+) on 1 procs", log).group(1))
+    loops = [float(x) for x in re.findall(r"Loop time of ([0-9.e+-]+) on 1 procs", log)]
+    return {"landing": loops[0], "flow": loops[1], "flow_steps": total - first, "grains": len(atoms)}
+
+
+def rate(grains, steps, seconds):
+    return grains * steps / seconds
+
+
+def dense_flow(before):
+    lines = ["## Dense flow, one core",
+             "",
+             "grain-steps/s over t = %g..%g s after the insertion (landed, flowing); the skin as a "
+             "fraction of the smallest diameter; best = the fastest of %s for each code." % (
+                 FLOW_START, FLOW_END, ", ".join(str(s) for s in SKINS)), "",
+             "| chute | grains | E [Pa] | skin | " + ("grainflow before | " if before else "")
+             + "grainflow now | LIGGGHTS | now / LIGGGHTS |",
+             "|---|---|---|---|" + ("---|" if before else "") + "---|---|---|"]
+    for name, scale, modulus in (("1e3", SCALES[1e3], 1e7), ("1e4", SCALES[1e4], 1e7),
+                                 ("1e4 soft", SCALES[1e4], 1e6)):
+        extra = {"DEM/Mixture/Young's modulus": modulus}
+        now, theirs = {}, {}
+        for skin in SKINS:
+            r = grainflow(CHUTE, chute_overrides(scale, FLOW_END, FLOW_START,
+                                                 dict(extra, **{"DEM/Time stepping/Neighbour skin": skin})))
+            now[skin] = rate(r["grains"], r["flow_steps"], r["flow_loop"])
+            lg = liggghts(r, 0.03 * scale, 0.015 * scale, modulus, skin)
+            theirs[skin] = rate(lg["grains"], lg["flow_steps"], lg["flow"])
+            grains = r["grains"]
+            print("  %s skin %g: now %.3g, LIGGGHTS %.3g grain-steps/s" % (name, skin, now[skin], theirs[skin]),
+                  flush=True)
+        old = ""
+        if before:
+            end = grainflow(CHUTE, chute_overrides(scale, FLOW_END, FLOW_START, extra), checkout=before)
+            start = grainflow(CHUTE, chute_overrides(scale, FLOW_START, FLOW_START / 2, extra), checkout=before)
+            old = "%.3g | " % rate(end["grains"], end["steps"] - start["steps"], end["loop"] - start["loop"])
+        lines.append("| %s | %d | %g | 0.1 (both) | %s%.3g | %.3g | %.2f |" % (
+            name, grains, modulus, old, now[0.1], theirs[0.1], now[0.1] / theirs[0.1]))
+        best_now = max(SKINS, key=lambda s: now[s])
+        best_theirs = max(SKINS, key=lambda s: theirs[s])
+        lines.append("| %s | %d | %g | best: %g / %g | %s%.3g | %.3g | %.2f |" % (
+            name, grains, modulus, best_now, best_theirs, "| " if before else "", now[best_now],
+            theirs[best_theirs], now[best_now] / theirs[best_theirs]))
+        print("\n".join(lines[-2:]), flush=True)
+    return lines
+
+
+def scaling(before):
+    lines = ["## O(N): the landing, one core", "",
+             "grain-steps/s over the first %g s after the insertion (the grains fall onto the base: "
+             "neighbour-list builds are frequent); skin 0.1." % LANDING, "",
+             "| grains | " + ("grainflow before | " if before else "")
+             + "grainflow now | now, relative to 1e3 | LIGGGHTS |",
+             "|---|" + ("---|" if before else "") + "---|---|---|"]
+    first = None
+    for size in (1e3, 1e4, 1e5, 1e6):
+        o = chute_overrides(SCALES[size], LANDING, LANDING / 2, {})
+        r = grainflow(CHUTE, o)
+        ours = rate(r["grains"], r["steps"], r["loop"])
+        first = first or ours
+        old = ""
+        if before and size < 1e6:
+            b = grainflow(CHUTE, o, checkout=before)
+            old = "%.3g | " % rate(b["grains"], b["steps"], b["loop"])
+        elif before:
+            old = "– | "
+        theirs = "–"
+        if size < 1e6:
+            r["flow_steps"] = 0
+            lg = liggghts(r, 0.03 * SCALES[size], 0.015 * SCALES[size], 1e7, 0.1)
+            theirs = "%.3g" % rate(lg["grains"], r["steps"], lg["landing"])
+        lines.append("| %d | %s%.3g | %.2f | %s |" % (r["grains"], old, ours, ours / first, theirs))
+        print(lines[-1], flush=True)
+    return lines
+
+
+def drum(before):
+    lines = ["## Seed 003's drum", "",
+             "`%s` (5614 grains, its coarse graining on, rotating at 16 rpm) from t = %g s (filled and "
+             "turning) to %g s. now: the run's own \"from the averaging start\" line; before: the "
+             "loop-time difference of a run to %g s and one to %g s." % (
+                 DRUM, DRUM_START, DRUM_END, DRUM_END, DRUM_START), "",
+             "| version | threads | skin | grain-steps/s | the 20 s drum at this rate [min] |",
+             "|---|---|---|---|---|"]
+
+    def minutes(grain_steps_per_second, grains, dt):
+        return 20. / dt * grains / grain_steps_per_second / 60.
+
+    def drum_run(end, threads, checkout, skin=None):
+        o = {"DEM/Time stepping/End time": end, "DEM/Time stepping/Averaging start": DRUM_START,
+             "DEM/Time stepping/Threads": threads}
+        if skin is not None:
+            o["DEM/Time stepping/Neighbour skin"] = skin
+        return grainflow(DRUM, o, checkout=checkout)
+
+    if before:
+        end = drum_run(DRUM_END, 1, before)
+        o = {"DEM/Time stepping/End time": DRUM_START, "DEM/Time stepping/Averaging start": DRUM_START / 2}
+        start = grainflow(DRUM, o, checkout=before)
+        g = rate(end["grains"], end["steps"] - start["steps"], end["loop"] - start["loop"])
+        lines.append("| before | 1 | 0.1 | %.3g | %.1f |" % (g, minutes(g, end["grains"], end["dt"])))
+        print(lines[-1], flush=True)
+    for threads, skin in ((1, 0.1), (2, 0.1), (1, 0.3), (2, 0.3)):
+        r = drum_run(DRUM_END, threads, ROOT, skin)
+        g = rate(r["grains"], r["flow_steps"], r["flow_loop"])
+        lines.append("| now | %d | %g | %.3g | %.1f |" % (threads, skin, g, minutes(g, r["grains"], r["dt"])))
+        print(lines[-1], flush=True)
+    return lines
 
 
 def main():
-    end_time = float(sys.argv[1]) if len(sys.argv) > 1 else 0.05
-    lines = ["# DEM benchmarks", "",
-             "Written by `scripts/benchmark_dem.py`: `prm/dem_periodic_chute.prm` (3/2 mm, "
-             "E = 1e7 Pa, e = 0.9, mu = 0.4, 24 deg, 30 mm deep) with the periodic length and "
-             "width scaled, from the insertion, on this 2-core machine, "
-             "Release. Grains include the frozen base.", "",
-             "## Throughput", "",
-             "| grains | simulated [s] | steps | grainflow loop [s] | grainflow grain-steps/s | LIGGGHTS loop [s] "
-             "| LIGGGHTS grain-steps/s | LIGGGHTS / grainflow time | grainflow 2 threads loop [s] "
-             "| 2-thread speed-up |", "|---|---|---|---|---|---|---|---|---|---|"]
-    angle = math.radians(float(re.search(r"set Inclination angle\s*=\s*([0-9.e+-]+)", open(CASE).read()).group(1)))
-    # the first end_time seconds at three sizes (the O(N) check: falling,
-    # landing, starting to flow), then the small chute on into dense flow
-    for scale, duration in ((0.87, end_time), (2.74, end_time), (8.66, end_time), (0.87, 10 * end_time)):
-        r = run(scale, duration)
-        other = liggghts(r["out"], r["steps"], r["dt"], angle, r["length"], r["width"])
-        two = run(scale, duration, threads=2)
-        n = r["grains"] * r["steps"]
-        lines.append("| %d | %g | %d | %.3g | %.3g | %.3g | %.3g | %.2f | %.3g | %.2f |" % (
-            r["grains"], duration, r["steps"], r["loop"], n / r["loop"], other, n / other, other / r["loop"],
-            two["loop"], r["loop"] / two["loop"]))
-        print(lines[-1], flush=True)
-    write_benchmark("dem", lines)
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--before", help="a built checkout of grainflow to run beside this one")
+    parser.add_argument("--tables", default="1,2,3")
+    args = parser.parse_args()
+    before = os.path.abspath(args.before) if args.before else None
+    head = ["# DEM benchmarks", "",
+            "Written by `scripts/benchmark_dem.py%s --tables %s` on this 2-core machine, Release: grainflow's "
+            "DEM%s against LIGGGHTS 3.8 (Debian) with the same grains (read from grainflow's inserted "
+            "`dem_initial.csv`), contact law, time step and skin. `%s`: 3/2 mm, E = 1e7 Pa, e = 0.9, "
+            "mu = 0.4, 24 deg, 30 mm deep, length and width scaled; grains include the frozen base." % (
+                " --before DIR" if before else "", args.tables,
+                " (now, and before: another checkout run beside it)" if before else "", CHUTE), ""]
+    body = []
+    for table in args.tables.split(","):
+        body += {"1": dense_flow, "2": scaling, "3": drum}[table](before) + [""]
+        write_benchmark("dem", head + body)
 
 
 if __name__ == "__main__":

@@ -46,18 +46,19 @@ def run_case(prm, overrides, ranks=1, fields=False, checkout=ROOT):
     return log, out, time.time() - start
 
 
-def run_dem(prm, overrides):
-    """`grainflow dem` on a prm of the repository with entries overridden
+def run_dem(prm, overrides, checkout=ROOT):
+    """`grainflow dem` on a prm of `checkout` with entries overridden
     ({path: value}), output in a fresh temporary directory. Returns (log,
     output directory, wall seconds); a failed run raises."""
     out = tempfile.mkdtemp(prefix="grainflow-dem-bench-")
-    text = open(os.path.join(ROOT, prm)).read()
+    text = open(os.path.join(checkout, prm)).read()
     for path, value in list(overrides.items()) + [("DEM/Output/Directory", out)]:
         text += block(path, value)
     path = os.path.join(out, "case.prm")
     open(path, "w").write(text)
     start = time.time()
-    log = subprocess.run([EXE, "dem", path], capture_output=True, text=True, check=True).stdout
+    exe = os.path.join(checkout, "build", "grainflow")
+    log = subprocess.run([exe, "dem", path], capture_output=True, text=True, check=True).stdout
     return log, out, time.time() - start
 
 
