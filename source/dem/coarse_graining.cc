@@ -474,17 +474,23 @@ namespace grainflow
           if (!grains.frozen[i] && grains.position[i][axis] >= lower
               && grains.position[i][axis] <= upper)
           {
-            tracked.push_back(i);
+            tracked.push_back(grains.id[i]);
             start.push_back(grains.position[i][axis]);
           }
         count[0] += 1;
         return;
       }
+      // the tracked grains by id: the system may have reordered them
+      std::vector<unsigned int> slot(grains.size());
+      for (unsigned int i = 0; i < grains.size(); ++i)
+        if (grains.id[i] < slot.size())
+          slot[grains.id[i]] = i;
       std::vector<double> drift(n_species, 0.), n(n_species, 0.);
       for (unsigned int t = 0; t < tracked.size(); ++t)
       {
-        const unsigned int s = grains.species[tracked[t]];
-        drift[s] += grains.position[tracked[t]][axis] - start[t];
+        const unsigned int i = slot[tracked[t]];
+        const unsigned int s = grains.species[i];
+        drift[s] += grains.position[i][axis] - start[t];
         n[s] += 1.;
       }
       for (unsigned int s = 0; s < n_species; ++s)
@@ -493,8 +499,9 @@ namespace grainflow
       double msd = 0.;
       for (unsigned int t = 0; t < tracked.size(); ++t)
       {
-        const double dz = grains.position[tracked[t]][axis] - start[t]
-                          - drift[grains.species[tracked[t]]];
+        const unsigned int i = slot[tracked[t]];
+        const double       dz
+          = grains.position[i][axis] - start[t] - drift[grains.species[i]];
         msd += dz * dz;
       }
       if (!tracked.empty())

@@ -16,6 +16,7 @@ namespace grainflow
     void
     DemParameters::declare_parameters(dealii::ParameterHandler &prm)
     {
+      using dealii::Patterns::Bool;
       using dealii::Patterns::Double;
       using dealii::Patterns::Integer;
       using dealii::Patterns::List;
@@ -175,6 +176,13 @@ namespace grainflow
                         "contact distance plus this fraction of the "
                         "smallest grain diameter, and is rebuilt once a "
                         "grain has moved by half of it.");
+      prm.declare_entry("Sort grains in space",
+                        "false",
+                        Bool(),
+                        "At every neighbour-list build, store the grains in "
+                        "the order of the search's cells, so that a grain's "
+                        "partners lie near it in memory (doc/dem.md: what "
+                        "it gains on two threads, and why it is off).");
       prm.leave_subsection();
       prm.enter_subsection("Output");
       prm.declare_entry("Directory",
@@ -350,6 +358,7 @@ namespace grainflow
       p.seed               = prm.get_integer("Random seed");
       p.threads            = prm.get_integer("Threads");
       p.skin_fraction      = prm.get_double("Neighbour skin");
+      p.spatial_sort       = prm.get_bool("Sort grains in space");
       prm.leave_subsection();
       require_input(p.time_step_fraction > 0. && p.time_step_fraction <= 0.2,
                     "DEM/Time stepping/Time step",

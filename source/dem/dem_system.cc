@@ -138,6 +138,48 @@ namespace grainflow
       old_pairs.swap(neighbour_pairs);
       old_springs.swap(neighbour_springs);
       old_constants.swap(neighbour_constants);
+
+      double smallest = std::numeric_limits<double>::max();
+      for (const double r : grains.radius)
+        smallest = std::min(smallest, r);
+      skin = skin_fraction * 2. * smallest;
+
+      // grains come back into the periodic box only here, so that between
+      // two builds every pair keeps the image it was found with
+      for (Vector3 &x : grains.position)
+        x = box.wrap(x);
+      const bool periodic
+        = box.periodic[0] || box.periodic[1] || box.periodic[2];
+      // the shift to the nearest image, -L round(gap / L) along each
+      // periodic axis (what PeriodicBox::nearest_image subtracts: exactly
+      // -L, 0 or L for a pair within the reach of a box wider than three)
+      double length[3];
+      for (unsigned int d = 0; d < 3; ++d)
+        length[d] = box.upper[d] - box.lower[d];
+      for (unsigned int c = 0; c < 27; ++c)
+        for (unsigned int d = 0, code = c; d < 3; ++d, code /= 3)
+          image_shifts[c][d]
+            = box.periodic[d]
+                ? -(static_cast<double>(code % 3) - 1.) * length[d]
+                : 0.;
+      const auto image_index = [&](const Vector3 &gap)
+      {
+        unsigned int code = 0;
+        for (unsigned int d = 3; d-- > 0;)
+        {
+          const double k
+            = box.periodic[d] ? std::round(gap[d] / length[d]) : 0.;
+          code = 3 * code + static_cast<unsigned int>(k + 1.);
+        }
+        return static_cast<unsigned char>(code);
+      };
+      // each thread searches its share of the grains and lists their pairs
+      // with their constants and springs, thread 0 into the list itself,
+      // the others into their parts, appended in thread order: the list is
+      // the one thread's, whatever the threads
+      search.sort(grains.position, grains.radius, skin, box);
+      if (spatial_sort)
+        sort_grains_in_space();
       first_pair.assign(n + 1, 0);
       for (const auto &[i, j] : old_pairs)
         if (i < n)
@@ -152,23 +194,6 @@ namespace grainflow
             return k;
         return not_listed;
       };
-
-      double smallest = std::numeric_limits<double>::max();
-      for (const double r : grains.radius)
-        smallest = std::min(smallest, r);
-      skin = skin_fraction * 2. * smallest;
-
-      // grains come back into the periodic box only here, so that between
-      // two builds every pair keeps the image it was found with
-      for (Vector3 &x : grains.position)
-        x = box.wrap(x);
-      const bool periodic
-        = box.periodic[0] || box.periodic[1] || box.periodic[2];
-      // each thread searches its share of the grains and lists their pairs
-      // with their constants and springs, thread 0 into the list itself,
-      // the others into their parts, appended in thread order: the list is
-      // the one thread's, whatever the threads
-      search.sort(grains.position, grains.radius, skin, box);
       list_parts.resize(n_threads);
       in_parallel(
         [&](const unsigned int t)
@@ -192,7 +217,7 @@ namespace grainflow
             out_pairs.emplace_back(i, j);
             const Vector3 gap = grains.position[i] - grains.position[j];
             if (periodic)
-              out_shifts.push_back(box.nearest_image(gap) - gap);
+              out_shifts.push_back(image_index(gap));
             const unsigned int k = old_index(i, j);
             out_springs.push_back(k == not_listed ? Vector3() : old_springs[k]);
             out_constants.push_back(k != not_listed && constants_current
@@ -216,6 +241,7 @@ namespace grainflow
                                  part.springs.begin(),
                                  part.springs.end());
       }
+      split_pairs_by_work();
       if (wall_springs.size() != n * walls.size())
         wall_springs.assign(n * walls.size(), Vector3());
       wall_pair_constants.clear();
@@ -243,6 +269,108 @@ namespace grainflow
       reference_positions = grains.position;
       list_current        = true;
       constants_current   = true;
+    }
+
+
+
+    void
+    DemSystem::split_pairs_by_work()
+    {
+      // a pair in contact costs the contact law, an open one a distance:
+      // the threads share the list so that each has as many of both as the
+      // list's last contacts predict (the pairs of the large grains, listed
+      // first, touch more often than those of the small ones)
+      const std::size_t  n_pairs = neighbour_pairs.size();
+      std::vector<float> work(n_pairs);
+      double             total = 0.;
+      for (std::size_t k = 0; k < n_pairs; ++k)
+      {
+        const auto [i, j]   = neighbour_pairs[k];
+        const Vector3 gap   = neighbour_shifts.empty()
+                                ? grains.position[i] - grains.position[j]
+                                : grains.position[i] - grains.position[j]
+                                  + image_shifts[neighbour_shifts[k]];
+        const double  reach = grains.radius[i] + grains.radius[j];
+        work[k] = dot(gap, gap) < reach * reach ? contact_work : 1.f;
+        total += work[k];
+      }
+      pair_split.assign(n_threads + 1, n_pairs);
+      pair_split[0]     = 0;
+      double       done = 0.;
+      unsigned int t    = 1;
+      for (std::size_t k = 0; k < n_pairs && t < n_threads; ++k)
+      {
+        done += work[k];
+        while (t < n_threads && done >= total * t / n_threads)
+          pair_split[t++] = k + 1;
+      }
+    }
+
+
+
+    void
+    DemSystem::sort_grains_in_space()
+    {
+      const unsigned int        n     = grains.size();
+      std::vector<unsigned int> order = search.cell_order();
+      if (order.size() != n)
+        return;
+      std::vector<unsigned int> slot(n);
+      for (unsigned int k = 0; k < n; ++k)
+        slot[order[k]] = k;
+      grains.permute(order);
+      const unsigned int n_walls = walls.size();
+      if (wall_springs.size() == n * n_walls)
+      {
+        std::vector<Vector3> old(std::move(wall_springs));
+        wall_springs.resize(old.size());
+        for (unsigned int k = 0; k < n; ++k)
+          for (unsigned int w = 0; w < n_walls; ++w)
+            wall_springs[k * n_walls + w] = old[order[k] * n_walls + w];
+      }
+      // the old pairs in the new numbers, (i, j > i), grouped by i in a
+      // stable counting sort, as the spring lookup reads them
+      // (a pair whose grains change places changes sides: its tangential
+      // spring, i's displacement against j, changes sign)
+      std::vector<unsigned int> start(n + 1, 0);
+      for (unsigned int k = 0; k < old_pairs.size(); ++k)
+      {
+        auto &[i, j] = old_pairs[k];
+        if (i < n && j < n)
+        {
+          i = slot[i];
+          j = slot[j];
+          if (j < i)
+          {
+            std::swap(i, j);
+            old_springs[k] = -1. * old_springs[k];
+          }
+          ++start[i + 1];
+        }
+        else
+          i = j = n; // a grain that is gone: dropped below
+      }
+      for (unsigned int i = 0; i < n; ++i)
+        start[i + 1] += start[i];
+      std::vector<std::pair<unsigned int, unsigned int>> pairs(start[n]);
+      std::vector<Vector3>                               springs(start[n]);
+      if (old_constants.size() != old_pairs.size())
+        constants_current = false;
+      std::vector<ContactConstants> constants(constants_current ? start[n] : 0);
+      for (unsigned int k = 0; k < old_pairs.size(); ++k)
+        if (old_pairs[k].first < n)
+        {
+          const unsigned int to = start[old_pairs[k].first]++;
+          pairs[to]             = old_pairs[k];
+          springs[to]           = old_springs[k];
+          if (constants_current)
+            constants[to] = old_constants[k];
+        }
+      old_pairs.swap(pairs);
+      old_springs.swap(springs);
+      old_constants.swap(constants);
+      // the search's arrays follow the grains' new order
+      search.sort(grains.position, grains.radius, skin, box);
     }
 
 
@@ -321,10 +449,11 @@ namespace grainflow
       // order afterwards, so that the result does not depend on the
       // scheduling; every array through a local pointer, so that the threads
       // share no written cache line
-      const auto [begin, end]    = share(neighbour_pairs.size(), t);
-      const auto *const    pairs = neighbour_pairs.data();
-      const Vector3 *const shifts
+      const std::size_t          begin = pair_split[t], end = pair_split[t + 1];
+      const auto *const          pairs = neighbour_pairs.data();
+      const unsigned char *const shifts
         = neighbour_shifts.empty() ? nullptr : neighbour_shifts.data();
+      const Vector3 *const        image     = image_shifts.data();
       const auto *const           constants = neighbour_constants.data();
       Vector3 *const              springs   = neighbour_springs.data();
       const Vector3 *const        position  = grains.position.data(),
@@ -341,7 +470,7 @@ namespace grainflow
       {
         const auto [i, j]   = pairs[k];
         const Vector3 gap   = shifts != nullptr
-                                ? position[i] - position[j] + shifts[k]
+                                ? position[i] - position[j] + image[shifts[k]]
                                 : position[i] - position[j];
         const double  reach = radius[i] + radius[j];
         if (dot(gap, gap) >= reach * reach)
@@ -482,6 +611,8 @@ namespace grainflow
         sums.contacts.clear();
         sums.wall_contacts.clear();
       }
+      if (pair_split.size() != n_threads + 1)
+        split_pairs_by_work(); // the threads changed since the list's build
       in_parallel(
         [&](const unsigned int t)
         {
@@ -554,6 +685,12 @@ namespace grainflow
     DemSystem::set_contact_recording(const bool record)
     {
       recording = record;
+    }
+
+    void
+    DemSystem::set_spatial_sort(const bool sort)
+    {
+      spatial_sort = sort;
     }
 
     void

@@ -171,10 +171,12 @@ namespace grainflow
                       const std::vector<double> &full_radius,
                       const double               time_step)
     {
-      const unsigned int  stages = 40, relaxation = 200;
-      std::vector<double> start;
-      for (const double r : growth.particles().radius)
-        start.push_back(r);
+      const unsigned int stages = 40, relaxation = 200;
+      // by grain id (`full_radius` too): the growth may reorder the grains
+      const Particles    &initial = growth.particles();
+      std::vector<double> start(initial.size());
+      for (unsigned int i = 0; i < initial.size(); ++i)
+        start[initial.id[i]] = initial.radius[i];
       for (unsigned int stage = 1; stage <= stages + 5; ++stage)
       {
         if (stage <= stages)
@@ -183,8 +185,9 @@ namespace grainflow
           for (unsigned int i = 0; i < grains.size(); ++i)
             if (!grains.frozen[i])
             {
-              const double r
-                = start[i] + (full_radius[i] - start[i]) * stage / stages,
+              const unsigned int g = grains.id[i]; // the grains may move
+              const double       r
+                = start[g] + (full_radius[g] - start[g]) * stage / stages,
                 scale          = r / grains.radius[i];
               grains.radius[i] = r;
               grains.mass[i] *= scale * scale * scale;

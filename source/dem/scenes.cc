@@ -305,6 +305,7 @@ namespace grainflow
                                                : build_inclined_chute(p);
       system.set_threads(p.threads);
       system.set_skin(p.skin_fraction);
+      system.set_spatial_sort(p.spatial_sort);
       return system;
     }
   } // namespace dem

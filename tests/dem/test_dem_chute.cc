@@ -181,18 +181,31 @@ namespace
     }
   }
 
+  /// the slot of each grain id in b (a scene's system stores its grains in
+  /// the order of the list's cells, which moves them at every build)
+  std::vector<unsigned int>
+  slots_by_id(const DemSystem &b)
+  {
+    std::vector<unsigned int> slot(b.particles().size());
+    for (unsigned int i = 0; i < slot.size(); ++i)
+      slot[b.particles().id[i]] = i;
+    return slot;
+  }
+
   /// the largest distance between a grain of a and the same grain of b, as
   /// periodic images (a grain comes back into the box only when its system
   /// rebuilds the neighbour list)
   double
   largest_position_difference(const DemSystem &a, const DemSystem &b)
   {
-    double largest = 0.;
+    const std::vector<unsigned int> slot    = slots_by_id(b);
+    double                          largest = 0.;
     for (unsigned int i = 0; i < a.particles().size(); ++i)
       largest
         = std::max(largest,
                    norm(a.periodic_box().nearest_image(
-                     a.particles().position[i] - b.particles().position[i])));
+                     a.particles().position[i]
+                     - b.particles().position[slot[a.particles().id[i]]])));
     return largest;
   }
 } // namespace
@@ -212,11 +225,13 @@ TEST(Threads, TwoThreadsFollowOneThread)
   step_both(one, two, dt, 200);
   const double largest       = largest_position_difference(one, two);
   double       largest_force = 0., force_scale = 0.;
+  const std::vector<unsigned int> slot = slots_by_id(two);
   for (unsigned int i = 0; i < one.particles().size(); ++i)
   {
     largest_force
       = std::max(largest_force,
-                 norm(one.particles().force[i] - two.particles().force[i]));
+                 norm(one.particles().force[i]
+                      - two.particles().force[slot[one.particles().id[i]]]));
     force_scale = std::max(force_scale, norm(one.particles().force[i]));
   }
   std::cout << "Threads: " << one.contacts().size()
@@ -251,5 +266,33 @@ TEST(NeighbourSkin, AWiderSkinKeepsTheContacts)
             << std::endl;
   EXPECT_GT(one.contacts().size(), 300u);
   EXPECT_EQ(one.contacts().size(), wide.contacts().size());
+  EXPECT_LT(largest, 1e-12);
+}
+
+
+
+TEST(SpatialSort, GrainsSortedInSpaceFollowTheUnsortedOnes)
+{
+  // the landed chute stepped 200 more with and without its grains stored
+  // in the list's cell order at each build (about ten builds): the same
+  // grains, springs and contacts, so the same system to the rounding of
+  // the force sums, which the order changes (compared by grain id, over a
+  // short time, as above)
+  double    dt     = 0.;
+  DemSystem one    = landed_chute("dem_sort", dt);
+  DemSystem sorted = one;
+  sorted.set_spatial_sort(true);
+  step_both(one, sorted, dt, 200);
+  const double largest = largest_position_difference(one, sorted);
+  unsigned int moved   = 0;
+  for (unsigned int i = 0; i < sorted.particles().size(); ++i)
+    moved += sorted.particles().id[i] != i;
+  std::cout << "SpatialSort: " << one.contacts().size() << " and "
+            << sorted.contacts().size() << " contacts, " << moved
+            << " grains stored in another slot; largest position difference "
+            << largest << " m" << std::endl;
+  EXPECT_GT(moved, 100u);
+  EXPECT_GT(one.contacts().size(), 300u);
+  EXPECT_EQ(one.contacts().size(), sorted.contacts().size());
   EXPECT_LT(largest, 1e-12);
 }

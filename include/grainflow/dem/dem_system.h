@@ -5,7 +5,9 @@
 #include <grainflow/dem/neighbour_search.h>
 #include <grainflow/dem/particles.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <utility>
@@ -175,6 +177,10 @@ namespace grainflow
       void
       set_contact_recording(const bool record);
 
+      /// at every list build, the grains stored in the search's cell order
+      void
+      set_spatial_sort(const bool sort);
+
       /// one velocity-Verlet step
       void
       step(const double time_step);
@@ -260,13 +266,24 @@ namespace grainflow
       /// the skin
       void
       rebuild_neighbour_list();
+      void
+      sort_grains_in_space();
+      /// pair_split from the list's open pairs and contacts
+      void
+      split_pairs_by_work();
+      /// the cost of a contact against that of an open pair in the contact
+      /// loop (doc/dem.md: the threads' split)
+      static constexpr float                             contact_work = 4.f;
       std::vector<std::pair<unsigned int, unsigned int>> neighbour_pairs;
       std::vector<ContactConstants>                      neighbour_constants;
       std::vector<Vector3>                               neighbour_springs;
-      /// the periodic image shift of each pair: gap = x_i - x_j + shift
-      /// (empty without a periodic axis)
-      std::vector<Vector3> neighbour_shifts;
-      std::vector<Vector3> reference_positions;
+      /// the periodic image of each pair, gap = x_i - x_j + shift, as the
+      /// index of its shift in `image_shifts` (empty without a periodic
+      /// axis): -L, 0 or L along each axis, 27 in all, so that the list
+      /// streams one byte per pair for it
+      std::vector<unsigned char> neighbour_shifts;
+      std::array<Vector3, 27>    image_shifts;
+      std::vector<Vector3>       reference_positions;
       /// the last list and its springs while the new one is built, and the
       /// start of each grain's pairs in it
       std::vector<std::pair<unsigned int, unsigned int>> old_pairs;
@@ -279,12 +296,14 @@ namespace grainflow
       {
         std::vector<std::pair<unsigned int, unsigned int>> found, pairs;
         std::vector<ContactConstants>                      constants;
-        std::vector<Vector3>                               shifts, springs;
+        std::vector<unsigned char>                         shifts;
+        std::vector<Vector3>                               springs;
       };
       std::vector<ListPart> list_parts;
       double                skin          = 0.;
       double                skin_fraction = 0.1;
       bool                  list_current  = false;
+      bool                  spatial_sort  = false;
       /// the listed pairs' constants are those of the grains as they are
       bool constants_current = false;
       /// per grain and wall
@@ -298,7 +317,7 @@ namespace grainflow
       bool                                   recording      = true;
       /// per thread: the pair forces of threads 1, 2, ... (zero between
       /// steps), the elastic energy and the recorded contacts
-      struct ThreadSums
+      struct alignas(64) ThreadSums // one cache line apart
       {
         std::vector<Vector3> force, torque;
         double               elastic = 0.;
@@ -307,6 +326,8 @@ namespace grainflow
       unsigned int            n_threads = 1;
       std::vector<ThreadSums> thread_sums;
       std::vector<char>       moved_flags;
+      /// each thread's range of the list, [pair_split[t], pair_split[t + 1])
+      std::vector<std::size_t> pair_split;
       /// kept across steps (a copy of the system shares it: both run on
       /// the caller's thread)
       std::shared_ptr<WorkerPool> workers;

@@ -59,6 +59,14 @@ namespace grainflow
                const unsigned int                                  end,
                std::vector<std::pair<unsigned int, unsigned int>> &found) const;
 
+      /// the grains in the order of their cells (the last sort's), each
+      /// cell's in increasing index
+      const std::vector<unsigned int> &
+      cell_order() const
+      {
+        return sorted;
+      }
+
     private:
       unsigned int
       index_along(const Vector3 &x, const unsigned int d) const;
