@@ -132,8 +132,8 @@ def dense_flow(before):
              "fraction of the smallest diameter; best = the fastest of %s for each code." % (
                  FLOW_START, FLOW_END, ", ".join(str(s) for s in SKINS)), "",
              "| chute | grains | E [Pa] | skin | " + ("grainflow before | " if before else "")
-             + "grainflow now | LIGGGHTS | now / LIGGGHTS |",
-             "|---|---|---|---|" + ("---|" if before else "") + "---|---|---|"]
+             + "grainflow now | LIGGGHTS | now / LIGGGHTS | now, 2 threads (× one) |",
+             "|---|---|---|---|" + ("---|" if before else "") + "---|---|---|---|"]
     for name, scale, modulus in (("1e3", SCALES[1e3], 1e7), ("1e4", SCALES[1e4], 1e7),
                                  ("1e4 soft", SCALES[1e4], 1e6)):
         extra = {"DEM/Mixture/Young's modulus": modulus}
@@ -152,13 +152,20 @@ def dense_flow(before):
             end = grainflow(CHUTE, chute_overrides(scale, FLOW_END, FLOW_START, extra), checkout=before)
             start = grainflow(CHUTE, chute_overrides(scale, FLOW_START, FLOW_START / 2, extra), checkout=before)
             old = "%.3g | " % rate(end["grains"], end["steps"] - start["steps"], end["loop"] - start["loop"])
-        lines.append("| %s | %d | %g | 0.1 (both) | %s%.3g | %.3g | %.2f |" % (
-            name, grains, modulus, old, now[0.1], theirs[0.1], now[0.1] / theirs[0.1]))
         best_now = max(SKINS, key=lambda s: now[s])
         best_theirs = max(SKINS, key=lambda s: theirs[s])
-        lines.append("| %s | %d | %g | best: %g / %g | %s%.3g | %.3g | %.2f |" % (
+        two = {}
+        for skin in sorted({0.1, best_now}):
+            r = grainflow(CHUTE, chute_overrides(scale, FLOW_END, FLOW_START, dict(
+                extra, **{"DEM/Time stepping/Neighbour skin": skin, "DEM/Time stepping/Threads": 2})))
+            two[skin] = rate(r["grains"], r["flow_steps"], r["flow_loop"])
+        lines.append("| %s | %d | %g | 0.1 (both) | %s%.3g | %.3g | %.2f | %.3g (%.2f) |" % (
+            name, grains, modulus, old, now[0.1], theirs[0.1], now[0.1] / theirs[0.1], two[0.1],
+            two[0.1] / now[0.1]))
+        lines.append("| %s | %d | %g | best: %g / %g | %s%.3g | %.3g | %.2f | %.3g (%.2f) |" % (
             name, grains, modulus, best_now, best_theirs, "| " if before else "", now[best_now],
-            theirs[best_theirs], now[best_now] / theirs[best_theirs]))
+            theirs[best_theirs], now[best_now] / theirs[best_theirs], two[best_now],
+            two[best_now] / now[best_now]))
         print("\n".join(lines[-2:]), flush=True)
     return lines
 
