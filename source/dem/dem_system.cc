@@ -79,6 +79,15 @@ namespace grainflow
                                               coefficients.wall_restitution,
                                               coefficients.wall_friction));
       }
+      // the 27 image shifts, -L, 0 or L along each periodic axis: what
+      // PeriodicBox::nearest_image subtracts, exactly, for a pair within the
+      // reach of a box wider than three reaches
+      for (unsigned int c = 0; c < 27; ++c)
+        for (unsigned int d = 0, code = c; d < 3; ++d, code /= 3)
+          image_shifts[c][d] = box.periodic[d]
+                                 ? -(static_cast<double>(code % 3) - 1.)
+                                     * (box.upper[d] - box.lower[d])
+                                 : 0.;
     }
 
 
@@ -150,25 +159,17 @@ namespace grainflow
         x = box.wrap(x);
       const bool periodic
         = box.periodic[0] || box.periodic[1] || box.periodic[2];
-      // the shift to the nearest image, -L round(gap / L) along each
-      // periodic axis (what PeriodicBox::nearest_image subtracts: exactly
-      // -L, 0 or L for a pair within the reach of a box wider than three)
-      double length[3];
-      for (unsigned int d = 0; d < 3; ++d)
-        length[d] = box.upper[d] - box.lower[d];
-      for (unsigned int c = 0; c < 27; ++c)
-        for (unsigned int d = 0, code = c; d < 3; ++d, code /= 3)
-          image_shifts[c][d]
-            = box.periodic[d]
-                ? -(static_cast<double>(code % 3) - 1.) * length[d]
-                : 0.;
+      // the index in image_shifts of the shift to the nearest image,
+      // -L round(gap / L) along each periodic axis
       const auto image_index = [&](const Vector3 &gap)
       {
         unsigned int code = 0;
         for (unsigned int d = 3; d-- > 0;)
         {
           const double k
-            = box.periodic[d] ? std::round(gap[d] / length[d]) : 0.;
+            = box.periodic[d]
+                ? std::round(gap[d] / (box.upper[d] - box.lower[d]))
+                : 0.;
           code = 3 * code + static_cast<unsigned int>(k + 1.);
         }
         return static_cast<unsigned char>(code);
