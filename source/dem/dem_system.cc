@@ -195,53 +195,41 @@ namespace grainflow
             return k;
         return not_listed;
       };
+      // each thread searches its share of the cells' grains; the pairs,
+      // grouped by their first grain in the order found (a stable counting
+      // sort), make the list the one thread's, whatever the threads
       list_parts.resize(n_threads);
       in_parallel(
         [&](const unsigned int t)
         {
-          ListPart &part      = list_parts[t];
-          auto     &out_pairs = t == 0 ? neighbour_pairs : part.pairs;
-          auto &out_constants = t == 0 ? neighbour_constants : part.constants;
-          auto &out_shifts    = t == 0 ? neighbour_shifts : part.shifts;
-          auto &out_springs   = t == 0 ? neighbour_springs : part.springs;
-          out_pairs.clear();
-          out_constants.clear();
-          out_shifts.clear();
-          out_springs.clear();
-          part.found.clear();
+          list_parts[t].found.clear();
           const auto [begin, end] = share(n, t);
-          search.pairs_of(begin, end, part.found);
-          for (const auto &[i, j] : part.found)
+          search.pairs_of(begin, end, list_parts[t].found);
+        });
+      group_pairs_by_first_grain();
+      // then each thread its share of the list: the image, the spring and
+      // the constants of every pair
+      const std::size_t n_pairs = neighbour_pairs.size();
+      neighbour_shifts.resize(periodic ? n_pairs : 0);
+      neighbour_springs.resize(n_pairs);
+      neighbour_constants.resize(n_pairs);
+      in_parallel(
+        [&](const unsigned int t)
+        {
+          const auto [begin, end] = share(n_pairs, t);
+          for (std::size_t p = begin; p < end; ++p)
           {
-            if (grains.frozen[i] && grains.frozen[j])
-              continue;
-            out_pairs.emplace_back(i, j);
-            const Vector3 gap = grains.position[i] - grains.position[j];
+            const auto [i, j] = neighbour_pairs[p];
             if (periodic)
-              out_shifts.push_back(image_index(gap));
+              neighbour_shifts[p]
+                = image_index(grains.position[i] - grains.position[j]);
             const unsigned int k = old_index(i, j);
-            out_springs.push_back(k == not_listed ? Vector3() : old_springs[k]);
-            out_constants.push_back(k != not_listed && constants_current
-                                      ? old_constants[k]
-                                      : ContactConstants(pair_constants(i, j)));
+            neighbour_springs[p] = k == not_listed ? Vector3() : old_springs[k];
+            neighbour_constants[p] = k != not_listed && constants_current
+                                       ? old_constants[k]
+                                       : ContactConstants(pair_constants(i, j));
           }
         });
-      for (unsigned int t = 1; t < n_threads; ++t)
-      {
-        const ListPart &part = list_parts[t];
-        neighbour_pairs.insert(neighbour_pairs.end(),
-                               part.pairs.begin(),
-                               part.pairs.end());
-        neighbour_constants.insert(neighbour_constants.end(),
-                                   part.constants.begin(),
-                                   part.constants.end());
-        neighbour_shifts.insert(neighbour_shifts.end(),
-                                part.shifts.begin(),
-                                part.shifts.end());
-        neighbour_springs.insert(neighbour_springs.end(),
-                                 part.springs.begin(),
-                                 part.springs.end());
-      }
       split_pairs_by_work();
       if (wall_springs.size() != n * walls.size())
         wall_springs.assign(n * walls.size(), Vector3());
@@ -275,13 +263,37 @@ namespace grainflow
 
 
     void
+    DemSystem::group_pairs_by_first_grain()
+    {
+      const unsigned int n = grains.size();
+      group_start.assign(n + 1, 0);
+      for (const ListPart &part : list_parts)
+        for (const auto &[i, j] : part.found)
+          if (!(grains.frozen[i] && grains.frozen[j]))
+            ++group_start[i + 1];
+      for (unsigned int i = 0; i < n; ++i)
+        group_start[i + 1] += group_start[i];
+      neighbour_pairs.resize(group_start[n]);
+      for (const ListPart &part : list_parts)
+        for (const auto &[i, j] : part.found)
+          if (!(grains.frozen[i] && grains.frozen[j]))
+            neighbour_pairs[group_start[i]++] = {i, j};
+    }
+
+
+
+    void
     DemSystem::split_pairs_by_work()
     {
       // a pair in contact costs the contact law, an open one a distance:
       // the threads share the list so that each has as many of both as the
       // list's last contacts predict (the pairs of the large grains, listed
       // first, touch more often than those of the small ones)
-      const std::size_t  n_pairs = neighbour_pairs.size();
+      const std::size_t n_pairs = neighbour_pairs.size();
+      pair_split.assign(n_threads + 1, n_pairs);
+      pair_split[0] = 0;
+      if (n_threads == 1)
+        return;
       std::vector<float> work(n_pairs);
       double             total = 0.;
       for (std::size_t k = 0; k < n_pairs; ++k)
@@ -295,8 +307,6 @@ namespace grainflow
         work[k] = dot(gap, gap) < reach * reach ? contact_work : 1.f;
         total += work[k];
       }
-      pair_split.assign(n_threads + 1, n_pairs);
-      pair_split[0]     = 0;
       double       done = 0.;
       unsigned int t    = 1;
       for (std::size_t k = 0; k < n_pairs && t < n_threads; ++k)

@@ -44,27 +44,8 @@ namespace grainflow
       sort(positions, radii, skin, box);
       pairs.clear();
       pairs_of(0, positions.size(), pairs);
+      std::sort(pairs.begin(), pairs.end());
       return pairs;
-    }
-
-
-
-    unsigned int
-    CellList::index_along(const Vector3 &x, const unsigned int d) const
-    {
-      const int k = static_cast<int>(std::floor((x[d] - lower[d]) / size[d]));
-      return static_cast<unsigned int>(
-        std::min(std::max(k, 0), static_cast<int>(count[d]) - 1));
-    }
-
-
-
-    std::size_t
-    CellList::flat(const unsigned int ix,
-                   const unsigned int iy,
-                   const unsigned int iz) const
-    {
-      return (static_cast<std::size_t>(iz) * count[1] + iy) * count[0] + ix;
     }
 
 
@@ -158,75 +139,108 @@ namespace grainflow
       const unsigned int                                  end,
       std::vector<std::pair<unsigned int, unsigned int>> &found) const
     {
-      const std::vector<Vector3> &positions = *grains;
-      const std::vector<double>  &radii     = *grain_radii;
-      if (positions.size() < 2)
+      if (sorted.size() < 2 || begin >= end)
         return;
-      std::vector<std::pair<std::size_t, Vector3>> neighbours;
-      for (unsigned int i = begin; i < end; ++i)
+      // the arrays through local pointers: `found` grows inside the loop,
+      // and the compiler would otherwise reload every member after it
+      const unsigned int *in_cells = sorted.data();
+      const Vector3      *x_cells  = sorted_position.data();
+      const double       *r_cells  = sorted_radius.data();
+      const unsigned int *starts   = cell_start.data();
+      const double        margin   = skin;
+      const bool          images   = known_images;
+
+      // a pair is found once, from the grain of the two that comes first in
+      // the cells' order: from position a, a neighbouring cell's positions
+      // after a (none in a cell before a's, all in one after it)
+      NeighbourCell around[27];
+      unsigned int  n_around = 0;
+      std::size_t   cell
+        = std::upper_bound(cell_start.begin(), cell_start.end(), begin)
+          - cell_start.begin() - 1;
+      std::size_t around_cell = cell_start.size();
+      for (unsigned int a = begin; a < end; ++a)
       {
-        const Vector3 &x = positions[i];
-        // the cells around i's, wrapped along periodic axes, each once,
-        // with the shift of the image a wrapped one holds
-        int    around[3][3], n_around[3];
-        double shift[3][3];
-        for (unsigned int d = 0; d < 3; ++d)
+        while (a >= starts[cell + 1])
+          ++cell;
+        if (cell != around_cell)
         {
-          const int c = index_along(x, d), m = count[d];
-          n_around[d] = 0;
-          for (int o = -1; o <= 1; ++o)
-          {
-            int    k = c + o;
-            double s = 0.;
-            if (box.periodic[d])
-            {
-              const double length = box.upper[d] - box.lower[d];
-              s                   = k < 0 ? -length : k >= m ? length : 0.;
-              k                   = (k + m) % m;
-            }
-            else if (k < 0 || k >= m)
-              continue;
-            if (std::find(around[d], around[d] + n_around[d], k)
-                == around[d] + n_around[d])
-            {
-              shift[d][n_around[d]]    = s;
-              around[d][n_around[d]++] = k;
-            }
-          }
+          n_around    = neighbour_cells(cell, around);
+          around_cell = cell;
         }
-        neighbours.clear();
-        for (int a = 0; a < n_around[0]; ++a)
-          for (int b = 0; b < n_around[1]; ++b)
-            for (int c = 0; c < n_around[2]; ++c)
-              neighbours.emplace_back(
-                flat(around[0][a], around[1][b], around[2][c]),
-                Vector3{shift[0][a], shift[1][b], shift[2][c]});
-        // the arrays through local pointers: `found` grows inside the loop,
-        // and the compiler would otherwise reload every member after it
-        const double        r        = radii[i];
-        const unsigned int *in_cells = sorted.data();
-        const Vector3      *x_cells  = sorted_position.data();
-        const double       *r_cells  = sorted_radius.data();
-        const double        margin   = skin;
-        const bool          images   = known_images;
-        for (const auto &[cell, image] : neighbours)
+        const unsigned int i = in_cells[a];
+        const Vector3      x = x_cells[a];
+        const double       r = r_cells[a];
+        for (unsigned int m = 0; m < n_around; ++m)
         {
-          const unsigned int first = cell_start[cell],
-                             last  = cell_start[cell + 1];
-          for (unsigned int k = first; k < last; ++k)
+          const NeighbourCell &c     = around[m];
+          const Vector3        image = c.image;
+          for (unsigned int k = std::max(c.first, a + 1); k < c.last; ++k)
           {
-            const unsigned int j = in_cells[k];
-            if (j <= i)
-              continue;
             const double contact = r + r_cells[k] + margin;
             // x - (x_j + image): the gap to the image of j next to i
             const Vector3 gap = images ? (x - x_cells[k]) - image
                                        : box.nearest_image(x - x_cells[k]);
             if (dot(gap, gap) < contact * contact)
-              found.emplace_back(i, j);
+            {
+              const unsigned int j = in_cells[k];
+              found.emplace_back(std::min(i, j), std::max(i, j));
+            }
           }
         }
       }
+    }
+
+
+
+    unsigned int
+    CellList::neighbour_cells(const std::size_t cell,
+                              NeighbourCell (&around)[27]) const
+    {
+      // the cells around `cell` along each axis, wrapped along a periodic
+      // one, each once, with the shift of the image a wrapped one holds
+      const int index[3] = {static_cast<int>(cell % count[0]),
+                            static_cast<int>(cell / count[0] % count[1]),
+                            static_cast<int>(cell / count[0] / count[1])};
+      int       along[3][3], n_along[3];
+      double    shift[3][3];
+      for (unsigned int d = 0; d < 3; ++d)
+      {
+        const int m = count[d];
+        n_along[d]  = 0;
+        for (int o = -1; o <= 1; ++o)
+        {
+          int    k = index[d] + o;
+          double s = 0.;
+          if (box.periodic[d])
+          {
+            const double length = box.upper[d] - box.lower[d];
+            s                   = k < 0 ? -length : k >= m ? length : 0.;
+            k                   = (k + m) % m;
+          }
+          else if (k < 0 || k >= m)
+            continue;
+          if (std::find(along[d], along[d] + n_along[d], k)
+              == along[d] + n_along[d])
+          {
+            shift[d][n_along[d]]   = s;
+            along[d][n_along[d]++] = k;
+          }
+        }
+      }
+      unsigned int n = 0;
+      for (int a = 0; a < n_along[0]; ++a)
+        for (int b = 0; b < n_along[1]; ++b)
+          for (int c = 0; c < n_along[2]; ++c)
+          {
+            const std::size_t f = flat(along[0][a], along[1][b], along[2][c]);
+            if (cell_start[f] == cell_start[f + 1])
+              continue;
+            around[n++] = {cell_start[f],
+                           cell_start[f + 1],
+                           Vector3{shift[0][a], shift[1][b], shift[2][c]}};
+          }
+      return n;
     }
   } // namespace dem
 } // namespace grainflow

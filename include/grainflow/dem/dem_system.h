@@ -268,6 +268,10 @@ namespace grainflow
       rebuild_neighbour_list();
       void
       sort_grains_in_space();
+      /// neighbour_pairs from the threads' found pairs: grouped by their
+      /// first grain, in the order found, without the frozen pairs
+      void
+      group_pairs_by_first_grain();
       /// pair_split from the list's open pairs and contacts
       void
       split_pairs_by_work();
@@ -294,16 +298,14 @@ namespace grainflow
       /// into it), and every thread's pairs as the search found them
       struct ListPart
       {
-        std::vector<std::pair<unsigned int, unsigned int>> found, pairs;
-        std::vector<ContactConstants>                      constants;
-        std::vector<unsigned char>                         shifts;
-        std::vector<Vector3>                               springs;
+        std::vector<std::pair<unsigned int, unsigned int>> found;
       };
-      std::vector<ListPart> list_parts;
-      double                skin          = 0.;
-      double                skin_fraction = 0.1;
-      bool                  list_current  = false;
-      bool                  spatial_sort  = false;
+      std::vector<ListPart>     list_parts;
+      std::vector<unsigned int> group_start;
+      double                    skin          = 0.;
+      double                    skin_fraction = 0.1;
+      bool                      list_current  = false;
+      bool                      spatial_sort  = false;
       /// the listed pairs' constants are those of the grains as they are
       bool constants_current = false;
       /// per grain and wall

@@ -3,6 +3,8 @@
 
 #include <grainflow/dem/vector3.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <utility>
 #include <vector>
@@ -46,9 +48,12 @@ namespace grainflow
 
       /// the same in two parts, so that threads can share the second: the
       /// grains sorted into their cells (the arrays are kept by reference
-      /// until the search), then the pairs (i, j > i) of the grains i in
-      /// [begin, end) appended to `found`, in increasing i (ranges searched
-      /// one after the other give find_pairs' list)
+      /// until the search), then the pairs (min(i, j), max(i, j)) found from
+      /// the grains at the positions [begin, end) of cell_order(), appended
+      /// to `found`: each pair is found from the one of its grains that
+      /// comes first in that order, so the ranges [0, n) cut in pieces find
+      /// every pair once, in the same order as one search over all (not
+      /// grouped by i: find_pairs sorts them)
       void
       sort(const std::vector<Vector3> &positions,
            const std::vector<double>  &radii,
@@ -68,12 +73,33 @@ namespace grainflow
       }
 
     private:
+      /// a cell around a grain's: its range in cell_order() and the shift
+      /// to the image of its grains next to the grain's cell
+      struct NeighbourCell
+      {
+        unsigned int first, last;
+        Vector3      image;
+      };
+
       unsigned int
-      index_along(const Vector3 &x, const unsigned int d) const;
+      index_along(const Vector3 &x, const unsigned int d) const
+      {
+        const int k = static_cast<int>(std::floor((x[d] - lower[d]) / size[d]));
+        return static_cast<unsigned int>(
+          std::min(std::max(k, 0), static_cast<int>(count[d]) - 1));
+      }
       std::size_t
       flat(const unsigned int ix,
            const unsigned int iy,
-           const unsigned int iz) const;
+           const unsigned int iz) const
+      {
+        return (static_cast<std::size_t>(iz) * count[1] + iy) * count[0] + ix;
+      }
+      /// the non-empty cells around `cell` (its own included), each once;
+      /// returns their number
+      unsigned int
+      neighbour_cells(const std::size_t cell,
+                      NeighbourCell (&around)[27]) const;
 
       const std::vector<Vector3>                        *grains      = nullptr;
       const std::vector<double>                         *grain_radii = nullptr;
