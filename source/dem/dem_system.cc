@@ -492,11 +492,14 @@ namespace grainflow
         const double  distance = norm(gap);
         const double  overlap  = reach - distance;
         const Vector3 normal   = (1. / distance) * gap; // from j to i
-        // contact point: the middle of the overlap
-        const Vector3 arm_i    = -(radius[i] - 0.5 * overlap) * normal;
-        const Vector3 arm_j    = (radius[j] - 0.5 * overlap) * normal;
-        const Vector3 relative = (velocity[i] + cross(spin[i], arm_i))
-                                 - (velocity[j] + cross(spin[j], arm_j));
+        // contact point: the middle of the overlap, at arm_i = -a_i n from
+        // i and arm_j = a_j n from j; the rotation terms w x arm of both
+        // grains are then one cross product with n, and so are the torques
+        // arm x f
+        const double  a_i      = radius[i] - 0.5 * overlap;
+        const double  a_j      = radius[j] - 0.5 * overlap;
+        const Vector3 relative = (velocity[i] - velocity[j])
+                                 - cross(a_i * spin[i] + a_j * spin[j], normal);
         const ContactConstants &pair = constants[k];
         const Vector3           f    = contact_force(pair,
                                         normal,
@@ -504,10 +507,11 @@ namespace grainflow
                                         relative,
                                         time_step,
                                         springs[k]);
+        const Vector3           n_f  = cross(normal, f);
         force[i] += f;
         force[j] -= f;
-        torque[i] += cross(arm_i, f);
-        torque[j] -= cross(arm_j, f);
+        torque[i] -= a_i * n_f;
+        torque[j] -= a_j * n_f;
         if (record)
         {
           energy += normal_elastic_energy(pair, overlap);

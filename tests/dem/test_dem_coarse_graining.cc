@@ -43,17 +43,28 @@ TEST(M4, StaticColumnCarriesItsOverburden)
   unsigned int steps   = 0;
   double       kinetic = 0., potential_drop = 0.;
   const double start = system.gravitational_energy();
+  // settled: the grains' translation at rest (a grain spinning about its
+  // vertical contact normal keeps its spin, which Hertz-Mindlin contacts
+  // cannot brake: no twisting torque; it carries no load)
+  const auto translational_energy = [&system]()
+  {
+    const auto &q      = system.particles();
+    double      energy = 0.;
+    for (unsigned int i = 0; i < q.size(); ++i)
+      energy += 0.5 * q.mass[i] * dot(q.velocity[i], q.velocity[i]);
+    return energy;
+  };
   do
   {
     for (unsigned int k = 0; k < 1000; ++k)
       system.step(dt);
     steps += 1000;
-    kinetic        = system.kinetic_energy();
+    kinetic        = translational_energy();
     potential_drop = start - system.gravitational_energy();
   } while (kinetic > 1e-8 * potential_drop && steps < 400000);
   const auto &p = system.particles();
   std::cout << "M4: settled in " << steps << " steps of " << dt
-            << " s, kinetic energy " << kinetic / potential_drop
+            << " s, translational kinetic energy " << kinetic / potential_drop
             << " of the potential energy released" << std::endl;
   ASSERT_LT(kinetic, 1e-8 * potential_drop) << "the column did not settle";
 
