@@ -54,26 +54,69 @@ namespace grainflow
                             const double   z0,
                             const double   z1)
     {
-      const double slab = sphere_volume_between(c.z, r, z0, z1);
-      if (slab == 0. || x1 <= c.x - r || x0 >= c.x + r)
-        return 0.;
-      if (x0 <= c.x - r && x1 >= c.x + r)
-        return slab;
+      const double edges[2] = {x0, x1};
+      double       volume   = 0.;
+      sphere_volumes_in_row(c, r, edges, 1, z0, z1, &volume);
+      return volume;
+    }
+
+
+
+    void
+    sphere_volumes_in_row(const Vector3     &c,
+                          const double       r,
+                          const double      *edges,
+                          const unsigned int n_cells,
+                          const double       z0,
+                          const double       z1,
+                          double            *volumes)
+    {
+      const double slab    = sphere_volume_between(c.z, r, z0, z1);
+      bool         partial = false;
+      for (unsigned int m = 0; m < n_cells; ++m)
+      {
+        const double x0 = edges[m], x1 = edges[m + 1];
+        const bool   outside = slab == 0. || x1 <= c.x - r || x0 >= c.x + r;
+        const bool   whole_x = x0 <= c.x - r && x1 >= c.x + r;
+        volumes[m]           = outside ? 0. : whole_x ? slab : -1.;
+        partial              = partial || volumes[m] < 0.;
+      }
+      if (!partial)
+        return;
       // the polar angles of the z range, and the quadrature over them of
-      // the strip's share and of the whole disc section
+      // each cell's strip and of the whole disc section
       const double a = std::asin(std::clamp((z0 - c.z) / r, -1., 1.)),
                    b = std::asin(std::clamp((z1 - c.z) / r, -1., 1.));
-      double strip = 0., whole = 0.;
-      for (unsigned int q = 0; q < gauss_points.size(); ++q)
+      constexpr unsigned int  n_q = gauss_points.size();
+      std::array<double, n_q> rho, weight;
+      double                  whole = 0.;
+      for (unsigned int q = 0; q < n_q; ++q)
       {
-        const double t   = 0.5 * (a + b) + 0.5 * (b - a) * gauss_points[q];
-        const double rho = r * std::cos(t), weight = gauss_weights[q] * rho;
-        strip += weight
-                 * (disc_area_below(rho, x1 - c.x)
-                    - disc_area_below(rho, x0 - c.x));
-        whole += weight * pi * rho * rho;
+        const double t = 0.5 * (a + b) + 0.5 * (b - a) * gauss_points[q];
+        rho[q]         = r * std::cos(t);
+        weight[q]      = gauss_weights[q] * rho[q];
+        whole += weight[q] * pi * rho[q] * rho[q];
       }
-      return whole > 0. ? slab * strip / whole : 0.;
+      // the disc sections' areas left of each edge, computed once for the
+      // two cells an inner edge bounds
+      std::array<double, n_q> left, right;
+      unsigned int            left_edge = n_cells + 1;
+      for (unsigned int m = 0; m < n_cells; ++m)
+      {
+        if (volumes[m] >= 0.)
+          continue;
+        if (left_edge != m)
+          for (unsigned int q = 0; q < n_q; ++q)
+            left[q] = disc_area_below(rho[q], edges[m] - c.x);
+        for (unsigned int q = 0; q < n_q; ++q)
+          right[q] = disc_area_below(rho[q], edges[m + 1] - c.x);
+        double strip = 0.;
+        for (unsigned int q = 0; q < n_q; ++q)
+          strip += weight[q] * (right[q] - left[q]);
+        volumes[m] = whole > 0. ? slab * strip / whole : 0.;
+        left       = right;
+        left_edge  = m + 1;
+      }
     }
 
 
@@ -128,22 +171,32 @@ namespace grainflow
         int                i0, i1, k0, k1;
         cell_range(x.x - r, x.x + r, grid.x0, grid.nx, i0, i1);
         cell_range(x.z - r, x.z + r, grid.z0, grid.nz, k0, k1);
+        if (i1 < i0)
+          continue;
+        const unsigned int n_row = i1 - i0 + 1;
+        edges.resize(n_row + 1);
+        row.resize(n_row);
+        for (unsigned int m = 0; m <= n_row; ++m)
+          edges[m] = grid.x0 + (i0 + static_cast<int>(m)) * grid.size;
         for (int k = k0; k <= k1; ++k)
+        {
+          sphere_volumes_in_row(x,
+                                r,
+                                edges.data(),
+                                n_row,
+                                grid.z0 + k * grid.size,
+                                grid.z0 + (k + 1) * grid.size,
+                                row.data());
           for (int i = i0; i <= i1; ++i)
           {
-            const double v
-              = sphere_volume_in_column(x,
-                                        r,
-                                        grid.x0 + i * grid.size,
-                                        grid.x0 + (i + 1) * grid.size,
-                                        grid.z0 + k * grid.size,
-                                        grid.z0 + (k + 1) * grid.size);
+            const double       v    = row[i - i0];
             const unsigned int cell = i + grid.nx * k;
             volume[s][cell] += v;
             volume_ux[s][cell] += v * u.x;
             volume_uz[s][cell] += v * u.z;
             volume_speed2[s][cell] += v * dot(u, u);
           }
+        }
       }
     }
 

@@ -46,6 +46,19 @@ namespace grainflow
                             const double   z0,
                             const double   z1);
 
+    /// the same for the row of cells edges[m] <= x <= edges[m + 1], z0 <= z
+    /// <= z1 (m < n_cells) into volumes[m], each as sphere_volume_in_column
+    /// gives it, bit for bit: the row's cells share the quadrature in z and
+    /// each inner edge's strip
+    void
+    sphere_volumes_in_row(const Vector3     &c,
+                          const double       r,
+                          const double      *edges,
+                          const unsigned int n_cells,
+                          const double       z0,
+                          const double       z1,
+                          double            *volumes);
+
     /// Time-averaged fields on the grid, per cell (index i + nx k)
     struct GridProfiles : public io::ColumnTable
     {
@@ -99,6 +112,8 @@ namespace grainflow
       /// [species][cell]
       std::vector<std::vector<double>> volume, volume_ux, volume_uz,
         volume_speed2;
+      /// a grain's row of cells: their edges along x and its volumes there
+      std::vector<double> edges, row;
     };
   } // namespace dem
 } // namespace grainflow
