@@ -177,12 +177,12 @@ namespace grainflow
                         "smallest grain diameter, and is rebuilt once a "
                         "grain has moved by half of it.");
       prm.declare_entry("Sort grains in space",
-                        "false",
+                        "true",
                         Bool(),
                         "At every neighbour-list build, store the grains in "
                         "the order of the search's cells, so that a grain's "
                         "partners lie near it in memory (doc/dem.md: what "
-                        "it gains on two threads, and why it is off).");
+                        "it gains, on one thread and on two).");
       prm.leave_subsection();
       prm.enter_subsection("Output");
       prm.declare_entry("Directory",

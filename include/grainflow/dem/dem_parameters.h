@@ -90,7 +90,7 @@ namespace grainflow
       /// the neighbour list's skin over the smallest grain diameter
       double skin_fraction;
       /// the grains stored in the list's cell order at each build
-      bool        spatial_sort = false;
+      bool        spatial_sort = true;
       std::string directory;
       /// the whole parameter file as parsed, written next to the output
       /// (dem_parameters.prm) so that `grainflow calibrate` knows the run
