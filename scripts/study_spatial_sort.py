@@ -63,13 +63,14 @@ def main():
     end, start = (float(sys.argv[2]), float(sys.argv[3])) if len(sys.argv) > 3 else (1.5, 0.75)
     variants = VARIANTS if (end, start) == (1.5, 0.75) else VARIANTS[:2]
     lines = ["# Storing the grains in space order against the calibration", "",
-             "Written by `scripts/study_spatial_sort.py %s`: the calibration test's three chutes "
+             ("Written by `scripts/study_spatial_sort.py %s`: the calibration test's three chutes "
              "(507 grains, 22/24/26 deg, %g s averaged from %g s) per random seed of the insertion, "
              "calibrated, with "
-             "`Sort grains in space` off and on, and off on two threads (another order of the "
-             "force sums without the sort). Each cell: value ± the fit's uncertainty; '–' not "
+             "`Sort grains in space` off and on" + (", and off on two threads (another order of the "
+                                                     "force sums without the sort)" if len(variants) > 2 else "")
+             + ". Each cell: value ± the fit's uncertainty; '–' not "
              "determined. 'test' says whether the calibration test's mu(I) checks hold "
-             "(0 < mu_s < mu_2, rms residual below 2 %% of mu_s)." % (" ".join(sys.argv[1:]) or "4", end, start),
+             "(0 < mu_s < mu_2, rms residual below 2 %% of mu_s).") % (" ".join(sys.argv[1:]) or "4", end, start),
              "",
              "| seed | sort | " + " | ".join(CONSTANTS) + " | test |",
              "|---|---|" + "---|" * (len(CONSTANTS) + 1)]
