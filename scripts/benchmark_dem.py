@@ -19,7 +19,9 @@ Tables:
 2. O(N): the first LANDING seconds after the insertion, 1e3 to 1e6 grains.
 3. Seed 003's drum (prm/dem_rotating_drum.prm, its coarse graining on) from
    DRUM_START to DRUM_END, filled and turning, on 1 and 2 threads.
-Usage: scripts/benchmark_dem.py [--before DIR] [--tables 1,2,3]
+4. The machine's two cores: one-thread runs alone and two at once, beside a
+   two-thread run (are two threads' speed-ups the code's or the host's?).
+Usage: scripts/benchmark_dem.py [--before DIR] [--tables 1,2,3,4]
 """
 import argparse
 import math
@@ -233,10 +235,39 @@ def drum(before):
     return lines
 
 
+def two_cores(before):
+    """Whether the machine's two cores are two: the 1e4-grain chute on one
+    thread alone, as two one-thread processes at once, and on two threads,
+    REPEATS times. Two processes that each keep the rate of one alone mean
+    two whole cores; each at about half of it, one core shared (two
+    hyperthreads of one core, or a host that schedules both virtual cores
+    on one)."""
+    import concurrent.futures
+    lines = ["## The machine's two cores", "",
+             "The 1e4-grain chute (t = %g..%g s, skin 0.1) on one thread alone, as two one-thread "
+             "processes started together (each one's rate), and on two threads; %d repeats in a row. "
+             "Two processes at the rate of one alone: two whole cores." % (FLOW_START, FLOW_END, REPEATS),
+             "", "| repeat | one alone | two at once (each) | 2 threads | 2 threads / one alone |",
+             "|---|---|---|---|---|"]
+    o = chute_overrides(SCALES[1e4], FLOW_END, FLOW_START, {"DEM/Time stepping/Neighbour skin": 0.1})
+    one = lambda r: rate(r["grains"], r["flow_steps"], r["flow_loop"])
+    for k in range(REPEATS):
+        alone = one(grainflow(CHUTE, o))
+        with concurrent.futures.ThreadPoolExecutor(2) as pool:
+            pair = [one(f.result()) for f in [pool.submit(grainflow, CHUTE, o) for _ in range(2)]]
+        two = one(grainflow(CHUTE, dict(o, **{"DEM/Time stepping/Threads": 2})))
+        lines.append("| %d | %.3g | %.3g, %.3g | %.3g | %.2f |" % (k + 1, alone, pair[0], pair[1], two, two / alone))
+        print(lines[-1], flush=True)
+    return lines
+
+
+REPEATS = 4
+
+
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--before", help="a built checkout of grainflow to run beside this one")
-    parser.add_argument("--tables", default="1,2,3")
+    parser.add_argument("--tables", default="1,2,3,4")
     args = parser.parse_args()
     before = os.path.abspath(args.before) if args.before else None
     head = ["# DEM benchmarks", "",
@@ -248,7 +279,7 @@ def main():
                 " (now, and before: another checkout run beside it)" if before else "", CHUTE), ""]
     body = []
     for table in args.tables.split(","):
-        body += {"1": dense_flow, "2": scaling, "3": drum}[table](before) + [""]
+        body += {"1": dense_flow, "2": scaling, "3": drum, "4": two_cores}[table](before) + [""]
         write_benchmark("dem", head + body)
 
 
