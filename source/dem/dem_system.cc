@@ -234,8 +234,9 @@ namespace grainflow
       if (wall_springs.size() != n * walls.size())
         wall_springs.assign(n * walls.size(), Vector3());
       wall_pair_constants.clear();
-      for (unsigned int i = 0; i < n; ++i)
-        wall_pair_constants.push_back(wall_constants(i));
+      if (!walls.empty())
+        for (unsigned int i = 0; i < n; ++i)
+          wall_pair_constants.push_back(wall_constants(i));
       // a grain more than a skin from a wall now stays clear of it while no
       // grain moves by half a skin (the walls keep their shape); its spring
       // is zero, as the step would have left it
@@ -266,6 +267,26 @@ namespace grainflow
     DemSystem::group_pairs_by_first_grain()
     {
       const unsigned int n = grains.size();
+      // grains stored in the cells' order find their pairs grouped already
+      // (each from its own position, towards the grains after it): the
+      // stable sort is then the identity
+      bool         grouped = true;
+      unsigned int last    = 0;
+      for (const ListPart &part : list_parts)
+        for (const auto &[i, j] : part.found)
+        {
+          grouped = grouped && i >= last;
+          last    = i;
+        }
+      if (grouped)
+      {
+        neighbour_pairs.clear();
+        for (const ListPart &part : list_parts)
+          for (const auto &[i, j] : part.found)
+            if (!(grains.frozen[i] && grains.frozen[j]))
+              neighbour_pairs.emplace_back(i, j);
+        return;
+      }
       group_start.assign(n + 1, 0);
       for (const ListPart &part : list_parts)
         for (const auto &[i, j] : part.found)
@@ -294,19 +315,26 @@ namespace grainflow
       pair_split[0] = 0;
       if (n_threads == 1)
         return;
-      std::vector<float> work(n_pairs);
-      double             total = 0.;
-      for (std::size_t k = 0; k < n_pairs; ++k)
-      {
-        const auto [i, j]   = neighbour_pairs[k];
-        const Vector3 gap   = neighbour_shifts.empty()
-                                ? grains.position[i] - grains.position[j]
-                                : grains.position[i] - grains.position[j]
-                                  + image_shifts[neighbour_shifts[k]];
-        const double  reach = grains.radius[i] + grains.radius[j];
-        work[k] = dot(gap, gap) < reach * reach ? contact_work : 1.f;
-        total += work[k];
-      }
+      std::vector<float> &work = pair_work;
+      work.resize(n_pairs);
+      in_parallel(
+        [&](const unsigned int t)
+        {
+          const auto [begin, end] = share(n_pairs, t);
+          for (std::size_t k = begin; k < end; ++k)
+          {
+            const auto [i, j]   = neighbour_pairs[k];
+            const Vector3 gap   = neighbour_shifts.empty()
+                                    ? grains.position[i] - grains.position[j]
+                                    : grains.position[i] - grains.position[j]
+                                      + image_shifts[neighbour_shifts[k]];
+            const double  reach = grains.radius[i] + grains.radius[j];
+            work[k] = dot(gap, gap) < reach * reach ? contact_work : 1.f;
+          }
+        });
+      double total = 0.;
+      for (const float w : work)
+        total += w;
       double       done = 0.;
       unsigned int t    = 1;
       for (std::size_t k = 0; k < n_pairs && t < n_threads; ++k)
@@ -380,8 +408,7 @@ namespace grainflow
       old_pairs.swap(pairs);
       old_springs.swap(springs);
       old_constants.swap(constants);
-      // the search's arrays follow the grains' new order
-      search.sort(grains.position, grains.radius, skin, box);
+      search.follow_cell_order();
     }
 
 

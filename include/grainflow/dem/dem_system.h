@@ -302,10 +302,12 @@ namespace grainflow
       };
       std::vector<ListPart>     list_parts;
       std::vector<unsigned int> group_start;
-      double                    skin          = 0.;
-      double                    skin_fraction = 0.1;
-      bool                      list_current  = false;
-      bool                      spatial_sort  = false;
+      /// per listed pair, its cost in the contact loop at the split
+      std::vector<float> pair_work;
+      double             skin          = 0.;
+      double             skin_fraction = 0.1;
+      bool               list_current  = false;
+      bool               spatial_sort  = false;
       /// the listed pairs' constants are those of the grains as they are
       bool constants_current = false;
       /// per grain and wall

@@ -72,6 +72,17 @@ namespace grainflow
         return sorted;
       }
 
+      /// the grains were renumbered in cell_order() (grain k is the one
+      /// that was cell_order()[k]): the cells hold the same grains, now
+      /// numbered in order, and the copies of their positions and radii
+      /// the search reads are already in that order
+      void
+      follow_cell_order()
+      {
+        for (unsigned int k = 0; k < sorted.size(); ++k)
+          sorted[k] = k;
+      }
+
     private:
       /// a cell around a grain's: its range in cell_order() and the shift
       /// to the image of its grains next to the grain's cell
