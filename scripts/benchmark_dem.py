@@ -18,7 +18,9 @@ Tables:
    (0.1 of the smallest diameter), then each at the best of SKINS.
 2. O(N): the first LANDING seconds after the insertion, 1e3 to 1e6 grains.
 3. Seed 003's drum (prm/dem_rotating_drum.prm, its coarse graining on) from
-   DRUM_START to DRUM_END, filled and turning, on 1 and 2 threads.
+   DRUM_START to DRUM_END, filled and turning, on 1 and 2 threads; LIGGGHTS
+   from the same inserted grains, its cylinder a mesh turned by move/mesh
+   (it turns no primitive wall), timed over the same window.
 4. The machine's two cores: one-thread runs alone and two at once, beside a
    two-thread run (are two threads' speed-ups the code's or the host's?).
 Usage: scripts/benchmark_dem.py [--before DIR] [--tables 1,2,3,4]
@@ -123,6 +125,76 @@ def liggghts(r, length, width, youngs_modulus, skin_fraction):
     return {"landing": loops[0], "flow": loops[1], "flow_steps": total - first, "grains": len(atoms)}
 
 
+LIGGGHTS_DRUM = """# seed 003's drum as grainflow runs it, same grains, contact law and step
+# (written by scripts/benchmark_dem.py): periodic along the axis (y), the
+# cylinder a mesh of {facets} facets turned by move/mesh
+atom_style granular
+atom_modify map array
+boundary f p f
+newton off
+communicate single vel yes
+units si
+soft_particles yes
+read_data data.drum
+neighbor {skin} bin
+neigh_modify delay 0
+fix m1 all property/global youngsModulus peratomtype {E} {E} {E}
+fix m2 all property/global poissonsRatio peratomtype {nu} {nu} {nu}
+fix m3 all property/global coefficientRestitution peratomtypepair 3 {e9}
+fix m4 all property/global coefficientFriction peratomtypepair 3 {mu9}
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep {dt}
+fix gravity all gravity 9.81 vector 0.0 0.0 -1.0
+fix cad all mesh/surface file drum.stl type 3
+fix wall all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad
+fix turn all move/mesh mesh cad rotate origin 0. 0. 0. axis 0. 1. 0. period {period}
+fix integrate all nve/sphere
+thermo 1000000
+run {steps1}
+run {steps2}
+"""
+
+
+def liggghts_drum(r, skin_fraction, facets=180):
+    """LIGGGHTS on the drum from grainflow's inserted grains (`r`'s
+    dem_initial.csv): the loop time of its second run, DRUM_START to the
+    end of `r`'s run. The drum's wall is a mesh cylinder (LIGGGHTS turns
+    only meshes), its friction the wall's (a third atom type)."""
+    out = r["out"]
+    text = open(os.path.join(ROOT, DRUM)).read()
+    get = lambda name: float(re.search(r"set %s\s*=\s*([0-9.e+-]+)" % re.escape(name), text).group(1))
+    R, T = get("Radius"), get("Thickness")
+    rows = [line.split(",") for line in open(os.path.join(out, "dem_initial.csv")) if not line.startswith("#")]
+    atoms = ["%d %d %.12g %.12g %s %s %s" % (k + 1, int(r_[5]) + 1, 2 * float(r_[3]), float(r_[4]),
+                                             r_[0], r_[1], r_[2]) for k, r_ in enumerate(rows)]
+    data = ["LIGGGHTS data file from grainflow", "", "%d atoms" % len(atoms), "3 atom types", "",
+            "%.12g %.12g xlo xhi" % (-1.01 * R, 1.01 * R), "0 %.12g ylo yhi" % T,
+            "%.12g %.12g zlo zhi" % (-1.01 * R, 1.01 * R), "", "Atoms", ""] + atoms
+    open(os.path.join(out, "data.drum"), "w").write("\n".join(data) + "\n")
+    stl = ["solid drum"]
+    for k in range(facets):
+        a, b = 2 * math.pi * k / facets, 2 * math.pi * (k + 1) / facets
+        p = [(R * math.cos(a), 0., R * math.sin(a)), (R * math.cos(b), 0., R * math.sin(b)),
+             (R * math.cos(b), T, R * math.sin(b)), (R * math.cos(a), T, R * math.sin(a))]
+        for tri in ((p[0], p[1], p[2]), (p[0], p[2], p[3])):
+            stl += [" facet normal %g 0 %g" % (-math.cos(0.5 * (a + b)), -math.sin(0.5 * (a + b))),
+                    "  outer loop"] + ["   vertex %.12g %.12g %.12g" % v for v in tri] + ["  endloop", " endfacet"]
+    open(os.path.join(out, "drum.stl"), "w").write("\n".join(stl + ["endsolid drum"]) + "\n")
+    e, mu, mu_w = get("Restitution"), get("Friction"), get("Wall friction")
+    friction = [mu_w if 3 in (a, b) else mu for a in (1, 2, 3) for b in (1, 2, 3)]
+    smallest = min(2 * float(r_[3]) for r_ in rows)
+    first = r["steps"] - r["flow_steps"]
+    open(os.path.join(out, "in.drum"), "w").write(LIGGGHTS_DRUM.format(
+        facets=2 * facets, skin=skin_fraction * smallest, E=get("Young's modulus"), nu=get("Poisson ratio"),
+        e9=" ".join([str(e)] * 9), mu9=" ".join(str(f) for f in friction), dt=r["dt"],
+        period=60. / get("Rotation rate"), steps1=first, steps2=r["flow_steps"]))
+    log = subprocess.run(["liggghts", "-in", "in.drum", "-log", "none"], cwd=out, capture_output=True,
+                         text=True, check=True).stdout
+    loops = [float(x) for x in re.findall(r"Loop time of ([0-9.e+-]+) on 1 procs", log)]
+    return rate(len(atoms), r["flow_steps"], loops[1])
+
+
 def rate(grains, steps, seconds):
     return grains * steps / seconds
 
@@ -205,7 +277,9 @@ def drum(before):
     lines = ["## Seed 003's drum", "",
              "`%s` (5614 grains, its coarse graining on, rotating at 16 rpm) from t = %g s (filled and "
              "turning) to %g s. now: the run's own \"from the averaging start\" line; before: the "
-             "loop-time difference of a run to %g s and one to %g s." % (
+             "loop-time difference of a run to %g s and one to %g s; LIGGGHTS: from the grains `now` "
+             "inserted, the loop time of its second `run` over the same window, the drum's wall a mesh "
+             "cylinder of 360 triangles turned by `move/mesh`." % (
                  DRUM, DRUM_START, DRUM_END, DRUM_END, DRUM_START), "",
              "| version | threads | skin | grain-steps/s | the 20 s drum at this rate [min] |",
              "|---|---|---|---|---|"]
@@ -232,6 +306,11 @@ def drum(before):
         g = rate(r["grains"], r["flow_steps"], r["flow_loop"])
         lines.append("| now | %d | %g | %.3g | %.1f |" % (threads, skin, g, minutes(g, r["grains"], r["dt"])))
         print(lines[-1], flush=True)
+        if threads == 1:
+            theirs = liggghts_drum(r, skin)
+            lines.append("| LIGGGHTS (mesh wall) | 1 | %g | %.3g | %.1f |" % (
+                skin, theirs, minutes(theirs, r["grains"], r["dt"])))
+            print(lines[-1], flush=True)
     return lines
 
 
@@ -277,9 +356,25 @@ def main():
             "mu = 0.4, 24 deg, 30 mm deep, length and width scaled; grains include the frozen base." % (
                 " --before DIR" if before else "", args.tables,
                 " (now, and before: another checkout run beside it)" if before else "", CHUTE), ""]
-    body = []
-    for table in args.tables.split(","):
-        body += {"1": dense_flow, "2": scaling, "3": drum, "4": two_cores}[table](before) + [""]
+    # a table not asked for keeps its section from the file's last version
+    headings = {"1": "## Dense flow", "2": "## O(N)", "3": "## Seed 003's drum", "4": "## The machine's two cores"}
+    out = os.path.join(ROOT, "doc", "benchmarks", "dem.md")
+    previous = open(out).read().split("\n") if os.path.exists(out) else []
+    kept = {}
+    for table, heading in headings.items():
+        start = next((k for k, line in enumerate(previous) if line.startswith(heading)), None)
+        if start is not None:
+            end = next((k for k in range(start + 1, len(previous)) if previous[k].startswith("## ")), len(previous))
+            kept[table] = previous[start:end]
+    asked = args.tables.split(",")
+    if set(kept) - set(asked):
+        head[2] += " Tables %s are kept from the file's previous run." % ", ".join(sorted(set(kept) - set(asked)))
+    done = {}
+    for table in asked:
+        done[table] = {"1": dense_flow, "2": scaling, "3": drum, "4": two_cores}[table](before) + [""]
+        body = []
+        for t in sorted(headings):
+            body += done.get(t, kept.get(t, []))
         write_benchmark("dem", head + body)
 
 
