@@ -67,6 +67,20 @@ def chute_overrides(scale, end, start, extra):
     return o
 
 
+# LIGGGHTS's grains, contact law and step as grainflow's: three atom types
+# (the two species, then the frozen base or the wall), Hertz-Mindlin with
+# tangential history, restitution damping and Coulomb friction
+LIGGGHTS_CONTACT = """neighbor {skin} bin
+neigh_modify delay 0{exclude}
+fix m1 all property/global youngsModulus peratomtype {E} {E} {E}
+fix m2 all property/global poissonsRatio peratomtype {nu} {nu} {nu}
+fix m3 all property/global coefficientRestitution peratomtypepair 3 {e9}
+fix m4 all property/global coefficientFriction peratomtypepair 3 {mu9}
+pair_style gran model hertz tangential history
+pair_coeff * *
+timestep {dt}
+"""
+
 LIGGGHTS_INPUT = """# the grainflow chute, same grains, contact law and step (written by
 # scripts/benchmark_dem.py)
 atom_style granular
@@ -77,53 +91,13 @@ communicate single vel yes
 units si
 soft_particles yes
 read_data data.chute
-neighbor {skin} bin
-neigh_modify delay 0 exclude type 3 3
-fix m1 all property/global youngsModulus peratomtype {E} {E} {E}
-fix m2 all property/global poissonsRatio peratomtype {nu} {nu} {nu}
-fix m3 all property/global coefficientRestitution peratomtypepair 3 {e9}
-fix m4 all property/global coefficientFriction peratomtypepair 3 {mu9}
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep {dt}
-fix gravity all gravity 9.81 vector {gx} 0.0 {gz}
+{contact}fix gravity all gravity 9.81 vector {gx} 0.0 {gz}
 group mobile type 1 2
 fix integrate mobile nve/sphere
 thermo 1000000
 run {steps1}
 run {steps2}
 """
-
-
-def liggghts(r, length, width, youngs_modulus, skin_fraction):
-    """LIGGGHTS from grainflow's inserted grains (dem_initial.csv): the loop
-    times of its two runs, to FLOW_START and on to the end of `r`'s run."""
-    out = r["out"]
-    rows = [line.split(",") for line in open(os.path.join(out, "dem_initial.csv")) if not line.startswith("#")]
-    atoms = ["%d %d %.12g %.12g %s %s %s" % (k + 1, int(r_[5]) + 1 if r_[6].strip() == "0" else 3,
-                                             2 * float(r_[3]), float(r_[4]), r_[0], r_[1], r_[2])
-             for k, r_ in enumerate(rows)]
-    top = max(float(r_[2]) for r_ in rows) + 0.01
-    smallest = min(2 * float(r_[3]) for r_ in rows)
-    data = ["LIGGGHTS data file from grainflow", "", "%d atoms" % len(atoms), "3 atom types", "",
-            "0 %.12g xlo xhi" % length, "0 %.12g ylo yhi" % width, "-0.001 %.12g zlo zhi" % top, "",
-            "Atoms", ""] + atoms
-    open(os.path.join(out, "data.chute"), "w").write("\n".join(data) + "\n")
-    text = open(os.path.join(ROOT, CHUTE)).read()
-    get = lambda name: float(re.search(r"set %s\s*=\s*([0-9.e+-]+)" % re.escape(name), text).group(1))
-    angle = math.radians(get("Inclination angle"))
-    e, mu = get("Restitution"), get("Friction")
-    total = r["steps"]
-    first = int(round(FLOW_START / r["dt"])) if r.get("flow_steps") is None else total - r["flow_steps"]
-    open(os.path.join(out, "in.chute"), "w").write(LIGGGHTS_INPUT.format(
-        skin=skin_fraction * smallest, E=youngs_modulus, nu=get("Poisson ratio"), e9=" ".join([str(e)] * 9),
-        mu9=" ".join([str(mu)] * 9), dt=r["dt"], gx=math.sin(angle), gz=-math.cos(angle), steps1=first,
-        steps2=total - first))
-    log = subprocess.run(["liggghts", "-in", "in.chute", "-log", "none"], cwd=out, capture_output=True,
-                         text=True, check=True).stdout
-    loops = [float(x) for x in re.findall(r"Loop time of ([0-9.e+-]+) on 1 procs", log)]
-    return {"landing": loops[0], "flow": loops[1], "flow_steps": total - first, "grains": len(atoms)}
-
 
 LIGGGHTS_DRUM = """# seed 003's drum as grainflow runs it, same grains, contact law and step
 # (written by scripts/benchmark_dem.py): periodic along the axis (y), the
@@ -136,16 +110,7 @@ communicate single vel yes
 units si
 soft_particles yes
 read_data data.drum
-neighbor {skin} bin
-neigh_modify delay 0
-fix m1 all property/global youngsModulus peratomtype {E} {E} {E}
-fix m2 all property/global poissonsRatio peratomtype {nu} {nu} {nu}
-fix m3 all property/global coefficientRestitution peratomtypepair 3 {e9}
-fix m4 all property/global coefficientFriction peratomtypepair 3 {mu9}
-pair_style gran model hertz tangential history
-pair_coeff * *
-timestep {dt}
-fix gravity all gravity 9.81 vector 0.0 0.0 -1.0
+{contact}fix gravity all gravity 9.81 vector 0.0 0.0 -1.0
 fix cad all mesh/surface file drum.stl type 3
 fix wall all wall/gran model hertz tangential history mesh n_meshes 1 meshes cad
 fix turn all move/mesh mesh cad rotate origin 0. 0. 0. axis 0. 1. 0. period {period}
@@ -156,22 +121,60 @@ run {steps2}
 """
 
 
+def prm_value(prm, name):
+    """The number an entry `name` is set to in the shipped prm file."""
+    text = open(os.path.join(ROOT, prm)).read()
+    return float(re.search(r"set %s\s*=\s*([0-9.e+-]+)" % re.escape(name), text).group(1))
+
+
+def liggghts_case(r, name, bounds, input_text, contact):
+    """Write LIGGGHTS's data file data.NAME from grainflow's inserted grains
+    (`r`'s dem_initial.csv; frozen grains are type 3) within `bounds` (three
+    (lo, hi) pairs, a function of the rows), and its input in.NAME with the
+    contact block filled in (`contact`: its entries but the skin), run it,
+    and return its loop times and number of grains."""
+    out = r["out"]
+    rows = [line.split(",") for line in open(os.path.join(out, "dem_initial.csv")) if not line.startswith("#")]
+    atoms = ["%d %d %.12g %.12g %s %s %s" % (k + 1, int(r_[5]) + 1 if r_[6].strip() == "0" else 3,
+                                             2 * float(r_[3]), float(r_[4]), r_[0], r_[1], r_[2])
+             for k, r_ in enumerate(rows)]
+    box = bounds(rows)
+    data = ["LIGGGHTS data file from grainflow", "", "%d atoms" % len(atoms), "3 atom types", ""] + [
+        "%.12g %.12g %slo %shi" % (lo, hi, axis, axis) for (lo, hi), axis in zip(box, "xyz")] + [
+        "", "Atoms", ""] + atoms
+    open(os.path.join(out, "data." + name), "w").write("\n".join(data) + "\n")
+    smallest = min(2 * float(r_[3]) for r_ in rows)
+    skin = contact.pop("skin_fraction") * smallest
+    text = input_text.replace("{contact}", LIGGGHTS_CONTACT.format(skin=skin, **contact))
+    open(os.path.join(out, "in." + name), "w").write(text)
+    log = subprocess.run(["liggghts", "-in", "in." + name, "-log", "none"], cwd=out, capture_output=True,
+                         text=True, check=True).stdout
+    return [float(x) for x in re.findall(r"Loop time of ([0-9.e+-]+) on 1 procs", log)], len(atoms)
+
+
+def liggghts(r, length, width, youngs_modulus, skin_fraction):
+    """LIGGGHTS from grainflow's inserted grains (dem_initial.csv): the loop
+    times of its two runs, to FLOW_START and on to the end of `r`'s run."""
+    angle = math.radians(prm_value(CHUTE, "Inclination angle"))
+    e, mu = prm_value(CHUTE, "Restitution"), prm_value(CHUTE, "Friction")
+    total = r["steps"]
+    first = int(round(FLOW_START / r["dt"])) if r.get("flow_steps") is None else total - r["flow_steps"]
+    loops, grains = liggghts_case(
+        r, "chute", lambda rows: ((0., length), (0., width), (-0.001, max(float(r_[2]) for r_ in rows) + 0.01)),
+        LIGGGHTS_INPUT.format(contact="{contact}", gx=math.sin(angle), gz=-math.cos(angle), steps1=first,
+                              steps2=total - first),
+        {"skin_fraction": skin_fraction, "exclude": " exclude type 3 3", "E": youngs_modulus,
+         "nu": prm_value(CHUTE, "Poisson ratio"), "e9": " ".join([str(e)] * 9), "mu9": " ".join([str(mu)] * 9),
+         "dt": r["dt"]})
+    return {"landing": loops[0], "flow": loops[1], "flow_steps": total - first, "grains": grains}
+
+
 def liggghts_drum(r, skin_fraction, facets=180):
     """LIGGGHTS on the drum from grainflow's inserted grains (`r`'s
-    dem_initial.csv): the loop time of its second run, DRUM_START to the
-    end of `r`'s run. The drum's wall is a mesh cylinder (LIGGGHTS turns
-    only meshes), its friction the wall's (a third atom type)."""
-    out = r["out"]
-    text = open(os.path.join(ROOT, DRUM)).read()
-    get = lambda name: float(re.search(r"set %s\s*=\s*([0-9.e+-]+)" % re.escape(name), text).group(1))
-    R, T = get("Radius"), get("Thickness")
-    rows = [line.split(",") for line in open(os.path.join(out, "dem_initial.csv")) if not line.startswith("#")]
-    atoms = ["%d %d %.12g %.12g %s %s %s" % (k + 1, int(r_[5]) + 1, 2 * float(r_[3]), float(r_[4]),
-                                             r_[0], r_[1], r_[2]) for k, r_ in enumerate(rows)]
-    data = ["LIGGGHTS data file from grainflow", "", "%d atoms" % len(atoms), "3 atom types", "",
-            "%.12g %.12g xlo xhi" % (-1.01 * R, 1.01 * R), "0 %.12g ylo yhi" % T,
-            "%.12g %.12g zlo zhi" % (-1.01 * R, 1.01 * R), "", "Atoms", ""] + atoms
-    open(os.path.join(out, "data.drum"), "w").write("\n".join(data) + "\n")
+    dem_initial.csv): the rate over its second run, DRUM_START to the end
+    of `r`'s run. The drum's wall is a mesh cylinder (LIGGGHTS turns only
+    meshes), its friction the wall's (the third atom type)."""
+    R, T = prm_value(DRUM, "Radius"), prm_value(DRUM, "Thickness")
     stl = ["solid drum"]
     for k in range(facets):
         a, b = 2 * math.pi * k / facets, 2 * math.pi * (k + 1) / facets
@@ -180,19 +183,18 @@ def liggghts_drum(r, skin_fraction, facets=180):
         for tri in ((p[0], p[1], p[2]), (p[0], p[2], p[3])):
             stl += [" facet normal %g 0 %g" % (-math.cos(0.5 * (a + b)), -math.sin(0.5 * (a + b))),
                     "  outer loop"] + ["   vertex %.12g %.12g %.12g" % v for v in tri] + ["  endloop", " endfacet"]
-    open(os.path.join(out, "drum.stl"), "w").write("\n".join(stl + ["endsolid drum"]) + "\n")
-    e, mu, mu_w = get("Restitution"), get("Friction"), get("Wall friction")
+    open(os.path.join(r["out"], "drum.stl"), "w").write("\n".join(stl + ["endsolid drum"]) + "\n")
+    e, mu, mu_w = prm_value(DRUM, "Restitution"), prm_value(DRUM, "Friction"), prm_value(DRUM, "Wall friction")
     friction = [mu_w if 3 in (a, b) else mu for a in (1, 2, 3) for b in (1, 2, 3)]
-    smallest = min(2 * float(r_[3]) for r_ in rows)
     first = r["steps"] - r["flow_steps"]
-    open(os.path.join(out, "in.drum"), "w").write(LIGGGHTS_DRUM.format(
-        facets=2 * facets, skin=skin_fraction * smallest, E=get("Young's modulus"), nu=get("Poisson ratio"),
-        e9=" ".join([str(e)] * 9), mu9=" ".join(str(f) for f in friction), dt=r["dt"],
-        period=60. / get("Rotation rate"), steps1=first, steps2=r["flow_steps"]))
-    log = subprocess.run(["liggghts", "-in", "in.drum", "-log", "none"], cwd=out, capture_output=True,
-                         text=True, check=True).stdout
-    loops = [float(x) for x in re.findall(r"Loop time of ([0-9.e+-]+) on 1 procs", log)]
-    return rate(len(atoms), r["flow_steps"], loops[1])
+    loops, grains = liggghts_case(
+        r, "drum", lambda rows: ((-1.01 * R, 1.01 * R), (0., T), (-1.01 * R, 1.01 * R)),
+        LIGGGHTS_DRUM.format(contact="{contact}", facets=2 * facets, period=60. / prm_value(DRUM, "Rotation rate"),
+                             steps1=first, steps2=r["flow_steps"]),
+        {"skin_fraction": skin_fraction, "exclude": "", "E": prm_value(DRUM, "Young's modulus"),
+         "nu": prm_value(DRUM, "Poisson ratio"), "e9": " ".join([str(e)] * 9),
+         "mu9": " ".join(str(f) for f in friction), "dt": r["dt"]})
+    return rate(grains, r["flow_steps"], loops[1])
 
 
 def rate(grains, steps, seconds):
