@@ -58,7 +58,7 @@ namespace grainflow
                         Double(0., 0.5),
                         "Half-width of the uniform spread of each "
                         "species' diameters, as a fraction of the mean "
-                        "(issue 5: 10 %).");
+                        "(default 10 %).");
       prm.leave_subsection();
       prm.enter_subsection("Contact");
       prm.declare_entry("Restitution",

@@ -1,4 +1,4 @@
-// The DEM periodic chute end to end (VALIDATION.md M5, M6, issue 5): the
+// The DEM periodic chute end to end (VALIDATION.md M5, M6): the
 // bed has a dense solids fraction, it flows downslope faster at the top, the
 // large grains rise, and the steady flow carries tan theta at every depth.
 #include <grainflow/dem/dem_run.h>

@@ -25,7 +25,7 @@ namespace grainflow
       Material material;
     };
 
-    /// The systems `grainflow dem` builds (issue 5, scenes)
+    /// The systems `grainflow dem` builds (doc/dem.md, "Scenes")
     enum class DemScene
     {
       /// periodic along x (down the slope) and y, a rough base of frozen

@@ -83,7 +83,7 @@ namespace grainflow
     /**
      * Sums over samples of the mobile grains' volume in each cell they reach
      * (sphere_volume_in_column), their volume-weighted velocity and squared
-     * speed, per species: the 2D coarse graining of the drum (issue 5, seed
+     * speed, per species: the 2D coarse graining of the drum (seed
      * 003 section 3: each grain counted by its part in the bin).
      */
     class GridAverage

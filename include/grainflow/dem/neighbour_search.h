@@ -34,7 +34,7 @@ namespace grainflow
     /**
      * Cell-list neighbour search: the grains are sorted into cubic cells
      * no smaller than the largest contact distance, and only the 27 cells
-     * around each one are searched, so a search costs O(N) (issue 5).
+     * around each one are searched, so a search costs O(N).
      */
     class CellList
     {
