@@ -46,6 +46,31 @@ namespace grainflow
              << ", sampling and coarse graining " << share(rest);
         std::cout << line.str() << std::endl;
       }
+      /// the grains' state as CSV: one row per grain
+      void
+      write_grains(const std::string &path,
+                   const Particles   &grains,
+                   const std::string &scene)
+      {
+        io::write_atomically(
+          path,
+          [&](std::ostream &out)
+          {
+            out << "# x [m], y [m], z [m], radius [m], density [kg/m^3], "
+                   "species, frozen; "
+                << scene << "\n"
+                << std::setprecision(12);
+            for (unsigned int i = 0; i < grains.size(); ++i)
+              out << grains.position[i].x << ',' << grains.position[i].y
+                  << ',' << grains.position[i].z << ',' << grains.radius[i]
+                  << ','
+                  << grains.mass[i]
+                       / (4. / 3. * pi * grains.radius[i] * grains.radius[i]
+                          * grains.radius[i])
+                  << ',' << grains.species[i] << ','
+                  << static_cast<int>(grains.frozen[i]) << '\n';
+          });
+      }
     } // namespace
 
 
@@ -132,23 +157,7 @@ namespace grainflow
                              out << p.echo;
                            });
       // the initial configuration, for restarts and for other codes
-      io::write_atomically(
-        p.directory + "/dem_initial.csv",
-        [&](std::ostream &out)
-        {
-          out << "# x [m], y [m], z [m], radius [m], density [kg/m^3], "
-                 "species, frozen; "
-              << scene.str() << "\n"
-              << std::setprecision(12);
-          for (unsigned int i = 0; i < grains.size(); ++i)
-            out << grains.position[i].x << ',' << grains.position[i].y << ','
-                << grains.position[i].z << ',' << grains.radius[i] << ','
-                << grains.mass[i]
-                     / (4. / 3. * pi * grains.radius[i] * grains.radius[i]
-                        * grains.radius[i])
-                << ',' << grains.species[i] << ','
-                << static_cast<int>(grains.frozen[i]) << '\n';
-        });
+      write_grains(p.directory + "/dem_initial.csv", grains, scene.str());
 
       const auto         loop_start = std::chrono::steady_clock::now();
       const unsigned int sample_every
@@ -249,6 +258,8 @@ namespace grainflow
                         : 0.)
                   << " grain-steps/s)" << std::endl;
       }
+      // the final configuration: the pattern the run ends in
+      write_grains(p.directory + "/dem_final.csv", grains, scene.str());
       if (drum)
       {
         drum_observer->finish();
