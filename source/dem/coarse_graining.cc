@@ -258,6 +258,7 @@ namespace grainflow
       volume_velocity
         = std::vector<std::vector<Vector3>>(n_species,
                                             std::vector<Vector3>(slabs.n));
+      mass_velocity = volume_velocity;
       Stress zero;
       zero.fill(0.);
       kinetic.assign(n_species, std::vector<Stress>(slabs.n, zero));
@@ -272,17 +273,8 @@ namespace grainflow
       const Particles   &grains = system.particles();
       const double       h      = slabs.width();
       const unsigned int axis   = slabs.axis;
-      // each grain's volume in every slab it reaches: visit them once and
-      // keep the shares for the kinetic-stress pass
-      struct Share
-      {
-        unsigned int grain;
-        unsigned int slab;
-        double       volume;
-      };
-      std::vector<Share>   shares;
-      std::vector<Vector3> momentum(slabs.n);
-      std::vector<double>  sample_mass(slabs.n, 0.);
+      // each grain's volume in every slab it reaches (sphere cut by the
+      // slab planes), its velocity and second moment weighted by it
       for (unsigned int i = 0; i < grains.size(); ++i)
       {
         if (grains.frozen[i])
@@ -295,37 +287,25 @@ namespace grainflow
         const int highest
           = std::min(static_cast<int>(slabs.n) - 1,
                      static_cast<int>(std::floor((c + r - slabs.lower) / h)));
+        const unsigned int s = grains.species[i];
+        const Vector3     &u = grains.velocity[i];
         for (int k = lowest; k <= highest; ++k)
         {
           const double a = slabs.lower + k * h;
           const double v = sphere_volume_between(c, r, a, a + h);
           if (v == 0.)
             continue;
-          const unsigned int s = grains.species[i];
-          shares.push_back({i, static_cast<unsigned int>(k), v});
           volume[s][k] += v;
           mass[s][k] += density * v;
-          volume_velocity[s][k] += v * grains.velocity[i];
-          momentum[k] += density * v * grains.velocity[i];
-          sample_mass[k] += density * v;
+          volume_velocity[s][k] += v * u;
+          mass_velocity[s][k] += density * v * u;
+          // the raw second moment: the fluctuation is taken about the
+          // time-averaged velocity in profiles() (seed 001 (B1))
+          Stress &m2 = kinetic[s][k];
+          for (unsigned int p = 0; p < 3; ++p)
+            for (unsigned int q = 0; q < 3; ++q)
+              m2[3 * p + q] += density * v * u[p] * u[q];
         }
-      }
-      // the kinetic stress about this sample's mass-weighted mixture
-      // velocity (seed 001 (B1))
-      for (unsigned int k = 0; k < slabs.n; ++k)
-        if (sample_mass[k] > 0.)
-          momentum[k] *= 1. / sample_mass[k];
-      for (const Share &share : shares)
-      {
-        const unsigned int i  = share.grain;
-        const double       r  = grains.radius[i];
-        const double  density = grains.mass[i] / (4. / 3. * pi * r * r * r);
-        const Vector3 v       = grains.velocity[i] - momentum[share.slab];
-        Stress       &k       = kinetic[grains.species[i]][share.slab];
-        for (unsigned int p = 0; p < 3; ++p)
-          for (unsigned int q = 0; q < 3; ++q)
-            k[3 * p + q]
-              += density * share.volume * v[p] * v[q] / slabs.volume();
       }
       const auto partial
         = partial_contact_stress(system, slabs, n_species, split);
@@ -347,6 +327,7 @@ namespace grainflow
           volume[s][k] += other.volume[s][k];
           mass[s][k] += other.mass[s][k];
           volume_velocity[s][k] += other.volume_velocity[s][k];
+          mass_velocity[s][k] += other.mass_velocity[s][k];
           for (unsigned int c = 0; c < 9; ++c)
           {
             kinetic[s][k][c] += other.kinetic[s][k][c];
@@ -382,15 +363,32 @@ namespace grainflow
           total_volume[k] += volume[s][k];
           out.velocity[k] += volume_velocity[s][k];
           for (unsigned int c = 0; c < 9; ++c)
-          {
-            out.kinetic_stress[k][c] += per_sample * kinetic[s][k][c];
             out.contact_stress[k][c] += per_sample * contact[s][k][c];
-          }
         }
         out.solids_fraction[k] = norm * total_volume[k];
         if (total_volume[k] > 0.)
           out.velocity[k] *= 1. / total_volume[k];
       }
+      // sigma_k,s = rho_s f_s <(v - v_bar)(v - v_bar)>, v_bar the
+      // time-averaged volume-weighted mixture velocity of the slab (seed
+      // 001 (B1)): from the raw moments, sum m v v - v_bar P - P v_bar + M
+      // v_bar v_bar over the samples and the slab's volume
+      std::vector<std::vector<Stress>> kinetic_about_mean = kinetic;
+      for (unsigned int s = 0; s < n_species; ++s)
+        for (unsigned int k = 0; k < n; ++k)
+        {
+          const Vector3 &v_bar = out.velocity[k];
+          const Vector3 &P     = mass_velocity[s][k];
+          Stress        &sk    = kinetic_about_mean[s][k];
+          for (unsigned int a = 0; a < 3; ++a)
+            for (unsigned int b = 0; b < 3; ++b)
+              sk[3 * a + b]
+                = norm
+                  * (sk[3 * a + b] - v_bar[a] * P[b] - P[a] * v_bar[b]
+                     + mass[s][k] * v_bar[a] * v_bar[b]);
+          for (unsigned int c = 0; c < 9; ++c)
+            out.kinetic_stress[k][c] += sk[c];
+        }
       const unsigned int nn = 4 * slabs.axis;
       for (unsigned int s = 0; s < n_species; ++s)
       {
@@ -408,12 +406,10 @@ namespace grainflow
           p.velocity.push_back(u);
           p.flux.push_back(volume[s][k] > 0. ? phi * (u - out.velocity[k])
                                              : Vector3());
-          Stress kinetic_s = kinetic[s][k], contact_s = contact[s][k];
+          const Stress &kinetic_s = kinetic_about_mean[s][k];
+          Stress        contact_s = contact[s][k];
           for (unsigned int c = 0; c < 9; ++c)
-          {
-            kinetic_s[c] *= per_sample;
             contact_s[c] *= per_sample;
-          }
           // <u'u'> = sigma_k,aa / (f_s rho_s), mass per volume of slab
           const double bulk_density = norm * mass[s][k];
           Vector3      variance;

@@ -61,9 +61,8 @@ namespace grainflow
                 << scene << "\n"
                 << std::setprecision(12);
             for (unsigned int i = 0; i < grains.size(); ++i)
-              out << grains.position[i].x << ',' << grains.position[i].y
-                  << ',' << grains.position[i].z << ',' << grains.radius[i]
-                  << ','
+              out << grains.position[i].x << ',' << grains.position[i].y << ','
+                  << grains.position[i].z << ',' << grains.radius[i] << ','
                   << grains.mass[i]
                        / (4. / 3. * pi * grains.radius[i] * grains.radius[i]
                           * grains.radius[i])

@@ -180,3 +180,50 @@ TEST(MeanSquareDisplacement, RemovesTheSpeciesDriftAndKeepsTheSpread)
   for (const auto &row : table)
     EXPECT_NEAR(row[1], 20. / 30. * v * v * row[0] * row[0], 1e-15);
 }
+
+
+
+TEST(KineticStress, FluctuationAboutTheTimeAveragedVelocity)
+{
+  // seed 001 (B1): sigma_k = rho f <(v - v_bar)^2>, v_bar the slab's
+  // volume-weighted velocity averaged over the samples. Two well separated
+  // grains (one per species) move as a block along x at u_1 in the first
+  // sample and u_2 in the second: there is no fluctuation within a sample,
+  // and about the time mean (u_1 + u_2)/2 each sample's block is off by
+  // (u_1 - u_2)/2, so sigma_k,s,xx = rho_s V_s ((u_1 - u_2)/2)^2 / V_slab
+  const Material glass{1e7, 0.22, 2500.}, steel{2e11, 0.3, 7800.};
+  const double   r = 1e-3;
+  DemSystem      system({{glass, r}, {steel, r}},
+                   glass,
+                   {0.9, 0.4, 0.9, 0.4},
+                   {},
+                   {0., 0., 0.});
+  auto          &grains = system.particles();
+  grains.add(0, r, glass.density, {0., 0., 5e-3});
+  grains.add(1, r, steel.density, {0.01, 0., 5e-3});
+  const Slabs  slabs{2, 0., 1e-2, 1, 4e-4};
+  SlabAverage  average(slabs, 2, ContactSplit::radius_ratio);
+  const double u1 = 0.3, u2 = 0.1;
+  for (const double u : {u1, u2})
+  {
+    for (unsigned int i = 0; i < 2; ++i)
+      grains.velocity[i] = {u, 0., 0.};
+    average.add_sample(system);
+  }
+  const SlabProfiles profiles = average.profiles();
+  const double       V        = 4. / 3. * 3.14159265358979323846 * r * r * r;
+  const double       offset2  = 0.25 * (u1 - u2) * (u1 - u2);
+  const double       rho[2]   = {glass.density, steel.density};
+  for (unsigned int s = 0; s < 2; ++s)
+  {
+    const double expected = rho[s] * V * offset2 / slabs.volume();
+    EXPECT_NEAR(profiles.species[s].kinetic_stress[0][0],
+                expected,
+                1e-12 * expected);
+    // nothing across the flow
+    EXPECT_NEAR(profiles.species[s].kinetic_stress[0][8], 0., 1e-12 * expected);
+  }
+  EXPECT_NEAR(profiles.kinetic_stress[0][0],
+              (rho[0] + rho[1]) * V * offset2 / slabs.volume(),
+              1e-12 * (rho[0] + rho[1]) * V * offset2 / slabs.volume());
+}

@@ -135,8 +135,8 @@ namespace grainflow
      * PHYSICS.md "Coarse graining" follow: the volume of each mobile grain
      * in each slab it reaches (sphere cut by the slab planes), its
      * volume-weighted velocity, the kinetic stress about the mixture's
-     * mass-weighted mean velocity of the same sample, the partial contact
-     * stresses. Frozen grains are walls and do not count.
+     * time-averaged volume-weighted velocity of the slab (seed 001 (B1)),
+     * the partial contact stresses. Frozen grains are walls and do not count.
      */
     class SlabAverage
     {
@@ -168,8 +168,10 @@ namespace grainflow
       unsigned int samples = 0;
       /// [species][slab]
       std::vector<std::vector<double>>  volume, mass;
-      std::vector<std::vector<Vector3>> volume_velocity;
-      std::vector<std::vector<Stress>>  kinetic, contact;
+      std::vector<std::vector<Vector3>> volume_velocity, mass_velocity;
+      /// kinetic: the raw second moment sum m v v over grains' shares and
+      /// samples; contact: the partial contact stresses summed over samples
+      std::vector<std::vector<Stress>> kinetic, contact;
     };
 
     /**

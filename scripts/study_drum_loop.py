@@ -1,0 +1,114 @@
+#!/usr/bin/env python3
+"""The drum loop of VALIDATION.md C3: grainflow's DEM of seed 003's drum for
+the calibration cases and for the drums the calibration never sees, each
+for several random seeds, stored in data/drum_loop/CASE_sSEED/ (the files
+the calibration and the report read, gzipped) so that a later session
+continues where the last one stopped.
+
+  scripts/study_drum_loop.py dem --cases cal_5050,pred_7525 --seeds 1,2,3
+  scripts/study_drum_loop.py list
+
+A run already stored is skipped. Each run is one `grainflow dem` of
+prm/dem_rotating_drum.prm with the case's entries overridden; `--exe` runs a
+copy of the binary (so that a rebuild does not change it under a running
+study) and `--threads` its thread count.
+"""
+import argparse
+import gzip
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+from grainflow_bench import EXE, ROOT, block
+
+DATA = os.path.join(ROOT, "data", "drum_loop")
+BASE = "prm/dem_rotating_drum.prm"
+
+# seed 003 section 3: 72 mm, 30 mm thick, 16 rpm, half full, 3 mm and 2 mm
+# grains (species 0 the large ones); the density ratio 3.1 of its figure 12
+DENSE = str(3.1 * 2500.)
+CASES = {
+    # calibration: seed 003's 50/50 and its reversed 10/90 with dense large
+    "cal_5050": {},
+    "cal_1090_dense": {"DEM/Mixture/Volume fractions": "0.1, 0.9",
+                       "DEM/Mixture/Densities": DENSE + ", 2500"},
+    # predictions: another mixture (seed 003 table 3), rate and fill
+    "pred_7525": {"DEM/Mixture/Volume fractions": "0.75, 0.25"},
+    "pred_5050_8rpm": {"DEM/Drum/Rotation rate": "8",
+                       "DEM/Time stepping/End time": "30",
+                       "DEM/Time stepping/Averaging start": "25"},
+    "pred_5050_24rpm": {"DEM/Drum/Rotation rate": "24"},
+    "pred_5050_fill035": {"DEM/Drum/Fill fraction": "0.35"},
+}
+# what a stored run keeps (gzipped where marked)
+KEEP = [("dem_parameters.prm", False), ("dem_drum.csv", True),
+        ("dem_grid.csv", True), ("dem_grid_windows.csv", True),
+        ("dem_segregation.csv", False), ("dem_final.csv", True),
+        ("dem_initial.csv", True), ("log.txt", False)]
+
+
+def stored(case, seed):
+    return os.path.join(DATA, f"{case}_s{seed}")
+
+
+def run_dem(case, seed, exe, threads):
+    out = tempfile.mkdtemp(prefix=f"drum-{case}-s{seed}-")
+    text = open(os.path.join(ROOT, BASE)).read()
+    overrides = dict(CASES[case])
+    overrides["DEM/Time stepping/Random seed"] = str(seed)
+    overrides["DEM/Time stepping/Threads"] = str(threads)
+    overrides["DEM/Output/Directory"] = out
+    for path, value in overrides.items():
+        text += block(path, value)
+    prm = os.path.join(out, "case.prm")
+    open(prm, "w").write(text)
+    start = time.time()
+    log = subprocess.run([exe, "dem", prm], capture_output=True, text=True)
+    wall = time.time() - start
+    open(os.path.join(out, "log.txt"), "w").write(
+        log.stdout + log.stderr + f"# wall {wall:.0f} s, {threads} threads\n")
+    if log.returncode != 0:
+        sys.exit(f"{case} seed {seed} failed:\n{log.stdout}{log.stderr}")
+    target = stored(case, seed)
+    staging = target + ".partial"
+    shutil.rmtree(staging, ignore_errors=True)
+    os.makedirs(staging)
+    for name, compress in KEEP:
+        source = os.path.join(out, name)
+        if compress:
+            with open(source, "rb") as f, \
+                    gzip.open(os.path.join(staging, name + ".gz"), "wb") as g:
+                shutil.copyfileobj(f, g)
+        else:
+            shutil.copy(source, staging)
+    os.replace(staging, target)
+    shutil.rmtree(out)
+    print(f"{case} seed {seed}: {wall:.0f} s -> {target}", flush=True)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("stage", choices=["dem", "list"])
+    parser.add_argument("--cases", default=",".join(CASES))
+    parser.add_argument("--seeds", default="1,2,3")
+    parser.add_argument("--exe", default=EXE)
+    parser.add_argument("--threads", type=int, default=1)
+    args = parser.parse_args()
+    cases = args.cases.split(",")
+    for case in cases:
+        if case not in CASES:
+            sys.exit(f"unknown case {case}; the cases: {', '.join(CASES)}")
+    for seed in args.seeds.split(","):
+        for case in cases:
+            done = os.path.isdir(stored(case, seed))
+            if args.stage == "list":
+                print(f"{case} seed {seed}: {'stored' if done else 'to run'}")
+            elif not done:
+                run_dem(case, seed, args.exe, args.threads)
+
+
+if __name__ == "__main__":
+    main()
