@@ -74,6 +74,17 @@ namespace grainflow
                         Double(0., 1.),
                         "D is fitted on the lags from this fraction of the "
                         "longest one (past the ballistic start).");
+      prm.declare_entry("Drag estimator",
+                        "seed 003",
+                        dealii::Patterns::Selection(
+                          proportional_estimator_names()),
+                        "How c_D is fitted to drive = c_D flux on the early "
+                        "windows, both sides noisy: 'seed 003' least "
+                        "squares of the drive on the flux (section 6.1), "
+                        "'inverse regression' of the flux on the drive, "
+                        "'errors in variables' (Deming, the noise ratio "
+                        "from the scatter over the windows). All three are "
+                        "reported.");
       prm.declare_entry("Output file",
                         "output/closures.prm",
                         dealii::Patterns::FileName(),
@@ -98,6 +109,8 @@ namespace grainflow
       p.late_time_start         = prm.get_double("Late-time start");
       p.msd_fit_start           = prm.get_double("MSD fit start");
       p.output_file             = prm.get("Output file");
+      p.drag_estimator
+        = proportional_estimator_from_name(prm.get("Drag estimator"));
       prm.leave_subsection();
       require_input(!p.runs.empty(),
                     "Calibration/DEM runs",
@@ -321,8 +334,11 @@ namespace grainflow
       /// flux depends on
       struct FluxDatum
       {
-        bool   late;
-        double phi, phi_gradient, kinetic_stress_gradient, gravity, flux;
+        /// the time window (counted over all runs) and the place (run and
+        /// slab)
+        unsigned int window, place;
+        bool         late;
+        double       phi, phi_gradient, kinetic_stress_gradient, gravity, flux;
         /// rho_mix and the densities of the tracked and the other species
         double rho_mix, rho_tracked, rho_other;
       };
@@ -338,9 +354,13 @@ namespace grainflow
       flux_datum(const Profile     &w,
                  const unsigned int k,
                  const Run         &run,
-                 const bool         late)
+                 const bool         late,
+                 const unsigned int window,
+                 const unsigned int place)
       {
-        return {late,
+        return {window,
+                place,
+                late,
                 w.phi[k],
                 w.derivative(w.phi, k),
                 w.derivative(w.sigma_k, k) / (w.f[k] * w.rho_mix[k]),
@@ -364,7 +384,7 @@ namespace grainflow
         catch (const std::runtime_error &e)
         {
           failures.push_back(what + ": " + e.what());
-          return {what, {}};
+          return {what, {}, {}};
         }
       }
 
@@ -435,6 +455,9 @@ namespace grainflow
                "error above half the value.\n";
         for (const std::string &f : failures)
           out << "# not determined: " << f << '\n';
+        for (const ClosureFit &fit : result.fits)
+          for (const std::string &note : fit.notes)
+            out << "# " << fit.what << ": " << note << '\n';
         out << std::setprecision(6);
         // one block per section, in the order of the destinations
         std::vector<std::string> open;
@@ -505,9 +528,16 @@ namespace grainflow
       Samples mu, f, local, geometric, psi_k, psi_c, msd;
       /// a bulk slab of a time window: what the S3 flux depends on
       std::vector<FluxDatum> flux_data;
-      double                 f_sum = 0.;
-      for (const Run &run : runs)
+      double                 f_sum     = 0.;
+      unsigned int           n_windows = 0;
+      for (unsigned int r = 0; r < runs.size(); ++r)
       {
+        const Run &run = runs[r];
+        // a place is a slab of one run
+        const auto place = [&](const unsigned int k)
+        {
+          return r * 100000 + k;
+        };
         require_input(p.tracked_species < run.parameters.species.size(),
                       "Calibration/Tracked species",
                       "the runs have "
@@ -569,7 +599,9 @@ namespace grainflow
           partitions(w);
           if (t[begin] >= p.early_time_start && t[begin] <= p.early_time_end)
             for (const unsigned int k : w.bulk)
-              flux_data.push_back(flux_datum(w, k, run, false));
+              flux_data.push_back(
+                flux_datum(w, k, run, false, n_windows, place(k)));
+          ++n_windows;
           if (t[begin] >= p.late_time_start)
             late_windows.push_back(w);
           begin = end;
@@ -580,7 +612,9 @@ namespace grainflow
         {
           const Profile mean = average(late_windows, p, largest_diameter(run));
           for (const unsigned int k : mean.bulk)
-            flux_data.push_back(flux_datum(mean, k, run, true));
+            flux_data.push_back(
+              flux_datum(mean, k, run, true, n_windows, place(k)));
+          ++n_windows;
         }
 
         // the mean-square displacement past the ballistic start
@@ -646,13 +680,15 @@ namespace grainflow
               frame * (datum.rho_tracked - datum.rho_other) * mixing
                 * datum.gravity,
               frame * rho_mix * datum.phi_gradient,
-              datum.flux};
+              datum.flux,
+              datum.window,
+              datum.place};
             (datum.late ? late : early).push_back(balance);
           }
-          return fit_species_balance_flux(late, early);
+          return fit_species_balance_flux(late, early, p.drag_estimator);
         }
-        Samples             late;
-        std::vector<double> early_X, early_G, early_flux;
+        Samples     late;
+        EarlyFluxes early;
         for (const FluxDatum &datum : flux_data)
         {
           const double mixing = datum.phi * (1. - datum.phi);
@@ -660,14 +696,16 @@ namespace grainflow
                            - bc * mixing * datum.gravity;
           if (!datum.late)
           {
-            early_X.push_back(X);
-            early_G.push_back(datum.phi_gradient);
-            early_flux.push_back(datum.flux);
+            early.X.push_back(X);
+            early.G.push_back(datum.phi_gradient);
+            early.flux.push_back(datum.flux);
+            early.window.push_back(datum.window);
+            early.place.push_back(datum.place);
           }
           else
             late.add(datum.phi_gradient, X);
         }
-        return fit_segregation_flux(late, early_X, early_G, early_flux);
+        return fit_segregation_flux(late, early, p.drag_estimator);
       };
       const auto fit = [&](const std::string &what, const auto &f)
       {
@@ -739,6 +777,9 @@ namespace grainflow
                       << "], " << c.n_data << " data)"
                       << (poorly_determined(c) ? " POORLY DETERMINED" : "")
                       << '\n';
+        for (const ClosureFit &fit : result.fits)
+          for (const std::string &note : fit.notes)
+            std::cout << "  " << fit.what << ": " << note << '\n';
         for (const std::string &f : failures)
           std::cout << "  not determined: " << f << '\n';
         std::cout << "  written to " << p.output_file << std::endl;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <numeric>
+#include <sstream>
 #include <stdexcept>
 
 namespace grainflow
@@ -61,7 +63,8 @@ namespace grainflow
       return {"mu(I) (R5)",
               {constant("mu_s", fit, 0, "I", data.x),
                constant("mu_2", fit, 1, "I", data.x),
-               constant("I_0", fit, 2, "I", data.x)}};
+               constant("I_0", fit, 2, "I", data.x)},
+              {}};
     }
 
 
@@ -80,7 +83,8 @@ namespace grainflow
         = std::hypot(fit.standard_errors[0], fit.standard_errors[1]);
       return {"f(I) (R6)",
               {constant("f_max", fit, 0, "I", data.x),
-               constant("f_min", f_min, 1, "I", data.x)}};
+               constant("f_min", f_min, 1, "I", data.x)},
+              {}};
     }
 
 
@@ -99,7 +103,7 @@ namespace grainflow
                                   })},
                      excess,
                      name + " (seed 003 [5.2]-[5.3])");
-      return {"partition " + name, {constant(name, fit, 0, "phi", data.x)}};
+      return {"partition " + name, {constant(name, fit, 0, "phi", data.x)}, {}};
     }
 
 
@@ -125,7 +129,8 @@ namespace grainflow
       a.standard_errors[0] = a.values[0] * fit.standard_errors[0];
       return {"K1 local kinetic stress",
               {constant("a_k", a, 0, "I", data.x),
-               constant("n_k", fit, 1, "I", data.x)}};
+               constant("n_k", fit, 1, "I", data.x)},
+              {}};
     }
 
 
@@ -141,41 +146,84 @@ namespace grainflow
       fit.standard_errors[0] = s > 0. ? fit.standard_errors[0] / fit.values[0]
                                       : fit.standard_errors[0];
       return {"K2 geometric kinetic stress",
-              {constant("xi_v", fit, 0, "int d gdot^2 dz", data.x)}};
+              {constant("xi_v", fit, 0, "int d gdot^2 dz", data.x)},
+              {}};
     }
 
 
 
+    namespace
+    {
+      /// c_D of drive = c_D flux by `estimator`, its bootstrap error; the
+      /// other estimates in the notes
+      FittedConstant
+      drag_constant(const ProportionalData     &data,
+                    const ProportionalEstimator estimator,
+                    std::vector<std::string>   &notes)
+      {
+        const ProportionalFit fit
+          = fit_proportional(data, "c_D (early-time fluxes, seed 003 6.1)");
+        const ProportionalEstimator all[3] = {ProportionalEstimator::y_on_x,
+                                              ProportionalEstimator::x_on_y,
+                                              ProportionalEstimator::deming};
+        unsigned int                chosen = 0;
+        std::ostringstream          note;
+        note << std::setprecision(4) << "c_D by estimator (bootstrap over "
+             << fit.n_samples << " windows):";
+        for (unsigned int e = 0; e < 3; ++e)
+        {
+          if (all[e] == estimator)
+            chosen = e;
+          note << (e ? "," : "") << ' ' << proportional_estimator_name(all[e])
+               << ' ' << fit.values[e] << " +- " << fit.standard_errors[e];
+        }
+        note << "; noise ratio var(drive)/var(flux) " << fit.noise_ratio
+             << " 1/s^2";
+        notes.push_back(note.str());
+        double rss = 0.;
+        for (unsigned int i = 0; i < data.x.size(); ++i)
+        {
+          const double r = data.y[i] - fit.values[chosen] * data.x[i];
+          rss += r * r;
+        }
+        return {"c_D",
+                fit.values[chosen],
+                fit.standard_errors[chosen],
+                "flux",
+                *std::min_element(data.x.begin(), data.x.end()),
+                *std::max_element(data.x.begin(), data.x.end()),
+                fit.n_data,
+                std::sqrt(rss / std::max<std::size_t>(1, data.x.size()))};
+      }
+    } // namespace
+
+
+
     ClosureFit
-    fit_segregation_flux(const Samples             &late,
-                         const std::vector<double> &early_X,
-                         const std::vector<double> &early_G,
-                         const std::vector<double> &early_flux)
+    fit_segregation_flux(const Samples              &late,
+                         const EarlyFluxes          &early,
+                         const ProportionalEstimator estimator)
     {
       const LeastSquaresFit d
         = fit_linear({late.x}, late.y, "d (late-time balance, seed 003 6.2)");
-      std::vector<double> drive(early_X);
-      for (unsigned int i = 0; i < drive.size(); ++i)
-        drive[i] -= d.values[0] * early_G[i];
-      LeastSquaresFit inverse
-        = fit_linear({drive},
-                     early_flux,
-                     "c_D (early-time fluxes, seed 003 6.1)");
-      // c_D = 1 / slope
-      LeastSquaresFit c_D = inverse;
-      c_D.values[0]       = 1. / inverse.values[0];
-      c_D.standard_errors[0]
-        = inverse.standard_errors[0] * c_D.values[0] * c_D.values[0];
-      return {"S3 segregation flux",
-              {constant("c_D", c_D, 0, "driving term", drive),
-               constant("d", d, 0, "dphi/dz", late.x)}};
+      ProportionalData data;
+      for (unsigned int i = 0; i < early.X.size(); ++i)
+        data.add(early.flux[i],
+                 early.X[i] - d.values[0] * early.G[i],
+                 early.window[i],
+                 early.place[i]);
+      ClosureFit fit{"S3 segregation flux", {}, {}};
+      fit.constants = {drag_constant(data, estimator, fit.notes),
+                       constant("d", d, 0, "dphi/dz", late.x)};
+      return fit;
     }
 
 
 
     ClosureFit
     fit_species_balance_flux(const std::vector<SpeciesBalanceDatum> &late,
-                             const std::vector<SpeciesBalanceDatum> &early)
+                             const std::vector<SpeciesBalanceDatum> &early,
+                             const ProportionalEstimator             estimator)
     {
       std::vector<double> G, minus_Xb, Xk;
       for (const auto &datum : late)
@@ -188,32 +236,26 @@ namespace grainflow
         = fit_linear({G, minus_Xb},
                      Xk,
                      "d and c_D/c_B (late-time balance, seed 003 6.2)");
-      const double        d = balance.values[0], r = balance.values[1];
-      std::vector<double> drive, flux;
+      const double     d = balance.values[0], r = balance.values[1];
+      ProportionalData data;
       for (const auto &datum : early)
-      {
-        drive.push_back(datum.kinetic_drive + r * datum.buoyancy_drive
-                        - d * datum.gradient);
-        flux.push_back(datum.flux);
-      }
-      const LeastSquaresFit inverse
-        = fit_linear({drive}, flux, "c_D (early-time fluxes, seed 003 6.1)");
-      // c_D = 1/slope, c_B = c_D/r, the errors of the slope and of r
-      // propagated to first order (independent: different windows)
-      LeastSquaresFit c_D = inverse;
-      c_D.values[0]       = 1. / inverse.values[0];
-      c_D.standard_errors[0]
-        = inverse.standard_errors[0] * c_D.values[0] * c_D.values[0];
-      LeastSquaresFit c_B = c_D;
-      c_B.values[0]       = c_D.values[0] / r;
-      c_B.standard_errors[0]
-        = std::abs(c_B.values[0])
-          * std::hypot(c_D.standard_errors[0] / c_D.values[0],
-                       balance.standard_errors[1] / r);
-      return {"species-balance segregation flux",
-              {constant("c_D", c_D, 0, "driving term", drive),
-               constant("d", balance, 0, "dphi/dz", G),
-               constant("c_B", c_B, 0, "driving term", drive)}};
+        data.add(datum.flux,
+                 datum.kinetic_drive + r * datum.buoyancy_drive
+                   - d * datum.gradient,
+                 datum.window,
+                 datum.place);
+      ClosureFit           fit{"species-balance segregation flux", {}, {}};
+      const FittedConstant c_D = drag_constant(data, estimator, fit.notes);
+      // c_B = c_D/r, the errors of c_D and of r propagated to first order
+      // (independent: different windows)
+      FittedConstant c_B = c_D;
+      c_B.name           = "c_B";
+      c_B.value          = c_D.value / r;
+      c_B.uncertainty    = std::abs(c_B.value)
+                        * std::hypot(c_D.uncertainty / c_D.value,
+                                     balance.standard_errors[1] / r);
+      fit.constants = {c_D, constant("d", balance, 0, "dphi/dz", G), c_B};
+      return fit;
     }
 
 
@@ -228,7 +270,8 @@ namespace grainflow
       fit.values[0] *= 0.5;
       fit.standard_errors[0] *= 0.5;
       return {"diffusivity from the MSD",
-              {constant("D", fit, 0, "lag", data.x)}};
+              {constant("D", fit, 0, "lag", data.x)},
+              {}};
     }
   } // namespace calibration
 } // namespace grainflow

@@ -143,20 +143,30 @@ TEST(C1, SegregationFluxAndDiffusivity)
 {
   // S3 with seed 003 Table 4: c_D = 6.3 1/s, d = 1.26e-5 m^2/s^2; the
   // late windows balance (X = d G), the early ones carry F = (X - d G)/c_D
-  const double        c_D = 6.3, d = 1.26e-5;
-  Samples             late, msd;
-  std::vector<double> X, G, F;
+  const double c_D = 6.3, d = 1.26e-5;
+  Samples      late, msd;
+  EarlyFluxes  early;
   for (unsigned int i = 0; i < 40; ++i)
   {
     const double g = 20. * std::sin(0.3 * i), x = 1e-4 * std::cos(0.7 * i);
     late.add(g, d * g);
-    X.push_back(x);
-    G.push_back(0.1 * g);
-    F.push_back((x - d * 0.1 * g) / c_D);
+    early.X.push_back(x);
+    early.G.push_back(0.1 * g);
+    early.flux.push_back((x - d * 0.1 * g) / c_D);
+    // four windows of ten slabs
+    early.window.push_back(i / 10);
+    early.place.push_back(i % 10);
     msd.add(1e-3 * i, 2. * 2e-6 * 1e-3 * i + 1e-9);
   }
-  const ClosureFit flux = fit_segregation_flux(late, X, G, F);
-  EXPECT_NEAR(value(flux, "c_D"), c_D, 1e-8 * c_D);
+  // exact data: every estimator gives c_D
+  for (const auto estimator : {ProportionalEstimator::y_on_x,
+                               ProportionalEstimator::x_on_y,
+                               ProportionalEstimator::deming})
+    EXPECT_NEAR(value(fit_segregation_flux(late, early, estimator), "c_D"),
+                c_D,
+                1e-8 * c_D);
+  const ClosureFit flux
+    = fit_segregation_flux(late, early, ProportionalEstimator::y_on_x);
   EXPECT_NEAR(value(flux, "d"), d, 1e-8 * d);
   EXPECT_NEAR(value(fit_diffusivity(msd), "D"), 2e-6, 1e-14);
 }
@@ -177,10 +187,63 @@ TEST(C1, SpeciesBalanceFluxWithADensityDrag)
     // late: G that balances the drives
     late.push_back({xk, xb, (xk + c_D / c_B * xb) / d, 0.});
     const double g = 3. * std::sin(1.1 * i);
-    early.push_back({xk, xb, g, (xk - d * g) / c_D + xb / c_B});
+    early.push_back({xk, xb, g, (xk - d * g) / c_D + xb / c_B, i / 10, i % 10});
   }
-  const ClosureFit flux = fit_species_balance_flux(late, early);
+  const ClosureFit flux
+    = fit_species_balance_flux(late, early, ProportionalEstimator::deming);
   EXPECT_NEAR(value(flux, "c_D"), c_D, 1e-8 * c_D);
   EXPECT_NEAR(value(flux, "d"), d, 1e-8 * d);
   EXPECT_NEAR(value(flux, "c_B"), c_B, 1e-8 * c_B);
+}
+
+
+
+TEST(C1, DragEstimatorsWithNoiseOnBothSides)
+{
+  // drive = c flux with noise on both sides, as the early windows have it:
+  // 20 places (slabs) of true flux xi_p, each measured in 80 windows with
+  // noise s_x on the flux and s_y on the drive. In expectation S_xy = c
+  // sum xi^2, S_xx = sum xi^2 + N s_x^2, S_yy = c^2 sum xi^2 + N s_y^2, so
+  // least squares of the drive on the flux (seed 003 6.1) gives c sum xi^2
+  // / (sum xi^2 + N s_x^2), of the flux on the drive (c^2 sum xi^2 + N
+  // s_y^2) / (c sum xi^2), and Deming with s_y^2/s_x^2 gives c.
+  const double                     c = 300., s_x = 2e-4, s_y = 0.03;
+  const unsigned                   places = 20, windows = 80;
+  std::mt19937                     rng(7);
+  std::normal_distribution<double> unit(0., 1.);
+  ProportionalData                 data;
+  double                           xi2 = 0.;
+  for (unsigned int w = 0; w < windows; ++w)
+    for (unsigned int p = 0; p < places; ++p)
+    {
+      const double xi = 3e-4 * std::sin(0.9 * p + 0.4);
+      xi2 += xi * xi;
+      // drawn in a fixed order (argument evaluation order is not)
+      const double e_x = unit(rng), e_y = unit(rng);
+      data.add(xi + s_x * e_x, c * xi + s_y * e_y, w, p);
+    }
+  const double          N           = places * windows;
+  const double          expected[3] = {c * xi2 / (xi2 + N * s_x * s_x),
+                                       (c * c * xi2 + N * s_y * s_y) / (c * xi2),
+                                       c};
+  const ProportionalFit fit         = fit_proportional(data, "test");
+  std::cout << "C1 drag estimators: y on x " << fit.values[0] << " +- "
+            << fit.standard_errors[0] << " (expected " << expected[0]
+            << "), x on y " << fit.values[1] << " +- " << fit.standard_errors[1]
+            << " (expected " << expected[1] << "), Deming " << fit.values[2]
+            << " +- " << fit.standard_errors[2] << " (c = " << c
+            << "); noise ratio " << fit.noise_ratio << " against "
+            << s_y * s_y / (s_x * s_x) << std::endl;
+  for (unsigned int e = 0; e < 3; ++e)
+    EXPECT_NEAR(fit.values[e], expected[e], 4. * fit.standard_errors[e]);
+  // the noise ratio is measured from the scatter over the windows:
+  // within 4 standard errors of a variance ratio from N - places degrees of
+  // freedom each (relative error sqrt(2 / dof) per variance)
+  const double ratio = s_y * s_y / (s_x * s_x);
+  EXPECT_NEAR(fit.noise_ratio,
+              ratio,
+              4. * ratio * std::sqrt(4. / (N - places)));
+  // the biases are large here, so the test tells the estimators apart
+  EXPECT_GT(std::abs(expected[0] - c), 5. * fit.standard_errors[0]);
+  EXPECT_GT(std::abs(expected[1] - c), 5. * fit.standard_errors[1]);
 }

@@ -26,6 +26,7 @@ namespace grainflow
       double                   early_time_start, early_time_end;
       double                   late_time_start;
       double                   msd_fit_start; ///< fraction of the longest lag
+      ProportionalEstimator    drag_estimator;
       std::string              output_file;
 
       static void

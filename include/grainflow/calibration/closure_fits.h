@@ -2,6 +2,7 @@
 #define grainflow_calibration_closure_fits_h
 
 #include <grainflow/calibration/least_squares.h>
+#include <grainflow/calibration/proportional_fits.h>
 
 #include <string>
 #include <vector>
@@ -29,6 +30,9 @@ namespace grainflow
     {
       std::string                 what; ///< e.g. "mu(I) (R5)"
       std::vector<FittedConstant> constants;
+      /// what else the fit measured (other estimators' values), for the
+      /// comments of the closures file
+      std::vector<std::string> notes;
     };
 
     /// The data of one fit: independent x, dependent y
@@ -68,18 +72,28 @@ namespace grainflow
     ClosureFit
     fit_geometric_kinetic_stress(const Samples &fluctuation_of_integral);
 
+    /// The early-time data of the drag fit: per datum the drive X (the
+    /// terms c_D multiplies), the gradient G = dphi/dz, the measured flux,
+    /// and the time window and place (run and slab) it was measured at
+    struct EarlyFluxes
+    {
+      std::vector<double>       X, G, flux;
+      std::vector<unsigned int> window, place;
+    };
+
     /**
      * The segregation-flux constants of S3 (seed 003 [2.11]): the measured
      * flux F = (X - d G)/c_D, X the driving term (psi_c - psi_k)/rho
      * dsigma_k/dz + (phi - psi_c) g_z, G = dphi/dz. d from the late-time
-     * balance X = d G (seed 003 section 6.2), x = G, y = X; then c_D from
-     * the early-time fluxes (section 6.1), x = X - d G, y = F.
+     * balance X = d G (seed 003 (6.3): least squares of X - d G), x = G,
+     * y = X; then c_D from the early-time fluxes, X - d G = c_D F
+     * (section 6.1), by `estimator` (fit_proportional: all three are in the
+     * notes, with their bootstrap errors over the windows).
      */
     ClosureFit
-    fit_segregation_flux(const Samples             &late_balance,
-                         const std::vector<double> &early_X,
-                         const std::vector<double> &early_G,
-                         const std::vector<double> &early_flux);
+    fit_segregation_flux(const Samples              &late_balance,
+                         const EarlyFluxes          &early,
+                         const ProportionalEstimator estimator);
 
     /// The driving terms of the species balance at one slab (PHYSICS.md S3,
     /// "Unequal densities"), for the flux F = (X_k - d G)/c_D + X_b/c_B.
@@ -93,6 +107,8 @@ namespace grainflow
       /// rho_mix^2/(rho_0 rho_1) dphi/dz
       double gradient;
       double flux;
+      /// the time window and the place (run and slab) of the datum
+      unsigned int window = 0, place = 0;
     };
 
     /**
@@ -100,11 +116,13 @@ namespace grainflow
      * densities, seed 003 sections 6.1-6.2 extended by the buoyancy term:
      * the late-time balance X_k + r X_b = d G (zero flux) gives d and the
      * ratio r = c_D/c_B, x = (G, -X_b), y = X_k; the early-time fluxes then
-     * give c_D, x = X_k + r X_b - d G, y = F; and c_B = c_D / r.
+     * give c_D from X_k + r X_b - d G = c_D F by `estimator`; and c_B =
+     * c_D / r.
      */
     ClosureFit
     fit_species_balance_flux(const std::vector<SpeciesBalanceDatum> &late,
-                             const std::vector<SpeciesBalanceDatum> &early);
+                             const std::vector<SpeciesBalanceDatum> &early,
+                             const ProportionalEstimator             estimator);
 
     /// <dz^2> = 2 D lag + c (seed 002 App. D), x = lag, y = <dz^2>
     ClosureFit
