@@ -75,9 +75,10 @@ def main():
     rows = [[float(v) for v in row] for row in read_rows(os.path.join(directory, "segregation.csv"))]
     fit = read_rows(os.path.join(directory, "segregation_fit.csv"))[0]
     S_f, S_o, tau = float(fit[1]), float(fit[2]), float(fit[3])
+    t_d = float(fit[5]) if len(fit) > 5 else 0.
     t = [row[0] for row in rows]
     axes[1][1].plot(t, [row[1] for row in rows], label="S(t), bed under the central 1/7")
-    axes[1][1].plot(t, [S_f - S_o * math.exp(-ti / tau) for ti in t], "--",
+    axes[1][1].plot(t, [S_f - S_o * math.exp(-max(ti - t_d, 0.) / tau) for ti in t], "--",
                     label=f"fit S_f = {S_f:.3f}, tau_c = {tau:.3g} s")
     axes[1][1].set_xlabel("t [s]")
     axes[1][1].set_ylabel("S")

@@ -7,7 +7,7 @@ Reads OUTPUT_DIR/segregation_profiles.csv (mean phi of species 0 in slabs
 across the layer, one row per time) and OUTPUT_DIR/segregation.csv (S(t))
 and segregation_fit.csv, written by `grainflow run` for cases with a
 segregation closure, and draws phi(y) at six times and S(t) with its fit
-S_f - S_o exp(-t/tau_c) (seed 003 (4.2)).
+S_f - S_o exp(-(t - t_d)/tau_c) (seed 003 (4.2)).
 """
 import csv
 import math
@@ -42,6 +42,7 @@ def main():
     series = [[float(v) for v in row] for row in read_rows(directory + "/segregation.csv")]
     fit = read_rows(directory + "/segregation_fit.csv")[0]
     S_f, S_o, tau = float(fit[1]), float(fit[2]), float(fit[3])
+    t_d = float(fit[5]) if len(fit) > 5 else 0.
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
     picks = sorted({round(k * (len(profiles) - 1) / 5) for k in range(6)})
@@ -53,7 +54,7 @@ def main():
     left.legend(fontsize=8)
     t = [row[0] for row in series]
     right.plot(t, [row[1] for row in series], label="S(t)")
-    right.plot(t, [S_f - S_o * math.exp(-ti / tau) for ti in t], "--",
+    right.plot(t, [S_f - S_o * math.exp(-max(ti - t_d, 0.) / tau) for ti in t], "--",
                label=f"fit S_f = {S_f:.3f}, tau_c = {tau:.3g} s")
     right.set_xlabel("t [s]")
     right.set_ylabel("S")

@@ -149,6 +149,14 @@ namespace grainflow
                         "Vertical bins across the drum whose top grains "
                         "give the dynamic angle by a least-squares line "
                         "(seed 003 figure 1).");
+      prm.declare_entry("Segregation bins",
+                        "18",
+                        Integer(2),
+                        "Bins along the normal of the surface, from the "
+                        "surface line to the wall, in the central 1/7 of "
+                        "the chord, for S(t) (seed 003 (4.1)); the same "
+                        "window as a continuum drum's with Transport/Bins "
+                        "the same.");
       prm.leave_subsection();
       prm.enter_subsection("Time stepping");
       prm.declare_entry("Time step",
@@ -321,6 +329,7 @@ namespace grainflow
       p.drum.angular_velocity = prm.get_double("Rotation rate") * 2. * pi / 60.;
       p.drum.grid_cells       = prm.get_integer("Grid cells");
       p.drum.surface_bins     = prm.get_integer("Surface bins");
+      p.drum.segregation_bins = prm.get_integer("Segregation bins");
       prm.leave_subsection();
       if (p.scene == DemScene::rotating_drum)
       {

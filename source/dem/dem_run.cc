@@ -282,30 +282,36 @@ namespace grainflow
       summary.profiles = steady.profiles();
       summary.msd      = msd.table();
 
-      // S(t) over the dense slabs of each window, about the window's
-      // volume-weighted concentration of species 0 (seed 003 (4.1))
+      // S(t) over the dense slabs of each window, about the global
+      // concentration of species 0 (seed 003 (4.1)), as the continuum's
       for (const auto &[t, w] : summary.windows)
       {
-        std::vector<double> bins;
-        double              volume = 0., large = 0.;
+        std::vector<double> volume, tracked;
+        double              all = 0., all_tracked = 0.;
         for (unsigned int k = 0; k < w.height.size(); ++k)
+        {
+          all += w.solids_fraction[k];
+          all_tracked += w.species[0].solids_fraction[k];
           if (w.solids_fraction[k] >= dense_bed)
           {
-            bins.push_back(w.species[0].concentration[k]);
-            volume += w.solids_fraction[k];
-            large += w.species[0].solids_fraction[k];
+            volume.push_back(w.solids_fraction[k]);
+            tracked.push_back(w.species[0].solids_fraction[k]);
           }
-        if (bins.size() > 1)
+        }
+        if (volume.size() > 1)
           summary.segregation.emplace_back(
             t,
-            transport::segregation_index(bins, large / volume));
+            transport::binned_segregation_index(tracked,
+                                                volume,
+                                                all_tracked / all));
       }
       if (summary.segregation.size() > 2)
         summary.segregation_fit
-          = transport::fit_saturating_exponential(summary.segregation,
-                                                  false,
-                                                  p.window,
-                                                  100. * p.end_time);
+          = transport::fit_delayed_exponential(summary.segregation,
+                                               transport::early_mean_start,
+                                               transport::early_mean_end,
+                                               p.window,
+                                               100. * p.end_time);
 
       // alpha(t) relative to the centres once the layered bed has landed
       if (p.layered && n_species == 2)

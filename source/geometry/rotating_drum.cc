@@ -47,15 +47,9 @@ namespace grainflow
     SlabWindow<2>
     central_layer_window(const DrumGeometry &geometry)
     {
-      SlabWindow<2> window;
-      window.origin
-        = dealii::Point<2>(geometry.surface_offset * geometry.normal());
-      window.across     = geometry.normal();
-      window.lower      = -(geometry.radius + geometry.surface_offset);
-      window.upper      = 0.;
-      window.along      = geometry.tangent();
-      window.half_width = geometry.half_length() / 7.;
-      return window;
+      return drum_layer_window(geometry.radius,
+                               geometry.surface_offset,
+                               geometry.angle);
     }
 
     dealii::Tensor<1, 2>

@@ -605,9 +605,9 @@ namespace grainflow
 
 
     template <int dim>
-    std::vector<double>
-    TransportSolver<dim>::bin_averages(const SlabWindow<dim> &window,
-                                       const unsigned int     n_slabs) const
+    std::pair<std::vector<double>, std::vector<double>>
+    TransportSolver<dim>::bin_integrals(const SlabWindow<dim> &window,
+                                        const unsigned int     n_slabs) const
     {
       std::vector<double> mass(n_slabs, 0.), volume(n_slabs, 0.);
       for_each_point(
@@ -621,9 +621,7 @@ namespace grainflow
         });
       dealii::Utilities::MPI::sum(mass, communicator, mass);
       dealii::Utilities::MPI::sum(volume, communicator, volume);
-      for (unsigned int b = 0; b < n_slabs; ++b)
-        mass[b] = volume[b] > 0. ? mass[b] / volume[b] : 0.;
-      return mass;
+      return {mass, volume};
     }
 
 

@@ -4,6 +4,7 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -38,6 +39,35 @@ namespace grainflow
                                     n_slabs - 1);
     }
   };
+
+  /**
+   * The window of S(t) in a rotating drum, the one the DEM's grid and the
+   * continuum's field are both binned in (seed 003 section 4, "the central
+   * 1/7 of the drum"): the strip across the flowing layer normal to the
+   * surface line x . n = offset, n = (-sin a, cos a) out of the bed (a the
+   * line's inclination), centred on the chord's middle (the axis's
+   * projection, offset n), 1/7 of the chord wide, from the surface line down
+   * to the wall (depth radius + offset). The axis is at the origin.
+   */
+  inline SlabWindow<2>
+  drum_layer_window(const double radius,
+                    const double surface_offset,
+                    const double surface_angle)
+  {
+    SlabWindow<2> window;
+    window.across = dealii::Tensor<1, 2>(
+      {-std::sin(surface_angle), std::cos(surface_angle)});
+    window.along = dealii::Tensor<1, 2>(
+      {std::cos(surface_angle), std::sin(surface_angle)});
+    window.origin = dealii::Point<2>(surface_offset * window.across);
+    window.lower  = -(radius + surface_offset);
+    window.upper  = 0.;
+    window.half_width
+      = std::sqrt(
+          std::max(0., radius * radius - surface_offset * surface_offset))
+        / 7.;
+    return window;
+  }
 } // namespace grainflow
 
 #endif

@@ -48,6 +48,7 @@ namespace grainflow
       double       angular_velocity; ///< [rad/s], about +y
       unsigned int grid_cells;       ///< of the 2D grid, per drum diameter
       unsigned int surface_bins;     ///< for the dynamic angle
+      unsigned int segregation_bins; ///< across the layer, for S(t)
     };
 
     /**

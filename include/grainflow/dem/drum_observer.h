@@ -21,6 +21,11 @@ namespace grainflow
       double angle;
       /// mean distance of each species' grains from the drum's axis [m]
       std::vector<double> radial_distance;
+      /// the surface line's distance from the axis (SurfaceLine) [m]
+      double surface_offset;
+      /// mean squared distance of each species' grains from the axis [m^2]
+      /// (the continuum's radial moment)
+      std::vector<double> radial_moment;
     };
 
     /**
@@ -36,13 +41,31 @@ namespace grainflow
                   const unsigned int bins,
                   const double       angular_velocity);
 
+    /// The least-squares line of surface_angle moved up by the top grains'
+    /// mean radius: the line through their tops, the bed's surface
+    struct SurfaceLine
+    {
+      /// its inclination [rad] in the x-z plane (direction (cos a, sin a))
+      double inclination;
+      /// its signed distance from the axis along the normal (-sin a, cos a)
+      double offset;
+    };
+
+    /// the line of surface_angle; NaN with fewer than two bins occupied
+    SurfaceLine
+    surface_line(const Particles   &grains,
+                 const double       radius,
+                 const unsigned int bins);
+
     /**
      * What `grainflow dem` measures in the rotating drum: every sample the
      * dynamic angle and each species' mean distance from the axis (the
      * radial pattern: large grains to the periphery, seed 003 figure 3),
      * the 2D grid profiles averaged from the averaging start and per time
-     * window, and S(t) of species 0 over the dense cells of the central 1/7
-     * of the drum across its surface (seed 003 (4.1)) with its fit (4.2).
+     * window, and S(t) of species 0 (seed 003 (4.1)) with its fit (4.2):
+     * each window's dense cells (f >= 0.45) binned by their centres in
+     * drum_layer_window about the window's mean surface line, the window a
+     * continuum drum bins its field in.
      */
     class DrumObserver
     {
@@ -58,8 +81,9 @@ namespace grainflow
       std::vector<DrumState>                       series;
       GridProfiles                                 grid;
       std::vector<std::pair<double, GridProfiles>> windows;
-      /// the mean angle of each window's samples
+      /// the mean angle [deg] and surface line of each window's samples
       std::vector<double>                    window_angle;
+      std::vector<SurfaceLine>               window_line;
       std::vector<std::pair<double, double>> segregation;
       transport::ExponentialFit              segregation_fit;
 
@@ -71,9 +95,14 @@ namespace grainflow
     private:
       DemParameters p;
       /// the current sample, reused (cleared) every sample
-      GridAverage  steady, window, sample;
-      double       window_start = 0., angle_sum = 0.;
+      GridAverage steady, window, sample;
+      double      window_start = 0., angle_sum = 0., inclination_sum = 0.,
+             offset_sum        = 0.;
       unsigned int angle_count = 0;
+
+      /// close the current window's sums at `time`
+      void
+      close_window(const double end);
     };
   } // namespace dem
 } // namespace grainflow

@@ -34,12 +34,16 @@ namespace grainflow
                           const double initial_small_centre,
                           const double length);
 
-    /// y = final_value - amplitude exp(-t / time_scale)
+    /// y = final_value - amplitude exp(-(t - delay) / time_scale) for t >
+    /// delay, early_value = final_value - amplitude before it (a delay of 0
+    /// for the fits without one)
     struct ExponentialFit
     {
       double final_value = 0.;
       double amplitude   = 0.;
       double time_scale  = 0.;
+      double delay       = 0.;
+      double early_value = 0.;
       /// root-mean-square residual of the fit
       double residual = 0.;
     };
@@ -57,6 +61,41 @@ namespace grainflow
                                const bool                 through_origin,
                                const double               tau_min,
                                const double               tau_max);
+    /// seed 003 section 4.2: S_f - S_o is "the average initial segregation
+    /// value (calculated by averaging the data from t = 0.5 to 1.0 s)"
+    constexpr double early_mean_start = 0.5, early_mean_end = 1.0;
+
+    /**
+     * S*(t) = S_f - S_o exp(-(t - t_d)/tau_c) for t > t_d (seed 003 (4.2)),
+     * fitted as seed 003 fits it: S_f - S_o is the mean of the data from
+     * `early_start` to `early_end` (the seed's 0.5-1.0 s: the mixture's
+     * level before segregation shows, which for a DEM is its finite-grain
+     * noise floor), S* equals it up to the delay t_d (the hinge), and S_f,
+     * t_d and tau_c minimise the squares over all the data. For each (t_d,
+     * tau) S_f is linear; t_d is scanned over [0, t_last / 2] and refined by
+     * golden section, tau by golden section on log tau over [tau_min,
+     * tau_max] within each. The early window falls back to the first datum
+     * when it holds none.
+     */
+    ExponentialFit
+    fit_delayed_exponential(
+      const std::vector<std::pair<double, double>> &series,
+      const double                                  early_start,
+      const double                                  early_end,
+      const double                                  tau_min,
+      const double                                  tau_max);
+
+    /**
+     * S (seed 003 (4.1)) of bins given by their summed volume of solids and
+     * of the tracked species: over the bins that hold any solids, about the
+     * global concentration. The one S of the DEM's grid and the continuum's
+     * field: both sum into the bins of the same SlabWindow.
+     */
+    double
+    binned_segregation_index(const std::vector<double> &tracked_volume,
+                             const std::vector<double> &volume,
+                             const double               global_concentration);
+
     /// S(t) as CSV ("t,S" rows) after a comment line: S of species 0 over
     /// `selection`, and the fit of seed 003 (4.2)
     void

@@ -205,11 +205,12 @@ namespace grainflow
       /// || phi - exact ||_L2
       double
       l2_error(const dealii::Function<dim> &exact) const;
-      /// mean phi in `n_slabs` equal slabs of `window` (for S(t), seed 003
-      /// (4.1)); 0 in a slab without quadrature points
-      std::vector<double>
-      bin_averages(const SlabWindow<dim> &window,
-                   const unsigned int     n_slabs) const;
+      /// the integrals of phi (first) and of 1 (second) over each of the
+      /// `n_slabs` equal slabs of `window` (for S(t), seed 003 (4.1)),
+      /// summed over the ranks
+      std::pair<std::vector<double>, std::vector<double>>
+      bin_integrals(const SlabWindow<dim> &window,
+                    const unsigned int     n_slabs) const;
       /// the means of f(x) over species 0 (weight phi) and species 1
       /// (weight 1 - phi)
       std::pair<double, double>

@@ -101,9 +101,15 @@ namespace grainflow
         {
           const auto &transport = *state.transport;
           const auto  centres   = transport.centres_of_mass(1);
-          const auto  bins
-            = transport.bin_averages(window(state),
-                                     state.transport_parameters.n_bins);
+          // S over the bins that hold any of the mixture, the DEM's rule
+          // (transport::binned_segregation_index)
+          const auto [tracked, volume]
+            = transport.bin_integrals(window(state),
+                                      state.transport_parameters.n_bins);
+          std::vector<double> bins(volume.size(), 0.);
+          for (unsigned int b = 0; b < bins.size(); ++b)
+            if (volume[b] > 0.)
+              bins[b] = tracked[b] / volume[b];
           const auto centre = state.scene.rotation_centre();
           const auto radial = centre
                                 ? transport.species_means(
@@ -116,7 +122,9 @@ namespace grainflow
                                   std::numeric_limits<double>::quiet_NaN());
           state.summary.segregation.push_back(
             {state.time,
-             transport::segregation_index(bins, global_concentration),
+             transport::binned_segregation_index(tracked,
+                                                 volume,
+                                                 global_concentration),
              transport::degree_of_segregation(centres.first,
                                               centres.second,
                                               initial_centres.first,
@@ -150,12 +158,15 @@ namespace grainflow
           }
           const double tau_min = std::max(t.size() > 1 ? t[1] : 1., 1e-12);
           const double tau_max = 100. * state.time_stepping.end_time;
+          std::vector<std::pair<double, double>> series;
+          for (unsigned int k = 0; k < t.size(); ++k)
+            series.emplace_back(t[k], S[k]);
           summary.segregation_index_fit
-            = transport::fit_saturating_exponential(t,
-                                                    S,
-                                                    false,
-                                                    tau_min,
-                                                    tau_max);
+            = transport::fit_delayed_exponential(series,
+                                                 transport::early_mean_start,
+                                                 transport::early_mean_end,
+                                                 tau_min,
+                                                 tau_max);
           if (alpha_defined)
             summary.degree_of_segregation_fit
               = transport::fit_saturating_exponential(t,
@@ -229,14 +240,15 @@ namespace grainflow
               const auto &f = summary.segregation_index_fit;
               const auto &a = summary.degree_of_segregation_fit;
               out << "# fit, final value, amplitude, time scale [s], rms "
-                     "residual\n"
-                  << "S_f - S_o exp(-t/tau_c)," << f.final_value << ','
+                     "residual, delay [s], value before the delay (S: seed "
+                     "003 (4.2) with S_f - S_o the mean of S over 0.5-1 s)\n"
+                  << "S_f - S_o exp(-(t - t_d)/tau_c)," << f.final_value << ','
                   << f.amplitude << ',' << f.time_scale << ',' << f.residual
-                  << '\n';
+                  << ',' << f.delay << ',' << f.early_value << '\n';
               if (alpha_defined)
                 out << "alpha_f (1 - exp(-t/tau_s))," << a.final_value << ','
                     << a.amplitude << ',' << a.time_scale << ',' << a.residual
-                    << '\n';
+                    << ",0,0\n";
             });
         }
 
@@ -251,7 +263,7 @@ namespace grainflow
           pcout << "  segregation fit: S_f = "
                 << summary.segregation_index_fit.final_value
                 << ", tau_c = " << summary.segregation_index_fit.time_scale
-                << " s";
+                << " s, t_d = " << summary.segregation_index_fit.delay << " s";
           if (alpha_defined)
             pcout << "; alpha_f = "
                   << summary.degree_of_segregation_fit.final_value
