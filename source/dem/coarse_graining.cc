@@ -55,6 +55,18 @@ namespace grainflow
 
 
 
+    double
+    contact_share(const double ri, const double rj, const ContactSplit split)
+    {
+      // seed 003 (3.6), seed 002 (28), seed 001 (B3)
+      return split == ContactSplit::radius_ratio ? ri / (ri + rj)
+             : split == ContactSplit::volume_ratio
+               ? ri * ri * ri / (ri * ri * ri + rj * rj * rj)
+               : 0.5;
+    }
+
+
+
     std::vector<std::vector<Stress>>
     partial_contact_stress(const DemSystem   &system,
                            const Slabs       &slabs,
@@ -80,13 +92,8 @@ namespace grainflow
         const bool with_grain = i_mobile && j_mobile;
         double     share_i    = i_mobile ? 1. : 0.;
         if (with_grain)
-        {
-          const double ri = grains.radius[c.i], rj = grains.radius[c.j];
-          share_i = split == ContactSplit::radius_ratio ? ri / (ri + rj)
-                    : split == ContactSplit::volume_ratio
-                      ? ri * ri * ri / (ri * ri * ri + rj * rj * rj)
-                      : 0.5;
-        }
+          share_i
+            = contact_share(grains.radius[c.i], grains.radius[c.j], split);
         // the branch runs from `start` to `end` along the slab axis
         const double end   = grains.position[c.i][slabs.axis];
         const double start = end - c.branch[slabs.axis];

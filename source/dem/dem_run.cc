@@ -165,11 +165,10 @@ namespace grainflow
                                              / summary.time_step));
       double time = 0., window_start = 0.;
       summary.n_steps = 0;
-      // the chutes' samples read the contacts of the step before them (the
-      // drum's read the grains alone)
+      // the samples read the contacts of the step before them
       const auto sampled_next = [&]()
       {
-        return !drum && (summary.n_steps + 1) % sample_every == 0;
+        return (summary.n_steps + 1) % sample_every == 0;
       };
       // the steps from the averaging start on (the flow landed and
       // developing, in a chute that starts from its insertion), timed apart
@@ -190,7 +189,7 @@ namespace grainflow
           continue;
         if (drum)
         {
-          drum_observer->add_sample(grains, time);
+          drum_observer->add_sample(system, time);
           continue;
         }
         std::vector<double> row{time};

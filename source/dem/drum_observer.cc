@@ -115,7 +115,9 @@ namespace grainflow
 
     DrumObserver::DrumObserver(const DemParameters &parameters)
         : p(parameters)
-        , steady(drum_grid(parameters), parameters.species.size())
+        , steady(drum_grid(parameters),
+                 parameters.species.size(),
+                 parameters.contact_split)
         , window(steady)
         , sample(steady)
     {
@@ -124,8 +126,9 @@ namespace grainflow
 
 
     void
-    DrumObserver::add_sample(const Particles &grains, const double time)
+    DrumObserver::add_sample(const DemSystem &system, const double time)
     {
+      const Particles  &grains = system.particles();
       const SurfaceLine line
         = surface_line(grains, p.drum.radius, p.drum.surface_bins);
       const unsigned int  n_species = p.species.size();
@@ -162,7 +165,7 @@ namespace grainflow
       }
 
       sample.clear();
-      sample.add_sample(grains);
+      sample.add_sample(system);
       if (p.window > 0.)
       {
         window.add(sample);

@@ -54,6 +54,73 @@ TEST(GridAverage, SphereVolumeInColumnAddsUpAndMatchesQuadrature)
 
 
 
+TEST(GridAverage, PartialStressesSplitAlongTheBranchAndBetweenSpecies)
+{
+  // a small grain (species 1, r 1 mm) at x = -1 mm and a large one
+  // (species 0, r 1.5 mm) at x = 1.49 mm, both at z = 0.5 mm, pressed
+  // together along x: the branch from the small grain's centre to the large
+  // one's crosses the grid line x = 0, so the contact's F (x) l goes 1/2.49
+  // to the cell [-2, 0] mm and 1.49/2.49 to [0, 2] mm (the parts of its
+  // length), and in each the large grain takes r_0/(r_0 + r_1) of it (seed
+  // 003 (3.6)). Two samples with the pair moving as a block at u_1 and u_2
+  // along x: the kinetic stress about the time mean, summed over the cells,
+  // is rho V ((u_1 - u_2)/2)^2 per grain (seed 001 (B1)).
+  const Material glass{1e7, 0.22, 2500.};
+  const double   r0 = 1.5e-3, r1 = 1e-3;
+  DemSystem      system({{glass, r0}, {glass, r1}},
+                   glass,
+                   {0.9, 0.4, 0.9, 0.4},
+                   {},
+                   {0., 0., 0.});
+  auto          &grains = system.particles();
+  grains.add(1, r1, glass.density, {-1e-3, 0., 0.5e-3});
+  grains.add(0, r0, glass.density, {1.49e-3, 0., 0.5e-3});
+  const Grid2D grid{-4e-3, -4e-3, 2e-3, 4, 4, 1e-3};
+  GridAverage  average(grid, 2, ContactSplit::radius_ratio);
+  const double u1 = 0.3, u2 = 0.1;
+  double       tensor_xx = 0.;
+  for (const double u : {u1, u2})
+  {
+    for (unsigned int g = 0; g < 2; ++g)
+      grains.velocity[g] = {u, 0., 0.};
+    // a step short enough that the grains do not move at this precision
+    system.set_contact_recording(true);
+    system.step(1e-13);
+    ASSERT_EQ(system.contacts().size(), 1u);
+    const Contact &c = system.contacts()[0];
+    tensor_xx += c.force.x * c.branch.x;
+    average.add_sample(system);
+  }
+  ASSERT_GT(tensor_xx, 0.);
+  const GridProfiles p     = average.profiles();
+  const double       share = r0 / (r0 + r1);
+  // per sample and cell volume
+  const double       scale = tensor_xx / (2. * grid.cell_volume());
+  const unsigned int left = 1 + 4 * 2, right = 2 + 4 * 2;
+  EXPECT_NEAR(p.contact_xx[0][left], share / 2.49 * scale, 1e-9 * scale);
+  EXPECT_NEAR(p.contact_xx[1][left], (1. - share) / 2.49 * scale, 1e-9 * scale);
+  EXPECT_NEAR(p.contact_xx[0][right],
+              share * 1.49 / 2.49 * scale,
+              1e-9 * scale);
+  EXPECT_NEAR(p.contact_xx[1][right],
+              (1. - share) * 1.49 / 2.49 * scale,
+              1e-9 * scale);
+  double kinetic = 0., contact = 0.;
+  for (unsigned int cell = 0; cell < 16; ++cell)
+    for (unsigned int s = 0; s < 2; ++s)
+    {
+      kinetic += p.kinetic_xx[s][cell] * grid.cell_volume();
+      contact += p.contact_xx[s][cell] * grid.cell_volume();
+      EXPECT_NEAR(p.kinetic_zz[s][cell], 0., 1e-15);
+    }
+  EXPECT_NEAR(contact, tensor_xx / 2., 1e-9 * tensor_xx);
+  const double mass
+    = glass.density * 4. / 3. * pi * (r0 * r0 * r0 + r1 * r1 * r1);
+  const double expected = mass * 0.25 * (u1 - u2) * (u1 - u2);
+  EXPECT_NEAR(kinetic, expected, 1e-9 * expected);
+}
+
+
 TEST(VerticalChute, PlugFlowWhoseWallShearCarriesTheWeight)
 {
   // seed 001's chute, smaller: 12 x 8 mm, walls 24 mm apart, <f> = 0.6 of

@@ -61,6 +61,11 @@ namespace grainflow
     std::string
     contact_split_names();
 
+    /// the share of grain i (radius r_i) in its contact with grain j by
+    /// `split`; grain j takes the rest
+    double
+    contact_share(const double r_i, const double r_j, const ContactSplit split);
+
     /// the volume of a sphere (centre c, radius r along the axis) between
     /// the planes a and b normal to it
     double

@@ -2,6 +2,7 @@
 #define grainflow_dem_drum_observer_h
 
 #include <grainflow/dem/dem_parameters.h>
+#include <grainflow/dem/dem_system.h>
 #include <grainflow/dem/grid_average.h>
 #include <grainflow/transport/segregation_measures.h>
 
@@ -72,8 +73,9 @@ namespace grainflow
     public:
       explicit DrumObserver(const DemParameters &parameters);
 
+      /// the grains and the contacts the system recorded at its last step
       void
-      add_sample(const Particles &grains, const double time);
+      add_sample(const DemSystem &system, const double time);
       /// the last window's profiles, S(t) and its fit
       void
       finish();

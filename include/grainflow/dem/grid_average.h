@@ -1,6 +1,7 @@
 #ifndef grainflow_dem_grid_average_h
 #define grainflow_dem_grid_average_h
 
+#include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/particles.h>
 
 #include <grainflow/io/csv_table.h>
@@ -72,10 +73,19 @@ namespace grainflow
       /// per species: f_s, phi_s = f_s / f, velocity
       std::vector<std::vector<double>> species_fraction, concentration,
         species_velocity_x, species_velocity_z;
+      /// per species, the in-plane components of the partial contact stress
+      /// (a, b) = sum F_a l_b / V (seed 003 (3.4)-(3.7)) and of the kinetic
+      /// stress rho_s f_s <(v - v_bar)_a (v - v_bar)_b> about the cell's
+      /// time-averaged mixture velocity (seed 001 (B1)); positive in
+      /// compression
+      std::vector<std::vector<double>> contact_xx, contact_xz, contact_zx,
+        contact_zz, kinetic_xx, kinetic_xz, kinetic_zz;
       unsigned int n_samples = 0;
 
-      /// one value per cell: x, z, f, u_x, u_z, T, then f_s, phi_s, u_x_s,
-      /// u_z_s per species s
+      /// one value per cell: x, z, f, u_x, u_z, T, the mixture's stresses
+      /// sigma_c_xx, sigma_c_xz, sigma_c_zx, sigma_c_zz, sigma_k_xx,
+      /// sigma_k_xz, sigma_k_zz; then per species s f_s, phi_s, u_x_s,
+      /// u_z_s and the same stresses suffixed _s
       io::NamedColumns
       columns() const override;
     };
@@ -83,16 +93,27 @@ namespace grainflow
     /**
      * Sums over samples of the mobile grains' volume in each cell they reach
      * (sphere_volume_in_column), their volume-weighted velocity and squared
-     * speed, per species: the 2D coarse graining of the drum (seed
-     * 003 section 3: each grain counted by its part in the bin).
+     * speed, their mass-weighted velocity and its second moments, per
+     * species: the 2D coarse graining of the drum (seed 003 section 3: each
+     * grain counted by its part in the bin); and, from a system's recorded
+     * contacts, the partial contact stresses: each contact's F (x) l shared
+     * between the species by `split` (as partial_contact_stress) and among
+     * the cells by the part of its branch, projected on the grid's plane,
+     * in each (a contact with a wall belongs to the mobile grain).
      */
     class GridAverage
     {
     public:
-      GridAverage(const Grid2D &grid, const unsigned int n_species);
+      GridAverage(const Grid2D      &grid,
+                  const unsigned int n_species,
+                  const ContactSplit split = ContactSplit::radius_ratio);
 
+      /// the grains alone (no contact stress)
       void
       add_sample(const Particles &grains);
+      /// the grains and the contacts the system recorded at its last step
+      void
+      add_sample(const DemSystem &system);
       void
       add(const GridAverage &other);
       void
@@ -106,14 +127,52 @@ namespace grainflow
       profiles() const;
 
     private:
+      /// the sums kept per species and cell
+      enum Sum : unsigned int
+      {
+        V,
+        V_ux,
+        V_uz,
+        V_u2,
+        M,
+        M_ux,
+        M_uz,
+        M_uxux,
+        M_uxuz,
+        M_uzuz,
+        C_xx,
+        C_xz,
+        C_zx,
+        C_zz,
+        n_sums
+      };
       Grid2D       grid;
       unsigned int n_species;
+      ContactSplit split;
       unsigned int samples = 0;
-      /// [species][cell]
-      std::vector<std::vector<double>> volume, volume_ux, volume_uz,
-        volume_speed2;
+      /// [species][sum * n_cells + cell]
+      std::vector<std::vector<double>> sums;
       /// a grain's row of cells: their edges along x and its volumes there
       std::vector<double> edges, row;
+      /// the breakpoints of a branch along its length
+      std::vector<double> breaks;
+
+      double &
+      sum(const unsigned int species, const Sum which, const unsigned int cell)
+      {
+        return sums[species][which * grid.nx * grid.nz + cell];
+      }
+      double
+      sum(const unsigned int species,
+          const Sum          which,
+          const unsigned int cell) const
+      {
+        return sums[species][which * grid.nx * grid.nz + cell];
+      }
+      void
+      add_grains(const Particles &grains);
+      void
+      add_contacts(const DemSystem &system);
     };
   } // namespace dem
 } // namespace grainflow
