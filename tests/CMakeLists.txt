@@ -127,12 +127,17 @@ set_tests_properties(dem_M5 PROPERTIES LABELS slow)
 
 # Calibration of the closures from DEM (VALIDATION.md C1, C2).
 grainflow_gtest(calibration_tests calibration/test_closure_fits.cc
-  calibration/test_dem_to_closures.cc common/dem_case.cc)
-add_test(NAME calibration_C1 COMMAND calibration_tests --gtest_filter=C1.*)
+  calibration/test_dem_to_closures.cc calibration/test_drum_layer_profile.cc
+  common/dem_case.cc)
+add_test(NAME calibration_C1 COMMAND calibration_tests
+  --gtest_filter=C1.*:DrumLayerProfile.*)
 set_tests_properties(calibration_C1 PROPERTIES LABELS unit)
 add_test(NAME calibration_dem_to_closures
-  COMMAND calibration_tests --gtest_filter=DemToClosures.*)
+  COMMAND calibration_tests --gtest_filter=DemToClosures.Three*)
 set_tests_properties(calibration_dem_to_closures PROPERTIES LABELS regression)
+add_test(NAME calibration_drum_smoke
+  COMMAND calibration_tests --gtest_filter=DemToClosures.StoredDrum*)
+set_tests_properties(calibration_drum_smoke PROPERTIES LABELS unit)
 
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc

@@ -1,4 +1,5 @@
 #include <grainflow/calibration/calibration.h>
+#include <grainflow/calibration/layer_profile.h>
 #include <grainflow/core/input_error.h>
 #include <grainflow/dem/dem_parameters.h>
 #include <grainflow/io/atomic_file.h>
@@ -177,42 +178,18 @@ namespace grainflow
           throw InputError(runs_entry,
                            file + ": entry '" + e.entry + "': " + e.what());
         }
-        // the fits read the balance of an inclined chute (mu = tan theta)
-        require_input(run.parameters.scene == dem::DemScene::inclined_chute,
+        // the fits read layers that flow down a free surface
+        require_input(run.parameters.scene == dem::DemScene::inclined_chute
+                        || run.parameters.scene == dem::DemScene::rotating_drum,
                       runs_entry,
                       directory + " is a "
                         + dem::scene_name(run.parameters.scene)
-                        + " run: the fits read inclined chutes");
+                        + " run: the fits read inclined chutes and rotating "
+                          "drums");
         return run;
       }
 
-      /// One profile across the slabs with what the fits need, in the
-      /// columns of SlabProfiles::csv_header
-      struct Profile
-      {
-        std::vector<double> z, f, u, sigma_xz, sigma_zz, sigma_k;
-        std::vector<double> phi, psi_k, psi_c, flux; // tracked species
-        std::vector<double> d_mix, rho_mix;
-        /// the material densities of the tracked species and of the other
-        /// one (binary mixtures)
-        double rho_tracked = 0., rho_other = 0.;
-        /// the dense bed less the excluded depth at its ends
-        std::vector<unsigned int> bulk;
-
-        double
-        h() const
-        {
-          return z[1] - z[0];
-        }
-        /// d/dz of `v` at slab k: central inside, one-sided at the ends
-        double
-        derivative(const std::vector<double> &v, const unsigned int k) const
-        {
-          const unsigned int a = k > 0 ? k - 1 : k,
-                             b = std::min<unsigned int>(k + 1, z.size() - 1);
-          return (v[b] - v[a]) / (z[b] - z[a]);
-        }
-      };
+      using Profile = LayerProfile;
 
       double
       largest_diameter(const Run &run)
@@ -254,6 +231,17 @@ namespace grainflow
                 && profile.z[best_begin + best_length - 1] - profile.z[k]
                      >= margin)
               profile.bulk.push_back(k);
+        // a drum's dense bed reaches the wall: keep its flowing layer, from
+        // the top down to where the velocity along the surface changes sign
+        // (the bed below turns with the drum; seed 003 section 4.1)
+        if (profile.flowing_layer_only && !profile.bulk.empty())
+        {
+          const double top = profile.u[profile.bulk.back()];
+          auto         k   = profile.bulk.end();
+          while (k != profile.bulk.begin() && profile.u[*(k - 1)] * top > 0.)
+            --k;
+          profile.bulk.erase(profile.bulk.begin(), k);
+        }
       }
 
       /// the slab-by-slab mean of profiles on the same slabs
@@ -323,11 +311,104 @@ namespace grainflow
             profile.rho_mix[k] += phi[k] * species[s].material.density;
           }
         }
+        profile.gravity_normal
+          = -run.parameters.gravity * std::cos(run.parameters.angle);
         profile.rho_tracked = species[p.tracked_species].material.density;
         profile.rho_other
           = species[species.size() - 1 - p.tracked_species].material.density;
         select_bulk(profile, p, largest_diameter(run));
         return profile;
+      }
+
+      /// A run's steady profile and its time windows (mid time, profile),
+      /// each with its bulk selected
+      struct RunProfiles
+      {
+        Profile                                 steady;
+        std::vector<std::pair<double, Profile>> windows;
+      };
+
+      RunProfiles
+      run_profiles(const Run &run, const CalibrationParameters &p)
+      {
+        RunProfiles out;
+        const auto &parameters = run.parameters;
+        if (parameters.scene != dem::DemScene::rotating_drum)
+        {
+          const io::CsvTable steady(run.directory + "/dem_profiles.csv",
+                                    runs_entry);
+          out.steady = read_profile(steady, 0, steady.n_rows(), run, p);
+          const io::CsvTable windows(run.directory + "/dem_windows.csv",
+                                     runs_entry);
+          const auto        &t = windows.column("t");
+          for (unsigned int begin = 0; begin < windows.n_rows();)
+          {
+            unsigned int end = begin;
+            while (end < windows.n_rows() && t[end] == t[begin])
+              ++end;
+            out.windows.emplace_back(t[begin],
+                                     read_profile(windows, begin, end, run, p));
+            begin = end;
+          }
+          return out;
+        }
+        // a drum: its grid binned across the flowing layer about each
+        // period's mean surface line
+        const io::CsvTable drum(run.directory + "/dem_drum.csv", runs_entry);
+        const auto         profile = [&](const io::CsvTable &grid,
+                                 const unsigned int  begin,
+                                 const unsigned int  end,
+                                 const double        start,
+                                 const double        stop)
+        {
+          Profile layer            = drum_layer_profile(grid,
+                                             begin,
+                                             end,
+                                             drum,
+                                             start,
+                                             stop,
+                                             parameters,
+                                             p.tracked_species);
+          layer.flowing_layer_only = true;
+          select_bulk(layer, p, largest_diameter(run));
+          return layer;
+        };
+        const io::CsvTable steady(run.directory + "/dem_grid.csv", runs_entry);
+        out.steady = profile(steady,
+                             0,
+                             steady.n_rows(),
+                             parameters.averaging_start,
+                             parameters.end_time);
+        const io::CsvTable windows(run.directory + "/dem_grid_windows.csv",
+                                   runs_entry);
+        const auto        &t    = windows.column("t");
+        const double       half = 0.5 * parameters.window;
+        for (unsigned int begin = 0; begin < windows.n_rows();)
+        {
+          unsigned int end = begin;
+          while (end < windows.n_rows() && t[end] == t[begin])
+            ++end;
+          out.windows.emplace_back(
+            t[begin],
+            profile(windows, begin, end, t[begin] - half, t[begin] + half));
+          begin = end;
+        }
+        return out;
+      }
+
+      /// what makes runs replicates of one case (all but the random seed and
+      /// the output): their slabs or bins are the same places
+      std::string
+      case_signature(const dem::DemParameters &d)
+      {
+        std::ostringstream key;
+        key << std::setprecision(12) << dem::scene_name(d.scene) << ' '
+            << d.angle << ' ' << d.drum.radius << ' ' << d.drum.fill_fraction
+            << ' ' << d.drum.angular_velocity << ' ' << d.depth;
+        for (const auto &species : d.species)
+          key << ' ' << species.diameter << ' ' << species.volume_fraction
+              << ' ' << species.material.density;
+        return key.str();
       }
 
       /// a bulk slab of an early window or of the late mean: what the S3
@@ -343,17 +424,9 @@ namespace grainflow
         double rho_mix, rho_tracked, rho_other;
       };
 
-      /// the gravity component across the bed
-      double
-      normal_gravity(const dem::DemParameters &p)
-      {
-        return -p.gravity * std::cos(p.angle);
-      }
-
       FluxDatum
       flux_datum(const Profile     &w,
                  const unsigned int k,
-                 const Run         &run,
                  const bool         late,
                  const unsigned int window,
                  const unsigned int place)
@@ -364,7 +437,7 @@ namespace grainflow
                 w.phi[k],
                 w.derivative(w.phi, k),
                 w.derivative(w.sigma_k, k) / (w.f[k] * w.rho_mix[k]),
-                normal_gravity(run.parameters),
+                w.gravity_normal,
                 w.flux[k],
                 w.rho_mix[k],
                 w.rho_tracked,
@@ -527,16 +600,20 @@ namespace grainflow
 
       Samples mu, f, local, geometric, psi_k, psi_c, msd;
       /// a bulk slab of a time window: what the S3 flux depends on
-      std::vector<FluxDatum> flux_data;
-      double                 f_sum     = 0.;
-      unsigned int           n_windows = 0;
-      for (unsigned int r = 0; r < runs.size(); ++r)
+      std::vector<FluxDatum>              flux_data;
+      double                              f_sum     = 0.;
+      unsigned int                        n_windows = 0;
+      std::map<std::string, unsigned int> cases;
+      for (const Run &run : runs)
       {
-        const Run &run = runs[r];
-        // a place is a slab of one run
+        // a place is a slab (or drum bin) of one case: its replicates with
+        // other random seeds measure the same place
+        const unsigned int case_index
+          = cases.emplace(case_signature(run.parameters), cases.size())
+              .first->second;
         const auto place = [&](const unsigned int k)
         {
-          return r * 100000 + k;
+          return case_index * 100000 + k;
         };
         require_input(p.tracked_species < run.parameters.species.size(),
                       "Calibration/Tracked species",
@@ -551,12 +628,10 @@ namespace grainflow
             psi_c.add(profile.phi[k], profile.psi_c[k]);
           }
         };
+        const RunProfiles profiles = run_profiles(run, p);
 
         // the steady profiles: rheology and kinetic stress
-        const io::CsvTable steady(run.directory + "/dem_profiles.csv",
-                                  runs_entry);
-        const Profile      profile
-          = read_profile(steady, 0, steady.n_rows(), run, p);
+        const Profile      &profile = profiles.steady;
         std::vector<double> shear_rate(profile.z.size()),
           integral(profile.z.size());
         double sum = 0.;
@@ -586,25 +661,16 @@ namespace grainflow
         partitions(profile);
 
         // the time windows: partitions and the segregation flux (S3)
-        const io::CsvTable   windows(run.directory + "/dem_windows.csv",
-                                   runs_entry);
-        const auto          &t = windows.column("t");
         std::vector<Profile> late_windows;
-        for (unsigned int begin = 0; begin < windows.n_rows();)
+        for (const auto &[t, w] : profiles.windows)
         {
-          unsigned int end = begin;
-          while (end < windows.n_rows() && t[end] == t[begin])
-            ++end;
-          const Profile w = read_profile(windows, begin, end, run, p);
           partitions(w);
-          if (t[begin] >= p.early_time_start && t[begin] <= p.early_time_end)
+          if (t >= p.early_time_start && t <= p.early_time_end)
             for (const unsigned int k : w.bulk)
-              flux_data.push_back(
-                flux_datum(w, k, run, false, n_windows, place(k)));
+              flux_data.push_back(flux_datum(w, k, false, n_windows, place(k)));
           ++n_windows;
-          if (t[begin] >= p.late_time_start)
+          if (t >= p.late_time_start)
             late_windows.push_back(w);
-          begin = end;
         }
         // the late-time balance on the mean of the late windows: the
         // gradients of single windows are noise
@@ -612,12 +678,13 @@ namespace grainflow
         {
           const Profile mean = average(late_windows, p, largest_diameter(run));
           for (const unsigned int k : mean.bulk)
-            flux_data.push_back(
-              flux_datum(mean, k, run, true, n_windows, place(k)));
+            flux_data.push_back(flux_datum(mean, k, true, n_windows, place(k)));
           ++n_windows;
         }
 
-        // the mean-square displacement past the ballistic start
+        // the mean-square displacement past the ballistic start (the chutes)
+        if (run.parameters.scene == dem::DemScene::rotating_drum)
+          continue;
         const io::CsvTable displacement(run.directory + "/dem_msd.csv",
                                         runs_entry);
         const auto        &lag     = displacement.column("lag");

@@ -115,3 +115,37 @@ TEST(DemToClosures, ThreeChutesCalibrateTheContinuum)
   run.leave_subsection();
   run.leave_subsection();
 }
+
+
+
+TEST(DemToClosures, StoredDrumRunSmoke)
+{
+  // a smoke test of calibrating on a drum run: the stored first 1.5 s of
+  // seed 003's drum (tests/data/dem_drum_short, scripts/make_test_dem_drum.py)
+  // read across its flowing layer; the early windows 0.25-0.75 s give c_D,
+  // the late ones d. What holds from the start, as in the chutes: the large
+  // grains carry less kinetic stress than their share (seed 003 section 5,
+  // figure 5: b_k < 0), by more than 5 standard errors; and the flowing
+  // layer holds enough dense bins to fit.
+  dealii::ParameterHandler prm;
+  calibration::CalibrationParameters::declare_parameters(prm);
+  prm.enter_subsection("Calibration");
+  prm.set("DEM runs",
+          std::string(GRAINFLOW_SOURCE_DIR) + "/tests/data/dem_drum_short");
+  // seed 003's flowing layer starts where the density plateaus
+  prm.set("Excluded depth", "0.5");
+  prm.set("Early-time start", "0.25");
+  prm.set("Early-time end", "0.75");
+  prm.set("Late-time start", "1");
+  prm.set("Output file",
+          std::string(GRAINFLOW_TEST_OUTPUT) + "/drum_closures/closures.prm");
+  prm.leave_subsection();
+  const auto result = calibration::calibrate(
+    calibration::CalibrationParameters::parse_parameters(prm),
+    true);
+  const auto &b_k = result.constant("b_k");
+  EXPECT_LT(b_k.value, -5. * b_k.uncertainty);
+  EXPECT_GE(b_k.n_data, 10u);
+  const auto &c_D = result.constant("c_D");
+  EXPECT_GE(c_D.n_data, 4u);
+}
