@@ -8,7 +8,7 @@ continues where the last one stopped.
   scripts/study_drum_loop.py dem --cases cal_5050,pred_7525 --seeds 1,2,3
   scripts/study_drum_loop.py list
 
-A run already stored is skipped. Each run is one `grainflow dem` of
+A run already stored is skipped; dem_drum.csv is kept every 10 ms. Each run is one `grainflow dem` of
 prm/dem_rotating_drum.prm with the case's entries overridden; `--exe` runs a
 copy of the binary (so that a rebuild does not change it under a running
 study) and `--threads` its thread count.
@@ -50,6 +50,20 @@ KEEP = [("dem_parameters.prm", False), ("dem_drum.csv", True),
         ("dem_initial.csv", True), ("log.txt", False)]
 
 
+# dem_drum.csv has a row per 1 ms sample; every 10th is kept (10 ms)
+DRUM_STRIDE = 10
+
+
+def thin(path, stride):
+    """Keep the comment and header lines of a CSV and every stride-th data
+    row (the first included)."""
+    lines = open(path).read().splitlines()
+    head = [l for l in lines if l.startswith("#")]
+    rest = [l for l in lines if not l.startswith("#")]
+    kept = rest[:1] + rest[1::stride]
+    open(path, "w").write("\n".join(head + kept) + "\n")
+
+
 def stored(case, seed):
     return os.path.join(DATA, f"{case}_s{seed}")
 
@@ -76,6 +90,7 @@ def run_dem(case, seed, exe, threads):
     staging = target + ".partial"
     shutil.rmtree(staging, ignore_errors=True)
     os.makedirs(staging)
+    thin(os.path.join(out, "dem_drum.csv"), DRUM_STRIDE)
     for name, compress in KEEP:
         source = os.path.join(out, name)
         if compress:
