@@ -24,6 +24,9 @@ def main():
     parser.add_argument("--averaging-start", default="2")
     parser.add_argument("--output", default="output/calibration")
     parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--exe", default=EXE,
+                        help="a copy of the binary (a rebuild then does not "
+                             "change it under the runs)")
     parser.add_argument("--calibration", action="append", default=[],
                         help="ENTRY=VALUE of the Calibration section")
     args = parser.parse_args()
@@ -44,7 +47,7 @@ def main():
         runs.append((path, directory))
 
     def dem(run):
-        log = subprocess.run([EXE, "dem", run[0]], capture_output=True,
+        log = subprocess.run([args.exe, "dem", run[0]], capture_output=True,
                              text=True)
         print(log.stdout + log.stderr, flush=True)
         return log.returncode
@@ -61,7 +64,7 @@ def main():
         text += block("Calibration/" + entry, value)
     path = os.path.join(output, "calibrate.prm")
     open(path, "w").write(text)
-    sys.exit(subprocess.run([EXE, "calibrate", path]).returncode)
+    sys.exit(subprocess.run([args.exe, "calibrate", path]).returncode)
 
 
 if __name__ == "__main__":
