@@ -86,6 +86,28 @@ namespace grainflow
                         "'errors in variables' (Deming, the noise ratio "
                         "from the scatter over the windows). All three are "
                         "reported.");
+      prm.enter_subsection("Drums");
+      prm.declare_entry("Excluded depth",
+                        "0.5",
+                        Double(0.),
+                        "The drums' bins within this many of the largest "
+                        "diameters of the top of the dense bed are left out "
+                        "(seed 003: the flowing layer starts where the "
+                        "density plateaus); the bulk ends at the flowing "
+                        "layer's bottom.");
+      prm.declare_entry("Early-time start",
+                        "0.5",
+                        Double(0.),
+                        "Drum windows whose mid time is from this [s] to "
+                        "the early-time end give c_D (seed 003 section 6.1: "
+                        "t = 0.5-1 s).");
+      prm.declare_entry("Early-time end", "1", Double(0.), "See above [s].");
+      prm.declare_entry("Late-time start",
+                        "15",
+                        Double(0.),
+                        "Drum windows whose mid time is after this [s] give "
+                        "d (seed 003 section 6.2: the end of the run).");
+      prm.leave_subsection();
       prm.declare_entry("Output file",
                         "output/closures.prm",
                         dealii::Patterns::FileName(),
@@ -104,24 +126,39 @@ namespace grainflow
       p.runs = dealii::Utilities::split_string_list(prm.get("DEM runs"));
       p.tracked_species         = prm.get_integer("Tracked species");
       p.minimum_solids_fraction = prm.get_double("Minimum solids fraction");
-      p.excluded_depth          = prm.get_double("Excluded depth");
-      p.early_time_start        = prm.get_double("Early-time start");
-      p.early_time_end          = prm.get_double("Early-time end");
-      p.late_time_start         = prm.get_double("Late-time start");
-      p.msd_fit_start           = prm.get_double("MSD fit start");
-      p.output_file             = prm.get("Output file");
+      const auto selection      = [&]
+      {
+        return CalibrationParameters::Selection{
+          prm.get_double("Excluded depth"),
+          prm.get_double("Early-time start"),
+          prm.get_double("Early-time end"),
+          prm.get_double("Late-time start")};
+      };
+      p.chutes = selection();
+      prm.enter_subsection("Drums");
+      p.drums = selection();
+      prm.leave_subsection();
+      p.msd_fit_start = prm.get_double("MSD fit start");
+      p.output_file   = prm.get("Output file");
       p.drag_estimator
         = proportional_estimator_from_name(prm.get("Drag estimator"));
       prm.leave_subsection();
       require_input(!p.runs.empty(),
                     "Calibration/DEM runs",
                     "name at least one DEM output directory");
-      require_input(p.early_time_start < p.early_time_end,
-                    "Calibration/Early-time start",
-                    "the early times must start before they end");
-      require_input(p.early_time_end <= p.late_time_start,
-                    "Calibration/Early-time end",
-                    "the early times must end before the late ones start");
+      for (const auto &[section, s] :
+           {std::pair<std::string, const CalibrationParameters::Selection *>(
+              "Calibration/",
+              &p.chutes),
+            {"Calibration/Drums/", &p.drums}})
+      {
+        require_input(s->early_time_start < s->early_time_end,
+                      section + "Early-time start",
+                      "the early times must start before they end");
+        require_input(s->early_time_end <= s->late_time_start,
+                      section + "Early-time end",
+                      "the early times must end before the late ones start");
+      }
       return p;
     }
 
@@ -222,7 +259,9 @@ namespace grainflow
           }
           k = l + 1;
         }
-        const double margin = p.excluded_depth * largest;
+        const double margin
+          = (profile.flowing_layer_only ? p.drums : p.chutes).excluded_depth
+            * largest;
         if (best_length > 2)
           for (unsigned int k = best_begin + 1;
                k + 1 < best_begin + best_length;
@@ -629,6 +668,9 @@ namespace grainflow
           }
         };
         const RunProfiles profiles = run_profiles(run, p);
+        const auto &times = run.parameters.scene == dem::DemScene::rotating_drum
+                              ? p.drums
+                              : p.chutes;
 
         // the steady profiles: rheology and kinetic stress
         const Profile      &profile = profiles.steady;
@@ -665,11 +707,11 @@ namespace grainflow
         for (const auto &[t, w] : profiles.windows)
         {
           partitions(w);
-          if (t >= p.early_time_start && t <= p.early_time_end)
+          if (t >= times.early_time_start && t <= times.early_time_end)
             for (const unsigned int k : w.bulk)
               flux_data.push_back(flux_datum(w, k, false, n_windows, place(k)));
           ++n_windows;
-          if (t >= p.late_time_start)
+          if (t >= times.late_time_start)
             late_windows.push_back(w);
         }
         // the late-time balance on the mean of the late windows: the

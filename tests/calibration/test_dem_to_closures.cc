@@ -132,11 +132,11 @@ TEST(DemToClosures, StoredDrumRunSmoke)
   prm.enter_subsection("Calibration");
   prm.set("DEM runs",
           std::string(GRAINFLOW_SOURCE_DIR) + "/tests/data/dem_drum_short");
-  // seed 003's flowing layer starts where the density plateaus
-  prm.set("Excluded depth", "0.5");
+  prm.enter_subsection("Drums");
   prm.set("Early-time start", "0.25");
   prm.set("Early-time end", "0.75");
   prm.set("Late-time start", "1");
+  prm.leave_subsection();
   prm.set("Output file",
           std::string(GRAINFLOW_TEST_OUTPUT) + "/drum_closures/closures.prm");
   prm.leave_subsection();

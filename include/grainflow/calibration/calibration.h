@@ -22,12 +22,19 @@ namespace grainflow
       std::vector<std::string> runs;
       unsigned int             tracked_species;
       double                   minimum_solids_fraction;
-      double                   excluded_depth; ///< in largest diameters
-      double                   early_time_start, early_time_end;
-      double                   late_time_start;
-      double                   msd_fit_start; ///< fraction of the longest lag
-      ProportionalEstimator    drag_estimator;
-      std::string              output_file;
+      /// how a kind of run's profiles are read: the bulk and the windows
+      struct Selection
+      {
+        double excluded_depth; ///< in largest diameters
+        double early_time_start, early_time_end;
+        double late_time_start;
+      };
+      /// the chutes' (the section's top level) and the drums' (its
+      /// subsection Drums)
+      Selection             chutes, drums;
+      double                msd_fit_start; ///< fraction of the longest lag
+      ProportionalEstimator drag_estimator;
+      std::string           output_file;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
