@@ -6,6 +6,7 @@ the calibration and the report read, gzipped) so that a later session
 continues where the last one stopped.
 
   scripts/study_drum_loop.py dem --cases cal_5050,pred_7525 --seeds 1,2,3
+  scripts/study_drum_loop.py continuum --cases pred_7525 --closures C.prm
   scripts/study_drum_loop.py list
 
 A run already stored is skipped; dem_drum.csv is kept every 10 ms. Each run is one `grainflow dem` of
@@ -43,6 +44,28 @@ CASES = {
     "pred_5050_24rpm": {"DEM/Drum/Rotation rate": "24"},
     "pred_5050_fill035": {"DEM/Drum/Fill fraction": "0.35"},
 }
+# the continuum's drums: prm/drum_size_segregation_full.prm (the full mode,
+# D2) with the case's mixture, rate, fill and end time, and the calibrated
+# closures included last (they override the prm's constants)
+CONTINUUM_BASE = "prm/drum_size_segregation_full.prm"
+CONTINUUM = {
+    "cal_5050": {"Time stepping/End time": "20"},
+    "cal_1090_dense": {"Mixture/Initial concentrations": "0.1, 0.9",
+                       "Mixture/Particle densities": DENSE + ", 2500",
+                       "Time stepping/End time": "20"},
+    "pred_7525": {"Mixture/Initial concentrations": "0.75, 0.25",
+                  "Time stepping/End time": "20"},
+    "pred_5050_8rpm": {"Scene/Rotating drum/Rotation rate": "8",
+                       "Time stepping/End time": "30"},
+    "pred_5050_24rpm": {"Scene/Rotating drum/Rotation rate": "24",
+                        "Time stepping/End time": "20"},
+    "pred_5050_fill035": {"Scene/Rotating drum/Fill fraction": "0.35",
+                          "Time stepping/End time": "20"},
+}
+CONTINUUM_DATA = os.path.join(ROOT, "data", "drum_loop_continuum")
+CONTINUUM_KEEP = ["segregation.csv", "segregation_fit.csv", "drum_flow.csv",
+                  "surface_profile.csv", "surface_shape.csv", "log.txt"]
+
 # what a stored run keeps (gzipped where marked)
 KEEP = [("dem_parameters.prm", False), ("dem_drum.csv", True),
         ("dem_grid.csv", True), ("dem_grid_windows.csv", True),
@@ -104,9 +127,52 @@ def run_dem(case, seed, exe, threads):
     print(f"{case} seed {seed}: {wall:.0f} s -> {target}", flush=True)
 
 
+def run_continuum(case, closures, exe, ranks, end_time=None):
+    """`grainflow run` of the case's continuum drum with `closures`
+    included; the small outputs and the log stored in
+    data/drum_loop_continuum/CASE (its closures file beside them)."""
+    out = tempfile.mkdtemp(prefix=f"continuum-{case}-")
+    text = open(os.path.join(ROOT, CONTINUUM_BASE)).read()
+    for path, value in CONTINUUM[case].items():
+        text += block(path, value)
+    if end_time:
+        text += block("Time stepping/End time", end_time)
+    text += block("Output/Directory", out)
+    text += block("Output/VTU", "false")
+    text += f"include {os.path.abspath(closures)}\n"
+    prm = os.path.join(out, "case.prm")
+    open(prm, "w").write(text)
+    mpi = (["mpirun", "--allow-run-as-root", "--oversubscribe", "-np",
+            str(ranks)] if ranks > 1 else [])
+    start = time.time()
+    log = subprocess.run(mpi + [exe, "run", prm], capture_output=True,
+                         text=True)
+    wall = time.time() - start
+    open(os.path.join(out, "log.txt"), "w").write(
+        log.stdout + log.stderr + f"# wall {wall:.0f} s, {ranks} ranks\n")
+    if log.returncode != 0:
+        sys.exit(f"continuum {case} failed:\n{log.stdout}{log.stderr}")
+    target = os.path.join(CONTINUUM_DATA, case)
+    staging = target + ".partial"
+    shutil.rmtree(staging, ignore_errors=True)
+    os.makedirs(staging)
+    for name in CONTINUUM_KEEP:
+        shutil.copy(os.path.join(out, name), staging)
+    shutil.copy(prm, os.path.join(staging, "case.prm"))
+    shutil.copy(closures, os.path.join(staging, "closures.prm"))
+    shutil.rmtree(target, ignore_errors=True)
+    os.replace(staging, target)
+    shutil.rmtree(out)
+    print(f"continuum {case}: {wall:.0f} s -> {target}", flush=True)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("stage", choices=["dem", "list"])
+    parser.add_argument("stage", choices=["dem", "continuum", "list"])
+    parser.add_argument("--closures",
+                        help="the closures .prm the continuum includes")
+    parser.add_argument("--ranks", type=int, default=1)
+    parser.add_argument("--end-time", help="the continuum's, for a trial")
     parser.add_argument("--cases", default=",".join(CASES))
     parser.add_argument("--seeds", default="1,2,3")
     parser.add_argument("--exe", default=EXE)
@@ -116,6 +182,13 @@ def main():
     for case in cases:
         if case not in CASES:
             sys.exit(f"unknown case {case}; the cases: {', '.join(CASES)}")
+    if args.stage == "continuum":
+        if not args.closures:
+            sys.exit("the continuum stage needs --closures FILE")
+        for case in cases:
+            run_continuum(case, args.closures, args.exe, args.ranks,
+                          args.end_time)
+        return
     for seed in args.seeds.split(","):
         for case in cases:
             done = os.path.isdir(stored(case, seed))
