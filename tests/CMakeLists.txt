@@ -113,9 +113,11 @@ endforeach()
 
 # DEM reference module (VALIDATION.md M1-M6).
 grainflow_gtest(dem_tests dem/test_dem_contact.cc dem/test_dem_coarse_graining.cc
-  dem/test_dem_chute.cc dem/test_dem_scenes.cc common/dem_case.cc)
-foreach(_case M1 M2 M3 M4 M6 CellList PartialStress MeanSquareDisplacement Threads NeighbourSkin SpatialSort
-    GridAverage VerticalChute Drum)
+  dem/test_dem_chute.cc dem/test_dem_scenes.cc dem/test_dump_reader.cc
+  common/dem_case.cc)
+foreach(_case M1 M2 M3 M4 M6 CellList PartialStress KineticStress
+    MeanSquareDisplacement Threads NeighbourSkin SpatialSort
+    GridAverage VerticalChute Drum DumpReader)
   add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
   set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
 endforeach()
