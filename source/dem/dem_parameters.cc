@@ -192,6 +192,27 @@ namespace grainflow
                         "partners lie near it in memory (doc/dem.md: what "
                         "it gains, on one thread and on two).");
       prm.leave_subsection();
+      prm.enter_subsection("Dumps");
+      prm.declare_entry("Grains",
+                        "",
+                        dealii::Patterns::Anything(),
+                        "A LAMMPS/LIGGGHTS `dump custom` of id type radius x "
+                        "y z vx vy vz (sorted by id): given with Contacts, "
+                        "`grainflow dem` samples these states instead of "
+                        "stepping its own scene (the scene's parameters "
+                        "still describe the box, the species and gravity; "
+                        "type t is species t - 1, a higher type frozen).");
+      prm.declare_entry("Contacts",
+                        "",
+                        dealii::Patterns::Anything(),
+                        "The `dump local` of compute pair/gran/local pos id "
+                        "force written at the same steps as Grains.");
+      prm.declare_entry("Time step",
+                        "0",
+                        Double(0.),
+                        "The dumping code's time step [s]: a frame's time is "
+                        "its timestep times this.");
+      prm.leave_subsection();
       prm.enter_subsection("Output");
       prm.declare_entry("Directory",
                         "output/dem",
@@ -379,6 +400,17 @@ namespace grainflow
                     "DEM/Time stepping/Averaging start",
                     "the averaging must start at least 1 ms (one sample) "
                     "before the end time");
+      prm.enter_subsection("Dumps");
+      p.grains_dump    = prm.get("Grains");
+      p.contacts_dump  = prm.get("Contacts");
+      p.dump_time_step = prm.get_double("Time step");
+      prm.leave_subsection();
+      require_input(p.grains_dump.empty() == p.contacts_dump.empty(),
+                    "DEM/Dumps/Contacts",
+                    "the grains' and the contacts' dumps go together");
+      require_input(p.grains_dump.empty() || p.dump_time_step > 0.,
+                    "DEM/Dumps/Time step",
+                    "the dumps need the time step they count steps in");
       prm.enter_subsection("Output");
       p.directory       = prm.get("Directory");
       p.slabs           = prm.get_integer("Slabs");

@@ -1,5 +1,7 @@
+#include <grainflow/core/input_error.h>
 #include <grainflow/dem/coarse_graining.h>
 #include <grainflow/dem/dem_run.h>
+#include <grainflow/dem/dump_reader.h>
 #include <grainflow/dem/hdf5_output.h>
 #include <grainflow/dem/scenes.h>
 #include <grainflow/io/atomic_file.h>
@@ -149,6 +151,32 @@ namespace grainflow
                                  sample_interval,
                                  n_species);
 
+      // another code's states to sample instead of stepping (DumpReader)
+      std::optional<DumpReader> dumps;
+      DumpFrame                 frame;
+      if (!p.grains_dump.empty())
+      {
+        std::vector<double> densities;
+        for (const auto &s : p.species)
+          densities.push_back(s.material.density);
+        // the frozen grains' (their mass counts in no average)
+        densities.push_back(p.species.front().material.density);
+        dumps.emplace(p.grains_dump,
+                      p.contacts_dump,
+                      n_species,
+                      densities,
+                      "DEM/Dumps/Grains");
+        require_input(dumps->next(frame),
+                      "DEM/Dumps/Grains",
+                      p.grains_dump + " holds no frame");
+        system.load_sampled_state(frame.grains, frame.contacts);
+        summary.n_grains = grains.size();
+        if (verbose)
+          std::cout << "  sampling the dumps " << p.grains_dump << " and "
+                    << p.contacts_dump << " (" << grains.size()
+                    << " grains), not stepping the scene" << std::endl;
+      }
+
       io::create_directories(p.directory);
       io::write_atomically(p.directory + "/dem_parameters.prm",
                            [&](std::ostream &out)
@@ -174,18 +202,42 @@ namespace grainflow
       // developing, in a chute that starts from its insertion), timed apart
       std::optional<std::chrono::steady_clock::time_point> averaging_start;
       unsigned int                                         steps_before = 0;
-      while (time < p.end_time * (1. - 1e-12))
+      // the next state to sample: a step of the scene, or the next frame
+      // of another code's dumps (each frame a sample); false at the end
+      bool       first_frame = true;
+      const auto advance     = [&]()
+      {
+        if (dumps)
+        {
+          if (!first_frame)
+          {
+            if (!dumps->next(frame))
+              return false;
+            system.load_sampled_state(frame.grains, std::move(frame.contacts));
+          }
+          first_frame = false;
+          time        = frame.timestep * p.dump_time_step;
+          ++summary.n_steps;
+          return true;
+        }
+        if (!(time < p.end_time * (1. - 1e-12)))
+          return false;
+        system.set_contact_recording(sampled_next());
+        system.step(summary.time_step);
+        time += summary.time_step;
+        ++summary.n_steps;
+        return true;
+      };
+      while (true)
       {
         if (!averaging_start && time >= p.averaging_start * (1. - 1e-12))
         {
           averaging_start = std::chrono::steady_clock::now();
           steps_before    = summary.n_steps;
         }
-        system.set_contact_recording(sampled_next());
-        system.step(summary.time_step);
-        time += summary.time_step;
-        ++summary.n_steps;
-        if (summary.n_steps % sample_every != 0)
+        if (!advance())
+          break;
+        if (!dumps && summary.n_steps % sample_every != 0)
           continue;
         if (drum)
         {

@@ -749,6 +749,15 @@ namespace grainflow
       return open_contacts;
     }
 
+    void
+    DemSystem::load_sampled_state(const Particles     &state,
+                                  std::vector<Contact> sampled)
+    {
+      grains         = state;
+      open_contacts  = std::move(sampled);
+      forces_current = false;
+    }
+
     const PeriodicBox &
     DemSystem::periodic_box() const
     {

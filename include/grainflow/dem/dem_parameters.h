@@ -93,6 +93,10 @@ namespace grainflow
       /// the grains stored in the list's cell order at each build
       bool        spatial_sort = true;
       std::string directory;
+      /// another code's dumps to sample instead of stepping (DumpReader),
+      /// and its time step
+      std::string grains_dump, contacts_dump;
+      double      dump_time_step = 0.;
       /// the whole parameter file as parsed, written next to the output
       /// (dem_parameters.prm) so that `grainflow calibrate` knows the run
       std::string echo;

@@ -198,6 +198,12 @@ namespace grainflow
       /// the contacts of the last force evaluation (empty unless recorded)
       const std::vector<Contact> &
       contacts() const;
+      /// a state another code sampled (DumpReader): the grains and their
+      /// contacts replace the system's, as if its last step had made them;
+      /// what samples the system then reads them (`grainflow dem` on dumps)
+      void
+      load_sampled_state(const Particles     &grains,
+                         std::vector<Contact> contacts);
       const PeriodicBox &
       periodic_box() const;
       const std::vector<Wall> &
