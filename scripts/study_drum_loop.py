@@ -6,10 +6,15 @@ the calibration and the report read, gzipped) so that a later session
 continues where the last one stopped.
 
   scripts/study_drum_loop.py dem --cases cal_5050,pred_7525 --seeds 1,2,3
+  scripts/study_drum_loop.py store-chutes --from output/calibration --seeds 1
+  scripts/study_drum_loop.py calibrate --name default [--set ENTRY=VALUE]
   scripts/study_drum_loop.py continuum --cases pred_7525 --closures C.prm
   scripts/study_drum_loop.py list
 
-A run already stored is skipped; dem_drum.csv is kept every 10 ms. Each run is one `grainflow dem` of
+A run already stored is skipped; dem_drum.csv is kept every 10 ms. The
+calibrate stage fits the closures to the stored chutes (data/chute_loop,
+written by scripts/calibrate_from_dem.py and stored as the drums are) and the
+calibration drums (cal_*) into data/drum_loop_closures/NAME. Each run is one `grainflow dem` of
 prm/dem_rotating_drum.prm with the case's entries overridden; `--exe` runs a
 copy of the binary (so that a rebuild does not change it under a running
 study) and `--threads` its thread count.
@@ -166,9 +171,97 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
     print(f"continuum {case}: {wall:.0f} s -> {target}", flush=True)
 
 
+CHUTE_DATA = os.path.join(ROOT, "data", "chute_loop")
+CLOSURES = os.path.join(ROOT, "data", "drum_loop_closures")
+
+
+CHUTE_KEEP = [("dem_parameters.prm", False), ("dem_profiles.csv", False),
+              ("dem_windows.csv", True), ("dem_msd.csv", False),
+              ("dem_segregation.csv", False), ("dem_series.csv", True)]
+
+
+def store_chutes(source, seed):
+    """Store the chute runs of scripts/calibrate_from_dem.py's output
+    directory `source` (chute_*deg) as data/chute_loop/chute_*deg_sSEED."""
+    for run in sorted(os.listdir(source)):
+        directory = os.path.join(source, run)
+        if not (run.startswith("chute_") and os.path.isdir(directory)):
+            continue
+        target = os.path.join(CHUTE_DATA, f"{run}_s{seed}")
+        os.makedirs(target, exist_ok=True)
+        for name, compress in CHUTE_KEEP:
+            path = os.path.join(directory, name)
+            if compress:
+                with open(path, "rb") as f, \
+                        gzip.open(os.path.join(target, name + ".gz"), "wb") as g:
+                    shutil.copyfileobj(f, g)
+            else:
+                shutil.copy(path, target)
+        print("stored", target)
+
+
+def unpacked(directory, target):
+    """A stored run with its gzipped files unpacked into `target`, as
+    `grainflow calibrate` reads runs."""
+    os.makedirs(target)
+    for name in os.listdir(directory):
+        source = os.path.join(directory, name)
+        if name.endswith(".gz"):
+            with gzip.open(source, "rb") as f, \
+                    open(os.path.join(target, name[:-3]), "wb") as g:
+                shutil.copyfileobj(f, g)
+        else:
+            shutil.copy(source, target)
+    return target
+
+
+def calibrate(exe, settings, name):
+    """`grainflow calibrate` on the stored chutes (data/chute_loop) and
+    calibration drums (data/drum_loop/cal_*); the closures, the input and
+    the log stored in data/drum_loop_closures/NAME."""
+    work = tempfile.mkdtemp(prefix="drum-loop-calibrate-")
+    runs = []
+    for folder, pick in ((CHUTE_DATA, lambda n: True),
+                         (DATA, lambda n: n.startswith("cal_"))):
+        if not os.path.isdir(folder):
+            continue
+        for run in sorted(os.listdir(folder)):
+            if pick(run) and not run.endswith(".partial"):
+                runs.append(unpacked(os.path.join(folder, run),
+                                     os.path.join(work, run)))
+    target = os.path.join(CLOSURES, name)
+    os.makedirs(target, exist_ok=True)
+    text = block("Calibration/DEM runs", ", ".join(runs))
+    text += block("Calibration/Output file",
+                  os.path.join(target, "closures.prm"))
+    for setting in settings:
+        entry, value = setting.split("=", 1)
+        text += block("Calibration/" + entry, value)
+    prm = os.path.join(target, "calibrate.prm")
+    open(prm, "w").write(text.replace(work, "UNPACKED"))
+    open(os.path.join(work, "calibrate.prm"), "w").write(text)
+    log = subprocess.run([exe, "calibrate", os.path.join(work,
+                                                         "calibrate.prm")],
+                         capture_output=True, text=True)
+    open(os.path.join(target, "log.txt"), "w").write(
+        (log.stdout + log.stderr).replace(work, "UNPACKED"))
+    print(log.stdout + log.stderr)
+    shutil.rmtree(work)
+    if log.returncode != 0:
+        sys.exit("calibrate failed")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    parser.add_argument("stage", choices=["dem", "continuum", "list"])
+    parser.add_argument("stage",
+                        choices=["dem", "store-chutes", "calibrate",
+                                 "continuum", "list"])
+    parser.add_argument("--from", dest="source",
+                        help="store-chutes: calibrate_from_dem.py's output")
+    parser.add_argument("--set", action="append", default=[],
+                        help="ENTRY=VALUE of the Calibration section")
+    parser.add_argument("--name", default="default",
+                        help="the calibration's name (its folder)")
     parser.add_argument("--closures",
                         help="the closures .prm the continuum includes")
     parser.add_argument("--ranks", type=int, default=1)
@@ -182,6 +275,12 @@ def main():
     for case in cases:
         if case not in CASES:
             sys.exit(f"unknown case {case}; the cases: {', '.join(CASES)}")
+    if args.stage == "store-chutes":
+        store_chutes(args.source, args.seeds.split(",")[0])
+        return
+    if args.stage == "calibrate":
+        calibrate(args.exe, args.set, args.name)
+        return
     if args.stage == "continuum":
         if not args.closures:
             sys.exit("the continuum stage needs --closures FILE")

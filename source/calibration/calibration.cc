@@ -76,16 +76,17 @@ namespace grainflow
                         "D is fitted on the lags from this fraction of the "
                         "longest one (past the ballistic start).");
       prm.declare_entry("Drag estimator",
-                        "seed 003",
+                        "errors in variables",
                         dealii::Patterns::Selection(
                           proportional_estimator_names()),
                         "How c_D is fitted to drive = c_D flux on the early "
-                        "windows, both sides noisy: 'seed 003' least "
-                        "squares of the drive on the flux (section 6.1), "
-                        "'inverse regression' of the flux on the drive, "
-                        "'errors in variables' (Deming, the noise ratio "
-                        "from the scatter over the windows). All three are "
-                        "reported.");
+                        "windows, both sides noisy: 'errors in variables' "
+                        "(Deming, the noise ratio measured from the scatter "
+                        "over the windows: unbiased), 'seed 003' least "
+                        "squares of the drive on the flux (section 6.1; "
+                        "biased low by the flux's noise), 'inverse "
+                        "regression' of the flux on the drive (biased high "
+                        "by the drive's). All three are reported.");
       prm.enter_subsection("Drums");
       prm.declare_entry("Excluded depth",
                         "0.5",
