@@ -9,6 +9,7 @@ continues where the last one stopped.
   scripts/study_drum_loop.py store-chutes --from output/calibration --seeds 1
   scripts/study_drum_loop.py calibrate --name default [--set ENTRY=VALUE]
   scripts/study_drum_loop.py continuum --cases pred_7525 --closures C.prm
+  scripts/study_drum_loop.py report
   scripts/study_drum_loop.py list
 
 A run already stored is skipped; dem_drum.csv is kept every 10 ms. The
@@ -251,11 +252,101 @@ def calibrate(exe, settings, name):
         sys.exit("calibrate failed")
 
 
+# C3's targets on the predicted drums: (quantity, tolerance, relative?)
+TARGETS = [("angle", 1.0, False), ("layer_depth", 0.15, True),
+           ("surface_speed", 0.10, True), ("S_f", 0.20, True),
+           ("tau_c", 0.30, True)]
+REPORTED = ["bed_rotation", "t_d", "early", "r2_0_ratio", "r2_1_ratio"]
+
+
+def continuum_measures(directory):
+    """The continuum's values of the quantities drum_measures.measure
+    gives the DEM, from its stored outputs."""
+    import drum_measures as dm
+    flow = dm.columns(os.path.join(directory, "drum_flow.csv"))
+    t = flow["t"]
+    late = [k for k in range(len(t)) if t[k] >= t[-1] - 5.]
+    profile = dm.columns(os.path.join(directory, "surface_profile.csv"))
+    middle = min(range(len(profile["along"])),
+                 key=lambda k: abs(profile["along"][k]))
+    fit = [l.split(",") for l in open(os.path.join(directory,
+                                                   "segregation_fit.csv"))
+           if l.startswith("S_f")][0]
+    segregation = [l.split(",") for l in open(os.path.join(directory,
+                                                           "segregation.csv"))
+                   if not l.startswith("#")]
+    r2 = [[float(v) for v in row[4:6]] for row in segregation]
+    return {"angle": sum(flow["angle"][k] for k in late) / len(late),
+            "layer_depth": profile["layer_thickness"][middle],
+            "surface_speed": profile["surface_speed"][middle],
+            "S_f": float(fit[1]), "S_o": float(fit[2]),
+            "tau_c": float(fit[3]), "t_d": float(fit[5]),
+            "early": float(fit[6]), "bed_rotation": float("nan"),
+            "r2_0_ratio": r2[-1][0] / r2[0][0],
+            "r2_1_ratio": r2[-1][1] / r2[0][1]}
+
+
+def report():
+    """doc/validation/dem_vs_continuum.md and .csv: each case's DEM (mean
+    and spread over its seeds) beside the continuum with the calibrated
+    closures, the relative difference and C3's target."""
+    import statistics
+    import drum_measures as dm
+    rows = [("case", "quantity", "dem", "dem_spread", "continuum",
+             "relative_difference", "target", "met")]
+    for case in CASES:
+        seeds = sorted(d for d in os.listdir(DATA)
+                       if d.startswith(case + "_s") and not d.endswith(".partial")) \
+            if os.path.isdir(DATA) else []
+        if not seeds:
+            continue
+        dem = []
+        for d in seeds:
+            m = dm.measure(os.path.join(DATA, d))
+            m["r2_0_ratio"] = m["r2_0_end"] / m["r2_0_start"]
+            m["r2_1_ratio"] = m["r2_1_end"] / m["r2_1_start"]
+            dem.append(m)
+        directory = os.path.join(CONTINUUM_DATA, case)
+        cont = continuum_measures(directory) if os.path.isdir(directory) else None
+        for name, tolerance, relative in [(q, t, r) for q, t, r in TARGETS] + \
+                [(q, None, None) for q in REPORTED]:
+            values = [m[name] for m in dem]
+            mean = sum(values) / len(values)
+            spread = statistics.stdev(values) if len(values) > 1 else float("nan")
+            c = cont[name] if cont else float("nan")
+            difference = (c - mean) / abs(mean) if relative or tolerance is None \
+                else c - mean
+            target = "" if tolerance is None else (
+                f"±{tolerance:.0%}" if relative else f"±{tolerance:g}°")
+            met = "" if tolerance is None or not cont else (
+                "yes" if abs(difference) <= tolerance else "no")
+            rows.append((case, name, f"{mean:.4g}", f"{spread:.2g}",
+                         f"{c:.4g}", f"{difference:+.3g}", target, met))
+    out = os.path.join(ROOT, "doc", "validation")
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "dem_vs_continuum.csv"), "w") as f:
+        f.write("\n".join(",".join(r) for r in rows) + "\n")
+    lines = ["# The calibrated continuum against the DEM (VALIDATION.md C3)", "",
+             "Written by `scripts/study_drum_loop.py report` from the stored "
+             "DEM runs (data/drum_loop, the mean and standard deviation over "
+             "their random seeds) and the continuum's (data/drum_loop_continuum, "
+             "the full mode with the calibrated closures). Relative "
+             "differences, except the angle's (degrees). The definitions are "
+             "in scripts/drum_measures.py; S(t) and its fit are the same C++ "
+             "code on both sides (doc/dem.md, \"One S(t)\").", "",
+             "| " + " | ".join(rows[0]) + " |",
+             "|" + "---|" * len(rows[0])]
+    lines += ["| " + " | ".join(r) + " |" for r in rows[1:]]
+    open(os.path.join(out, "dem_vs_continuum.md"), "w").write(
+        "\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("stage",
                         choices=["dem", "store-chutes", "calibrate",
-                                 "continuum", "list"])
+                                 "continuum", "report", "list"])
     parser.add_argument("--from", dest="source",
                         help="store-chutes: calibrate_from_dem.py's output")
     parser.add_argument("--set", action="append", default=[],
@@ -275,6 +366,9 @@ def main():
     for case in cases:
         if case not in CASES:
             sys.exit(f"unknown case {case}; the cases: {', '.join(CASES)}")
+    if args.stage == "report":
+        report()
+        return
     if args.stage == "store-chutes":
         store_chutes(args.source, args.seeds.split(",")[0])
         return
