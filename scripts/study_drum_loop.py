@@ -93,6 +93,19 @@ def thin(path, stride):
     open(path, "w").write("\n".join(head + kept) + "\n")
 
 
+def copy_kept(source, target, keep):
+    """Copy the (name, gzip?) files of `keep` from `source` into `target`,
+    gzipping the marked ones."""
+    for name, compress in keep:
+        path = os.path.join(source, name)
+        if compress:
+            with open(path, "rb") as f, \
+                    gzip.open(os.path.join(target, name + ".gz"), "wb") as g:
+                shutil.copyfileobj(f, g)
+        else:
+            shutil.copy(path, target)
+
+
 def stored(case, seed):
     return os.path.join(DATA, f"{case}_s{seed}")
 
@@ -120,14 +133,7 @@ def run_dem(case, seed, exe, threads):
     shutil.rmtree(staging, ignore_errors=True)
     os.makedirs(staging)
     thin(os.path.join(out, "dem_drum.csv"), DRUM_STRIDE)
-    for name, compress in KEEP:
-        source = os.path.join(out, name)
-        if compress:
-            with open(source, "rb") as f, \
-                    gzip.open(os.path.join(staging, name + ".gz"), "wb") as g:
-                shutil.copyfileobj(f, g)
-        else:
-            shutil.copy(source, staging)
+    copy_kept(out, staging, KEEP)
     os.replace(staging, target)
     shutil.rmtree(out)
     print(f"{case} seed {seed}: {wall:.0f} s -> {target}", flush=True)
@@ -190,14 +196,7 @@ def store_chutes(source, seed):
             continue
         target = os.path.join(CHUTE_DATA, f"{run}_s{seed}")
         os.makedirs(target, exist_ok=True)
-        for name, compress in CHUTE_KEEP:
-            path = os.path.join(directory, name)
-            if compress:
-                with open(path, "rb") as f, \
-                        gzip.open(os.path.join(target, name + ".gz"), "wb") as g:
-                    shutil.copyfileobj(f, g)
-            else:
-                shutil.copy(path, target)
+        copy_kept(directory, target, CHUTE_KEEP)
         print("stored", target)
 
 
