@@ -521,7 +521,9 @@ namespace grainflow
             {"a_k", {{"Segregation", "Kinetic stress", "Local"}, "a_k"}},
             {"n_k", {{"Segregation", "Kinetic stress", "Local"}, "n_k"}},
             {"xi_v", {{"Segregation", "Kinetic stress", "Geometric"}, "xi_v"}},
-            {"D", {{"Segregation", "Diffusion", "Constant"}, "Diffusivity"}}};
+            {"D", {{"Segregation", "Diffusion", "Constant"}, "Diffusivity"}},
+            {"C_gdot",
+             {{"Segregation", "Diffusion", "Shear rate"}, "Coefficient"}}};
         return table;
       }
 
@@ -539,7 +541,8 @@ namespace grainflow
                                                  "c_B",
                                                  "c_D",
                                                  "d",
-                                                 "D"};
+                                                 "D",
+                                                 "C_gdot"};
         return names;
       }
 
@@ -638,7 +641,7 @@ namespace grainflow
       for (const std::string &directory : p.runs)
         runs.push_back(read_run(directory));
 
-      Samples mu, f, local, geometric, psi_k, psi_c, msd;
+      Samples mu, f, local, geometric, psi_k, psi_c, msd, diffusion_scale;
       /// a bulk slab of a time window: what the S3 flux depends on
       std::vector<FluxDatum>              flux_data;
       double                              f_sum     = 0.;
@@ -702,6 +705,18 @@ namespace grainflow
                           / (profile.f[k] * profile.rho_mix[k]));
         }
         partitions(profile);
+        // gdot d_mix^2 over the middle half of the bed, where the MSD's
+        // grains start (dem_run.cc)
+        double       scale    = 0.;
+        unsigned int n_middle = 0;
+        for (unsigned int k = 0; k < profile.z.size(); ++k)
+          if (profile.z[k] > 0.25 * run.parameters.depth
+              && profile.z[k] < 0.75 * run.parameters.depth)
+          {
+            scale += shear_rate[k] * profile.d_mix[k] * profile.d_mix[k];
+            ++n_middle;
+          }
+        scale /= std::max(n_middle, 1u);
 
         // the time windows: partitions and the segregation flux (S3)
         std::vector<Profile> late_windows;
@@ -732,9 +747,15 @@ namespace grainflow
                                         runs_entry);
         const auto        &lag     = displacement.column("lag");
         const double       longest = lag.empty() ? 0. : lag.back();
+        Samples            own;
         for (unsigned int r = 0; r < displacement.n_rows(); ++r)
           if (lag[r] >= p.msd_fit_start * longest)
+          {
             msd.add(lag[r], displacement.column("msd")[r]);
+            own.add(lag[r], displacement.column("msd")[r]);
+          }
+        if (scale > 0. && own.x.size() > 2)
+          diffusion_scale.add(scale, fit_diffusivity(own).constants[0].value);
       }
 
       CalibrationResult        result;
@@ -848,6 +869,11 @@ namespace grainflow
                          [&]
                          {
                            return fit_diffusivity(msd);
+                         }),
+                     fit("D = C gdot d^2",
+                         [&]
+                         {
+                           return fit_shear_rate_diffusion(diffusion_scale);
                          })};
       // a constant the continuum needs positive is not written when the
       // data give it the wrong sign (e.g. d before the late windows reach

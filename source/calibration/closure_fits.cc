@@ -260,17 +260,42 @@ namespace grainflow
 
 
 
+    namespace
+    {
+      /// y = 2 k x + c: the slope's half, the diffusivity of an MSD
+      ClosureFit
+      half_slope_fit(const Samples     &data,
+                     const std::string &what,
+                     const std::string &name,
+                     const std::string &variable)
+      {
+        LeastSquaresFit fit
+          = fit_linear({data.x, std::vector<double>(data.x.size(), 1.)},
+                       data.y,
+                       name + " (mean-square displacement)");
+        fit.values[0] *= 0.5;
+        fit.standard_errors[0] *= 0.5;
+        return {what, {constant(name, fit, 0, variable, data.x)}, {}};
+      }
+    } // namespace
+
+
+
     ClosureFit
     fit_diffusivity(const Samples &data)
     {
-      LeastSquaresFit fit
-        = fit_linear({data.x, std::vector<double>(data.x.size(), 1.)},
-                     data.y,
-                     "D (mean-square displacement)");
-      fit.values[0] *= 0.5;
-      fit.standard_errors[0] *= 0.5;
-      return {"diffusivity from the MSD",
-              {constant("D", fit, 0, "lag", data.x)},
+      return half_slope_fit(data, "diffusivity from the MSD", "D", "lag");
+    }
+
+
+
+    ClosureFit
+    fit_shear_rate_diffusion(const Samples &data)
+    {
+      const LeastSquaresFit fit
+        = fit_linear({data.x}, data.y, "C of D = C gdot d_mix^2");
+      return {"shear-rate diffusion from the MSD",
+              {constant("C_gdot", fit, 0, "gdot d_mix^2", data.x)},
               {}};
     }
   } // namespace calibration

@@ -169,6 +169,13 @@ TEST(C1, SegregationFluxAndDiffusivity)
     = fit_segregation_flux(late, early, ProportionalEstimator::y_on_x);
   EXPECT_NEAR(value(flux, "d"), d, 1e-8 * d);
   EXPECT_NEAR(value(fit_diffusivity(msd), "D"), 2e-6, 1e-14);
+  // D = C gdot d^2 with C = 0.05 at three shear rates of 2.5 mm grains
+  Samples diffusivities;
+  for (const double shear_rate : {10., 20., 30.})
+    diffusivities.add(shear_rate * 6.25e-6, 0.05 * shear_rate * 6.25e-6);
+  EXPECT_NEAR(value(fit_shear_rate_diffusion(diffusivities), "C_gdot"),
+              0.05,
+              1e-12);
 }
 
 

@@ -127,6 +127,16 @@ namespace grainflow
     /// <dz^2> = 2 D lag + c (seed 002 App. D), x = lag, y = <dz^2>
     ClosureFit
     fit_diffusivity(const Samples &msd_of_lag);
+
+    /**
+     * The shear-rate diffusion D = C gdot d_mix^2 (PHYSICS.md "Diffusion
+     * models", Fan et al. 2014) through the origin: x = the mean gdot
+     * d_mix^2 of the slabs a run's MSD grains start in, y = that run's D
+     * (fit_diffusivity of its MSD alone). Runs at several shear rates
+     * share one C.
+     */
+    ClosureFit
+    fit_shear_rate_diffusion(const Samples &diffusivity_of_scale);
   } // namespace calibration
 } // namespace grainflow
 
