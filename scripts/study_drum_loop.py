@@ -8,6 +8,7 @@ continues where the last one stopped.
   scripts/study_drum_loop.py dem --cases cal_5050,pred_7525 --seeds 1,2,3
   scripts/study_drum_loop.py store-chutes --from output/calibration --seeds 1
   scripts/study_drum_loop.py calibrate --name default [--set ENTRY=VALUE]
+      [--drums cal_5050]
   scripts/study_drum_loop.py continuum --cases pred_7525 --closures C.prm
   scripts/study_drum_loop.py report
   scripts/study_drum_loop.py list
@@ -151,7 +152,8 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
         text += block("Time stepping/End time", end_time)
     text += block("Output/Directory", out)
     text += block("Output/VTU", "false")
-    text += f"include {os.path.abspath(closures)}\n"
+    for path in closures.split(","):
+        text += f"include {os.path.abspath(path)}\n"
     prm = os.path.join(out, "case.prm")
     open(prm, "w").write(text)
     mpi = (["mpirun", "--allow-run-as-root", "--oversubscribe", "-np",
@@ -171,7 +173,8 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
     for name in CONTINUUM_KEEP:
         shutil.copy(os.path.join(out, name), staging)
     shutil.copy(prm, os.path.join(staging, "case.prm"))
-    shutil.copy(closures, os.path.join(staging, "closures.prm"))
+    for k, path in enumerate(closures.split(",")):
+        shutil.copy(path, os.path.join(staging, f"closures_{k}.prm"))
     shutil.rmtree(target, ignore_errors=True)
     os.replace(staging, target)
     shutil.rmtree(out)
@@ -215,14 +218,15 @@ def unpacked(directory, target):
     return target
 
 
-def calibrate(exe, settings, name):
+def calibrate(exe, settings, name, drums):
     """`grainflow calibrate` on the stored chutes (data/chute_loop) and
-    calibration drums (data/drum_loop/cal_*); the closures, the input and
-    the log stored in data/drum_loop_closures/NAME."""
+    calibration drums (data/drum_loop/cal_*, or the cases `drums`); the
+    closures, the input and the log stored in data/drum_loop_closures/NAME."""
     work = tempfile.mkdtemp(prefix="drum-loop-calibrate-")
     runs = []
-    for folder, pick in ((CHUTE_DATA, lambda n: True),
-                         (DATA, lambda n: n.startswith("cal_"))):
+    wanted = (lambda n: n.startswith("cal_")) if not drums else \
+        (lambda n: n.rsplit("_s", 1)[0] in drums)
+    for folder, pick in ((CHUTE_DATA, lambda n: True), (DATA, wanted)):
         if not os.path.isdir(folder):
             continue
         for run in sorted(os.listdir(folder)):
@@ -248,7 +252,7 @@ def calibrate(exe, settings, name):
     print(log.stdout + log.stderr)
     shutil.rmtree(work)
     if log.returncode != 0:
-        sys.exit("calibrate failed")
+        sys.exit(f"calibrate failed (exit {log.returncode})")
 
 
 # C3's targets on the predicted drums: (quantity, tolerance, relative?)
@@ -352,8 +356,12 @@ def main():
                         help="ENTRY=VALUE of the Calibration section")
     parser.add_argument("--name", default="default",
                         help="the calibration's name (its folder)")
+    parser.add_argument("--drums", default="",
+                        help="calibrate: the drum cases it reads (default: "
+                             "every cal_*)")
     parser.add_argument("--closures",
-                        help="the closures .prm the continuum includes")
+                        help="the closures .prm files the continuum "
+                             "includes, in order (comma-separated)")
     parser.add_argument("--ranks", type=int, default=1)
     parser.add_argument("--end-time", help="the continuum's, for a trial")
     parser.add_argument("--cases", default=",".join(CASES))
@@ -372,7 +380,8 @@ def main():
         store_chutes(args.source, args.seeds.split(",")[0])
         return
     if args.stage == "calibrate":
-        calibrate(args.exe, args.set, args.name)
+        calibrate(args.exe, args.set, args.name,
+                  [d for d in args.drums.split(",") if d])
         return
     if args.stage == "continuum":
         if not args.closures:

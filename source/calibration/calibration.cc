@@ -87,6 +87,29 @@ namespace grainflow
                         "biased low by the flux's noise), 'inverse "
                         "regression' of the flux on the drive (biased high "
                         "by the drive's). All three are reported.");
+      prm.declare_entry("Segregation runs",
+                        "all",
+                        dealii::Patterns::Selection("all|chutes|drums"),
+                        "The runs whose profiles give the segregation "
+                        "closures (b_k, b_c, K1, K2, c_D, d, c_B); mu(I), "
+                        "f(I) and the diffusion come from all runs. 'drums': "
+                        "seed 003 sections 6.1-6.2 as written, the late "
+                        "windows' fluxes kept (a drum's window does not "
+                        "balance); 'all': the drums' late windows are left "
+                        "out of the chutes' zero-flux balance.");
+      prm.declare_entry("Contact partition",
+                        "fitted",
+                        dealii::Patterns::Selection("fitted|concentration"),
+                        "'fitted': b_c from the data; 'concentration': "
+                        "psi_c = phi, b_c = 0 (seed 003 section 5, its drum), "
+                        "the data's b_c reported beside it.");
+      prm.declare_entry("Drag coefficient",
+                        "0",
+                        Double(0.),
+                        "With Segregation runs = drums: c_D [1/s] from an "
+                        "equal-density calibration, given so that unequal-"
+                        "density drums fit their buoyancy drag c_B with it; "
+                        "0: c_D fitted.");
       prm.enter_subsection("Drums");
       prm.declare_entry("Excluded depth",
                         "0.5",
@@ -139,11 +162,17 @@ namespace grainflow
       prm.enter_subsection("Drums");
       p.drums = selection();
       prm.leave_subsection();
-      p.msd_fit_start = prm.get_double("MSD fit start");
-      p.output_file   = prm.get("Output file");
+      p.segregation_runs      = prm.get("Segregation runs");
+      p.fit_contact_partition = prm.get("Contact partition") == "fitted";
+      p.known_drag            = prm.get_double("Drag coefficient");
+      p.msd_fit_start         = prm.get_double("MSD fit start");
+      p.output_file           = prm.get("Output file");
       p.drag_estimator
         = proportional_estimator_from_name(prm.get("Drag estimator"));
       prm.leave_subsection();
+      require_input(p.known_drag == 0. || p.segregation_runs == "drums",
+                    "Calibration/Drag coefficient",
+                    "a given c_D is for Segregation runs = drums");
       require_input(!p.runs.empty(),
                     "Calibration/DEM runs",
                     "name at least one DEM output directory");
@@ -550,7 +579,8 @@ namespace grainflow
       bool
       poorly_determined(const FittedConstant &c)
       {
-        return !(c.uncertainty < 0.5 * std::abs(c.value));
+        // n_data 0: a value set by the model, not fitted
+        return c.n_data > 0 && !(c.uncertainty < 0.5 * std::abs(c.value));
       }
 
       void
@@ -672,9 +702,11 @@ namespace grainflow
           }
         };
         const RunProfiles profiles = run_profiles(run, p);
-        const auto &times = run.parameters.scene == dem::DemScene::rotating_drum
-                              ? p.drums
-                              : p.chutes;
+        const bool  drum = run.parameters.scene == dem::DemScene::rotating_drum;
+        const auto &times = drum ? p.drums : p.chutes;
+        // whether the run gives the segregation closures
+        const bool segregation = p.segregation_runs == "all"
+                                 || (p.segregation_runs == "drums") == drum;
 
         // the steady profiles: rheology and kinetic stress
         const Profile      &profile = profiles.steady;
@@ -698,13 +730,14 @@ namespace grainflow
           mu.add(I, std::abs(profile.sigma_xz[k]) / pressure);
           f.add(I, profile.f[k]);
           f_sum += profile.f[k];
+          if (!segregation)
+            continue;
           // <v'v'> rho_p / p = sigma_k / (f p) (K1)
           local.add(I, profile.sigma_k[k] / (profile.f[k] * pressure));
           geometric.add(integral[k],
                         profile.sigma_k[k]
                           / (profile.f[k] * profile.rho_mix[k]));
         }
-        partitions(profile);
         // gdot d_mix^2 over the middle half of the bed, where the MSD's
         // grains start (dem_run.cc)
         double       scale    = 0.;
@@ -720,24 +753,32 @@ namespace grainflow
 
         // the time windows: partitions and the segregation flux (S3)
         std::vector<Profile> late_windows;
-        for (const auto &[t, w] : profiles.windows)
+        if (segregation)
         {
-          partitions(w);
-          if (t >= times.early_time_start && t <= times.early_time_end)
-            for (const unsigned int k : w.bulk)
-              flux_data.push_back(flux_datum(w, k, false, n_windows, place(k)));
-          ++n_windows;
-          if (t >= times.late_time_start)
-            late_windows.push_back(w);
-        }
-        // the late-time balance on the mean of the late windows: the
-        // gradients of single windows are noise
-        if (!late_windows.empty())
-        {
-          const Profile mean = average(late_windows, p, largest_diameter(run));
-          for (const unsigned int k : mean.bulk)
-            flux_data.push_back(flux_datum(mean, k, true, n_windows, place(k)));
-          ++n_windows;
+          partitions(profile);
+          for (const auto &[t, w] : profiles.windows)
+          {
+            partitions(w);
+            if (t >= times.early_time_start && t <= times.early_time_end)
+              for (const unsigned int k : w.bulk)
+                flux_data.push_back(
+                  flux_datum(w, k, false, n_windows, place(k)));
+            ++n_windows;
+            if (t >= times.late_time_start)
+              late_windows.push_back(w);
+          }
+          // the late-time balance on the mean of the late windows: the
+          // gradients of single windows are noise. A drum's window is not in
+          // balance: only a drums-only fit keeps its fluxes.
+          if (!late_windows.empty() && (!drum || p.segregation_runs == "drums"))
+          {
+            const Profile mean
+              = average(late_windows, p, largest_diameter(run));
+            for (const unsigned int k : mean.bulk)
+              flux_data.push_back(
+                flux_datum(mean, k, true, n_windows, place(k)));
+            ++n_windows;
+          }
         }
 
         // the mean-square displacement past the ballistic start (the chutes)
@@ -774,8 +815,20 @@ namespace grainflow
           },
           failures);
       };
-      const ClosureFit b_k = partition("b_k", psi_k),
-                       b_c = partition("b_c", psi_c);
+      const ClosureFit b_k = partition("b_k", psi_k);
+      ClosureFit       b_c = partition("b_c", psi_c);
+      if (!p.fit_contact_partition)
+      {
+        // seed 003 section 5: psi_c = phi, a model choice (n_data 0)
+        std::ostringstream note;
+        if (!b_c.constants.empty())
+          note << "the data's b_c " << b_c.constants[0].value << " +- "
+               << b_c.constants[0].uncertainty << ", ";
+        note << "b_c = 0 set (Contact partition = concentration)";
+        b_c = {"partition b_c (seed 003 section 5: psi_c = phi)",
+               {{"b_c", 0., 0., "phi", 0., 1., 0, 0.}},
+               {note.str()}};
+      }
       // the S3 driving term with the fitted partitions, as the continuum
       // model has it (seed 003 [2.11], [5.4]): psi_c - psi_k = (b_c - b_k)
       // phi (1 - phi), phi - psi_c = -b_c phi (1 - phi). The measured
@@ -793,10 +846,11 @@ namespace grainflow
                         {
                           return d.rho_tracked == d.rho_other;
                         });
-        if (!equal_densities)
+        if (!equal_densities || p.segregation_runs == "drums")
         {
           // the species balance with the species' own densities (PHYSICS.md
           // S3, "Unequal densities"), in the DEM's volume-averaged frame
+          // (for equal densities the drive of the equal-density fit)
           std::vector<SpeciesBalanceDatum> late, early;
           for (const FluxDatum &datum : flux_data)
           {
@@ -816,7 +870,12 @@ namespace grainflow
               datum.place};
             (datum.late ? late : early).push_back(balance);
           }
-          return fit_species_balance_flux(late, early, p.drag_estimator);
+          return p.segregation_runs == "drums"
+                   ? fit_flowing_layer_flux(late,
+                                            early,
+                                            p.drag_estimator,
+                                            p.known_drag)
+                   : fit_species_balance_flux(late, early, p.drag_estimator);
         }
         Samples     late;
         EarlyFluxes early;

@@ -260,6 +260,67 @@ namespace grainflow
 
 
 
+    ClosureFit
+    fit_flowing_layer_flux(const std::vector<SpeciesBalanceDatum> &late,
+                           const std::vector<SpeciesBalanceDatum> &early,
+                           const ProportionalEstimator             estimator,
+                           const double                            known_drag)
+    {
+      ProportionalData    equal;
+      std::vector<double> X_b, excess;
+      for (const auto &datum : early)
+        if (datum.buoyancy_drive == 0.)
+          equal.add(datum.flux, datum.kinetic_drive, datum.window, datum.place);
+      ClosureFit fit{"flowing-layer segregation flux", {}, {}};
+      if (known_drag <= 0. && equal.x.empty())
+        throw std::runtime_error(
+          "c_D needs early windows of an equal-density mixture");
+      const FittedConstant c_D
+        = known_drag > 0.
+            ? FittedConstant{"c_D", known_drag, 0., "given", 0., 0., 0, 0.}
+            : drag_constant(equal, estimator, fit.notes);
+      for (const auto &datum : early)
+        if (datum.buoyancy_drive != 0.)
+        {
+          X_b.push_back(datum.buoyancy_drive);
+          excess.push_back(c_D.value * datum.flux - datum.kinetic_drive);
+        }
+      double r = 0.;
+      if (known_drag <= 0.)
+        fit.constants.push_back(c_D);
+      else
+        fit.notes.push_back("c_D = " + std::to_string(known_drag)
+                            + " 1/s given (Calibration/Drag coefficient)");
+      if (!X_b.empty())
+      {
+        const LeastSquaresFit ratio
+          = fit_linear({X_b}, excess, "c_D/c_B (early fluxes)");
+        r                  = ratio.values[0];
+        FittedConstant c_B = constant("c_B", ratio, 0, "buoyancy drive", X_b);
+        c_B.value          = c_D.value / r;
+        c_B.uncertainty    = std::abs(c_B.value)
+                          * std::hypot(c_D.uncertainty / c_D.value,
+                                       ratio.standard_errors[0] / r);
+        fit.constants.push_back(c_B);
+      }
+      std::vector<double> G, residual;
+      for (const auto &datum : late)
+      {
+        G.push_back(datum.gradient);
+        residual.push_back(datum.kinetic_drive + r * datum.buoyancy_drive
+                           - c_D.value * datum.flux);
+      }
+      if (!G.empty())
+      {
+        const LeastSquaresFit d
+          = fit_linear({G}, residual, "d (late fluxes, seed 003 6.3)");
+        fit.constants.push_back(constant("d", d, 0, "dphi/dz", G));
+      }
+      return fit;
+    }
+
+
+
     namespace
     {
       /// y = 2 k x + c: the slope's half, the diffusivity of an MSD

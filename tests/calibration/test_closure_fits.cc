@@ -205,6 +205,47 @@ TEST(C1, SpeciesBalanceFluxWithADensityDrag)
 
 
 
+TEST(C1, FlowingLayerFluxKeepsTheLateFluxes)
+{
+  // seed 003 (2.11) with a buoyancy drag: c_D F = X_k + (c_D/c_B) X_b - d G
+  // in every window. c_D = 7.5 1/s from the equal-density early data (X_b
+  // = 0, G = 0: the mixed start), c_B = 2900 1/s from the unequal-density
+  // early data, d = 2.9e-5 m^2/s^2 from late windows whose flux is not
+  // zero (a drum's window, fed along the layer)
+  const double                     c_D = 7.5, d = 2.9e-5, c_B = 2900.;
+  std::vector<SpeciesBalanceDatum> late, early;
+  for (unsigned int i = 0; i < 30; ++i)
+  {
+    const double xk = 1e-2 * (1. + 0.5 * std::sin(0.7 * i));
+    const double xb = i < 15 ? 0. : -0.5 * (1.5 + std::sin(0.3 * i));
+    early.push_back({xk, xb, 0., (xk + c_D / c_B * xb) / c_D, i / 5, i % 5});
+    const double g = 40. * std::cos(1.1 * i);
+    late.push_back(
+      {xk, xb, g, (xk + c_D / c_B * xb - d * g) / c_D, 6 + i / 5, i % 5});
+  }
+  for (const auto estimator : {ProportionalEstimator::y_on_x,
+                               ProportionalEstimator::x_on_y,
+                               ProportionalEstimator::deming})
+  {
+    const ClosureFit flux = fit_flowing_layer_flux(late, early, estimator);
+    EXPECT_NEAR(value(flux, "c_D"), c_D, 1e-8 * c_D);
+    EXPECT_NEAR(value(flux, "c_B"), c_B, 1e-8 * c_B);
+    EXPECT_NEAR(value(flux, "d"), d, 1e-8 * d);
+  }
+  // c_D given: only c_B and d are fitted, from the unequal-density data
+  std::vector<SpeciesBalanceDatum> dense(early.begin() + 15, early.end());
+  const ClosureFit                 given
+    = fit_flowing_layer_flux(late, dense, ProportionalEstimator::deming, c_D);
+  EXPECT_NEAR(value(given, "c_B"), c_B, 1e-8 * c_B);
+  EXPECT_NEAR(value(given, "d"), d, 1e-8 * d);
+  EXPECT_THROW(fit_flowing_layer_flux(late,
+                                      dense,
+                                      ProportionalEstimator::deming),
+               std::runtime_error);
+}
+
+
+
 TEST(C1, DragEstimatorsWithNoiseOnBothSides)
 {
   // drive = c flux with noise on both sides, as the early windows have it:

@@ -19,6 +19,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include <cmath>
 #include <iostream>
 
@@ -137,6 +140,9 @@ TEST(DemToClosures, StoredDrumRunSmoke)
   prm.set("Early-time end", "0.75");
   prm.set("Late-time start", "1");
   prm.leave_subsection();
+  // the drums' late windows do not balance: a drum alone is fitted as
+  // seed 003 sections 6.1-6.2 have it, the late fluxes kept
+  prm.set("Segregation runs", "drums");
   prm.set("Output file",
           std::string(GRAINFLOW_TEST_OUTPUT) + "/drum_closures/closures.prm");
   prm.leave_subsection();
@@ -148,4 +154,28 @@ TEST(DemToClosures, StoredDrumRunSmoke)
   EXPECT_GE(b_k.n_data, 10u);
   const auto &c_D = result.constant("c_D");
   EXPECT_GE(c_D.n_data, 4u);
+
+  // seed 003's drum model, psi_c = phi: b_c written as 0, a model value
+  // (no data, not flagged), the fluxes of the drums' windows kept
+  prm.enter_subsection("Calibration");
+  prm.set("Contact partition", "concentration");
+  prm.leave_subsection();
+  const auto seed_003 = calibration::calibrate(
+    calibration::CalibrationParameters::parse_parameters(prm),
+    true);
+  EXPECT_EQ(seed_003.constant("b_c").value, 0.);
+  EXPECT_EQ(seed_003.constant("b_c").n_data, 0u);
+  EXPECT_EQ(seed_003.constant("b_k").value, b_k.value);
+  // and c_D as seed 003 fitted it on this drum: table 4 gives 5.3-7.4 1/s
+  // over its five mixtures (6.3 the mean); the interval of two standard
+  // errors overlaps that range
+  const auto &drag = seed_003.constant("c_D");
+  EXPECT_LT(drag.value - 2. * drag.uncertainty, 7.4);
+  EXPECT_GT(drag.value + 2. * drag.uncertainty, 5.3);
+  std::ifstream     closures(std::string(GRAINFLOW_TEST_OUTPUT)
+                         + "/drum_closures/closures.prm");
+  const std::string text((std::istreambuf_iterator<char>(closures)),
+                         std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("set b_c = 0\n"), std::string::npos);
+  EXPECT_EQ(text.find("0 data, rms residual 0; POORLY"), std::string::npos);
 }

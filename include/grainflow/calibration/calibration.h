@@ -31,7 +31,14 @@ namespace grainflow
       };
       /// the chutes' (the section's top level) and the drums' (its
       /// subsection Drums)
-      Selection             chutes, drums;
+      Selection chutes, drums;
+      /// the runs the segregation closures (partitions, K1, K2, the flux)
+      /// are fitted on: all, chutes or drums
+      std::string segregation_runs;
+      /// false: psi_c = phi (seed 003 section 5), b_c = 0 not fitted
+      bool fit_contact_partition;
+      /// c_D given to a drums-only fit (0: fitted)
+      double                known_drag;
       double                msd_fit_start; ///< fraction of the longest lag
       ProportionalEstimator drag_estimator;
       std::string           output_file;

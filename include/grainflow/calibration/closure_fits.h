@@ -124,6 +124,25 @@ namespace grainflow
                              const std::vector<SpeciesBalanceDatum> &early,
                              const ProportionalEstimator             estimator);
 
+    /**
+     * The segregation-flux constants where the late windows do not balance
+     * (a drum's window in the middle of the flowing layer: the layer carries
+     * the pattern along, so the flux there stays finite), seed 003
+     * sections 6.1-6.2 as written: c_D from the early fluxes of the
+     * equal-density data alone (X_k = c_D F, the gradients not yet grown,
+     * by `estimator`); then c_D/c_B = r from the unequal-density early data
+     * (c_D F - X_k = r X_b, least squares); then d from the late fluxes
+     * with c_D and r known, X_k + r X_b - c_D F = d G (seed 003 (6.3), the
+     * flux kept). c_B only when some datum has unequal densities.
+     * `known_drag` > 0: c_D given (from an equal-density calibration), not
+     * fitted.
+     */
+    ClosureFit
+    fit_flowing_layer_flux(const std::vector<SpeciesBalanceDatum> &late,
+                           const std::vector<SpeciesBalanceDatum> &early,
+                           const ProportionalEstimator             estimator,
+                           const double known_drag = 0.);
+
     /// <dz^2> = 2 D lag + c (seed 002 App. D), x = lag, y = <dz^2>
     ClosureFit
     fit_diffusivity(const Samples &msd_of_lag);
