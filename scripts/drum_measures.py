@@ -67,6 +67,23 @@ def fit_header(path):
     return out
 
 
+# the times at which S(t) itself is compared (the fit's tau_c trades off
+# against t_d and S_o)
+S_TIMES = (2., 5., 10.)
+
+
+def segregation_at(path, times=S_TIMES):
+    """S(t) (the first two columns of a segregation CSV) averaged over
+    t +- 0.25 s at each of `times`, as S_2s, S_5s, ..."""
+    header, rows = read_csv(path)
+    out = {}
+    for time in times:
+        values = [r[1] for r in rows if abs(r[0] - time) <= 0.25]
+        out["S_%gs" % time] = sum(values) / len(values) if values \
+            else float("nan")
+    return out
+
+
 class Grid:
     """The steady grid of a DEM drum: f and velocity per cell, bilinear
     interpolation weighted by f."""
@@ -183,6 +200,7 @@ def measure(directory):
            "surface_profile": profile,
            "bed_rotation": bed_rotation(grid, radius, rotation)}
     out.update(fit_header(find(directory, "dem_segregation.csv")))
+    out.update(segregation_at(find(directory, "dem_segregation.csv")))
     end = t[-1]
     for s in (0, 1):
         r2 = drum["r2_%d" % s]

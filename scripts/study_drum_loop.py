@@ -259,7 +259,8 @@ def calibrate(exe, settings, name, drums):
 TARGETS = [("angle", 1.0, False), ("layer_depth", 0.15, True),
            ("surface_speed", 0.10, True), ("S_f", 0.20, True),
            ("tau_c", 0.30, True)]
-REPORTED = ["bed_rotation", "t_d", "early", "r2_0_ratio", "r2_1_ratio"]
+REPORTED = ["bed_rotation", "t_d", "early", "S_2s", "S_5s", "S_10s",
+            "r2_0_ratio", "r2_1_ratio"]
 
 
 def continuum_measures(directory):
@@ -279,7 +280,8 @@ def continuum_measures(directory):
                                                            "segregation.csv"))
                    if not l.startswith("#")]
     r2 = [[float(v) for v in row[4:6]] for row in segregation]
-    return {"angle": sum(flow["angle"][k] for k in late) / len(late),
+    series = dm.segregation_at(os.path.join(directory, "segregation.csv"))
+    return {**series,"angle": sum(flow["angle"][k] for k in late) / len(late),
             "layer_depth": profile["layer_thickness"][middle],
             "surface_speed": profile["surface_speed"][middle],
             "S_f": float(fit[1]), "S_o": float(fit[2]),
