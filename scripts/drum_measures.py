@@ -169,13 +169,17 @@ def flow_profile(grid, a, offset, radius, stations=17, span=0.8,
     return out
 
 
-def bed_rotation(grid, radius, rotation):
-    """The rigid rotation rate fitted to the dense cells below z = -0.6 R,
-    over the drum's (u = Omega y x r: u_x = Omega z, u_z = -Omega x)."""
+def bed_rotation(grid, a, offset, layer, rotation):
+    """The rigid rotation rate fitted to the dense cells more than two
+    layer depths under the surface line (x . n = offset, n = (-sin a, cos
+    a)), over the drum's (u = Omega y x r: u_x = Omega z, u_z = -Omega x).
+    Below the middle's layer depth twice over, no cell is in the flowing
+    layer, whatever the fill."""
+    n = (-math.sin(a), math.cos(a))
     num = den = 0.
     for c in range(len(grid.f)):
         x, z = grid.x[c], grid.z[c]
-        if z < -0.6 * radius and grid.f[c] >= 0.45:
+        if offset - (x * n[0] + z * n[1]) > 2. * layer and grid.f[c] >= 0.45:
             num += z * grid.ux[c] - x * grid.uz[c]
             den += x * x + z * z
     return num / den / rotation if den > 0. else float("nan")
@@ -198,7 +202,8 @@ def measure(directory):
            "surface_speed": middle[1],
            "layer_depth": middle[2],
            "surface_profile": profile,
-           "bed_rotation": bed_rotation(grid, radius, rotation)}
+           "bed_rotation": bed_rotation(grid, a, offset, middle[2],
+                                        rotation)}
     out.update(fit_header(find(directory, "dem_segregation.csv")))
     out.update(segregation_at(find(directory, "dem_segregation.csv")))
     end = t[-1]
