@@ -151,7 +151,10 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
     if end_time:
         text += block("Time stepping/End time", end_time)
     text += block("Output/Directory", out)
-    text += block("Output/VTU", "false")
+    # the fields at the start and the end only (the pattern pictures)
+    text += block("Output/VTU", "true")
+    text += block("Output/HDF5", "false")
+    text += block("Output/Interval", "1000000")
     for path in closures.split(","):
         text += f"include {os.path.abspath(path)}\n"
     prm = os.path.join(out, "case.prm")
@@ -172,6 +175,10 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
     os.makedirs(staging)
     for name in CONTINUUM_KEEP:
         shutil.copy(os.path.join(out, name), staging)
+    last = sorted(n for n in os.listdir(out) if n.endswith(".vtu"))[-1]
+    with open(os.path.join(out, last), "rb") as f, \
+            gzip.open(os.path.join(staging, "final.vtu.gz"), "wb") as g:
+        shutil.copyfileobj(f, g)
     shutil.copy(prm, os.path.join(staging, "case.prm"))
     for k, path in enumerate(closures.split(",")):
         shutil.copy(path, os.path.join(staging, f"closures_{k}.prm"))
@@ -342,6 +349,12 @@ def report():
              "| " + " | ".join(rows[0]) + " |",
              "|" + "---|" * len(rows[0])]
     lines += ["| " + " | ".join(r) + " |" for r in rows[1:]]
+    pictures = [c for c in CASES if os.path.exists(
+        os.path.join(out, f"drum_pattern_{c}.png"))]
+    if pictures:
+        lines += ["", "The final patterns, DEM (seed 1) beside the continuum "
+                  "(`scripts/plot_drum_patterns.py`):", ""]
+        lines += [f"![{c}](drum_pattern_{c}.png)" for c in pictures]
     open(os.path.join(out, "dem_vs_continuum.md"), "w").write(
         "\n".join(lines) + "\n")
     print("\n".join(lines))
