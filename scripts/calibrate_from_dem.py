@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The DEM -> closures pipeline of issue 5 (PHYSICS.md "Calibration"): run
+"""The DEM -> closures pipeline (PHYSICS.md "Calibration"): run
 `grainflow dem` on a DEM parameter file at several chute angles (two at a
 time on two cores), then `grainflow calibrate` on their output, which
 writes the closures .prm that `grainflow run` includes.

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Stability stress test of the full drum (issue 4 item 7): writes
+"""Stability stress test of the full drum: writes
 doc/scenes/drum_stability.md.
 
 Runs prm/drum_flow.prm (D1: the mu(I) flow with inertia under the ALE free

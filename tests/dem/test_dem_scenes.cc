@@ -1,4 +1,4 @@
-// The DEM scenes beyond the inclined chute (issue 5): the 2D grid coarse
+// The DEM scenes beyond the inclined chute: the 2D grid coarse
 // graining, the vertical chute between rough walls (seed 001) and the thin
 // rotating drum (seed 003 section 3).
 #include <grainflow/dem/dem_run.h>

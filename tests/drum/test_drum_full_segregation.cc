@@ -1,5 +1,5 @@
 // Segregation in the rotating drum in the full mode (VALIDATION.md D2, D3):
-// phi carried on the mesh that moves with the free surface (ALE, issue 4)
+// phi carried on the mesh that moves with the free surface (ALE)
 // by the solved transient mu(I) flow. Mass is kept cell by cell, a uniform
 // mixture stays uniform through the start-up avalanche (the largest mesh
 // motion of the run), and the patterns go the way of the kinematic mode's.

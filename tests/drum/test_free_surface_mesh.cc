@@ -1,4 +1,4 @@
-// The ALE mesh of the drum's free surface (issue 4, FreeSurfaceMesh): the
+// The ALE mesh of the drum's free surface (FreeSurfaceMesh): the
 // kinematic condition moves the surface with the material, the contact
 // points slide along the wall, the interior follows by harmonic extension,
 // and the granular area is conserved; phi transported on that mesh

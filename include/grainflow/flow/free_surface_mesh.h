@@ -48,7 +48,7 @@ namespace grainflow
 
     /**
      * The moving mesh of a drum's granular region under its free surface
-     * (ALE; issue 4): the surface moves with the material, the mesh inside
+     * (ALE): the surface moves with the material, the mesh inside
      * follows by a harmonic extension.
      *
      * One step of length dt with the velocity u at the start of the step:

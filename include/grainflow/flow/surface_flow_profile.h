@@ -13,8 +13,8 @@ namespace grainflow
   namespace flow
   {
     /**
-     * The flowing layer of a rotating drum seen from its surface (issue 4,
-     * VALIDATION.md D1): at stations xi along the fitted surface line, the
+     * The flowing layer of a rotating drum seen from its surface
+     * (VALIDATION.md D1): at stations xi along the fitted surface line, the
      * downhill speed at the surface and the depth of the flowing layer,
      * where the velocity along the surface changes sign (the interface
      * between the layer running downhill and the bed turning uphill with
