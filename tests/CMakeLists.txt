@@ -144,10 +144,11 @@ set_tests_properties(calibration_drum_smoke PROPERTIES LABELS unit)
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc
   drum/test_free_surface_mesh.cc drum/test_drum_flow.cc
-  drum/test_drum_full_segregation.cc drum/drum_case.cc common/run_case.cc
+  drum/test_drum_full_segregation.cc drum/test_drum_loop.cc
+  drum/drum_case.cc common/run_case.cc
   common/transport_case.cc common/prescribed_flow_cases.cc)
 foreach(_case D1 D2 D3 D2Full D3Full DrumALE DrumAdaptiveSteps CoulombWall
-    DrumIterativeSolver)
+    DrumIterativeSolver C3Prediction)
   add_test(NAME drum_${_case} COMMAND drum_tests --gtest_filter=${_case}.*)
   set_tests_properties(drum_${_case} PROPERTIES LABELS regression)
 endforeach()
