@@ -148,7 +148,7 @@ grainflow_gtest(drum_tests drum/test_drum_kinematic.cc
   drum/drum_case.cc common/run_case.cc
   common/transport_case.cc common/prescribed_flow_cases.cc)
 foreach(_case D1 D2 D3 D2Full D3Full DrumALE DrumAdaptiveSteps CoulombWall
-    DrumIterativeSolver C3Prediction)
+    DrumIterativeSolver C3Prediction C3Calibration)
   add_test(NAME drum_${_case} COMMAND drum_tests --gtest_filter=${_case}.*)
   set_tests_properties(drum_${_case} PROPERTIES LABELS regression)
 endforeach()

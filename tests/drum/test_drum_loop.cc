@@ -1,13 +1,13 @@
-// The drum loop (VALIDATION.md C3, the predicted drums): the
+// The drum loop (VALIDATION.md C3, and the drums it predicts): the
 // continuum drum in the full mode with the closures calibrated on the DEM's
-// 50/50 drum and the chutes (data/drum_loop_closures/equal), on drums the
-// calibration never saw, held to grainflow's DEM of the same drums
-// (data/drum_loop, every stored random seed): S_f, the balance of
-// segregation and diffusion the closures set, within C3's 20 %. Both sides'
-// S(t) and fit are the same code (the DEM's fit is in its
+// 50/50 drum and the chutes (data/drum_loop_closures/equal), on that drum
+// and on drums the calibration never saw, held to grainflow's DEM of the
+// same drums (data/drum_loop, every stored random seed): S_f, the balance
+// of segregation and diffusion the closures set, within C3's 20 %. Both
+// sides' S(t) and fit are the same code (the DEM's fit is in its
 // dem_segregation.csv header). tau_c is printed, not held: it also follows
 // the flow's rate, and with the angle and the surface speed the continuum
-// misses it on the 75/25 drum (doc/calibration.md, "The prediction").
+// misses it (doc/calibration.md, "The prediction").
 #include "common/run_case.h"
 
 #include <gtest/gtest.h>
@@ -96,4 +96,13 @@ TEST(C3Prediction, AnotherFill)
 {
   expect_prediction("pred_5050_fill035",
                     set_entry("Scene/Rotating drum/Fill fraction", "0.35"));
+}
+
+
+
+TEST(C3Calibration, FiftyFiftyBalance)
+{
+  // seed 003's own drum, which the closures were fitted on (c_D, b_k,
+  // xi_v), not its S_f: the balance the fitted constants reach
+  expect_prediction("cal_5050", "");
 }
