@@ -962,7 +962,17 @@ namespace grainflow
       if (verbose)
       {
         std::cout << "grainflow calibrate: " << runs.size() << " DEM run(s), "
-                  << mu.x.size() << " bulk slabs\n";
+                  << mu.x.size() << " bulk slabs\n"
+                  << "  segregation closures from "
+                  << (p.segregation_runs == "all" ? "all runs"
+                                                  : "the " + p.segregation_runs)
+                  << (p.segregation_runs == "drums"
+                        ? " (seed 003 6.1-6.2, the late fluxes kept)"
+                        : "")
+                  << (p.fit_contact_partition
+                        ? ""
+                        : "; psi_c = phi (seed 003 section 5)")
+                  << (p.known_drag > 0. ? "; c_D given" : "") << '\n';
         for (const ClosureFit &fit : result.fits)
           for (const FittedConstant &c : fit.constants)
             std::cout << "  " << std::setw(6) << c.name << " = "
