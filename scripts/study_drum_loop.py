@@ -94,6 +94,22 @@ def thin(path, stride):
     open(path, "w").write("\n".join(head + kept) + "\n")
 
 
+# dem_grid_windows.csv keeps the windows calibrate reads: the early ones
+# (mid time to 5 s) and the last 10 s (seed 003 6.2's late windows)
+EARLY_KEPT, LATE_KEPT = 5., 10.
+
+
+def keep_windows(path):
+    """Drop the grid windows between the early and the late ones."""
+    lines = open(path).read().splitlines()
+    rows = [l for l in lines if not l.startswith("#")]
+    end = max(float(l.split(",", 1)[0]) for l in rows[1:])
+    kept = [l for l in rows[1:] if float(l.split(",", 1)[0]) <= EARLY_KEPT
+            or float(l.split(",", 1)[0]) >= end - LATE_KEPT]
+    open(path, "w").write("\n".join(
+        [l for l in lines if l.startswith("#")] + rows[:1] + kept) + "\n")
+
+
 def copy_kept(source, target, keep):
     """Copy the (name, gzip?) files of `keep` from `source` into `target`,
     gzipping the marked ones."""
@@ -134,6 +150,7 @@ def run_dem(case, seed, exe, threads):
     shutil.rmtree(staging, ignore_errors=True)
     os.makedirs(staging)
     thin(os.path.join(out, "dem_drum.csv"), DRUM_STRIDE)
+    keep_windows(os.path.join(out, "dem_grid_windows.csv"))
     copy_kept(out, staging, KEEP)
     os.replace(staging, target)
     shutil.rmtree(out)
