@@ -19,7 +19,7 @@ endfunction()
 grainflow_gtest(unit_tests unit/test_rheology.cc unit/test_input_error.cc
   unit/test_mesh.cc unit/test_segregation_measures.cc unit/test_closures.cc
   unit/test_drum_kinematics.cc unit/test_time_stepping.cc
-  unit/test_statistics_table.cc
+  unit/test_statistics_table.cc unit/test_nonlocal_fluidity.cc
   common/transport_case.cc)
 add_test(NAME unit COMMAND unit_tests)
 set_tests_properties(unit PROPERTIES LABELS unit)
@@ -140,6 +140,12 @@ set_tests_properties(calibration_dem_to_closures PROPERTIES LABELS regression)
 add_test(NAME calibration_drum_smoke
   COMMAND calibration_tests --gtest_filter=DemToClosures.StoredDrum*)
 set_tests_properties(calibration_drum_smoke PROPERTIES LABELS unit)
+
+# C2 with the nonlocal fluidity K4: the continuum chute against the DEM.
+grainflow_gtest(chute_nonlocal_tests calibration/test_chute_nonlocal.cc
+  common/run_case.cc)
+add_test(NAME calibration_C2Nonlocal COMMAND chute_nonlocal_tests)
+set_tests_properties(calibration_C2Nonlocal PROPERTIES LABELS regression)
 
 # Rotating drum D1-D3 (VALIDATION.md).
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc

@@ -1,5 +1,6 @@
 #include <grainflow/calibration/calibration.h>
 #include <grainflow/calibration/layer_profile.h>
+#include <grainflow/calibration/nonlocal_fit.h>
 #include <grainflow/core/input_error.h>
 #include <grainflow/dem/dem_parameters.h>
 #include <grainflow/io/atomic_file.h>
@@ -97,6 +98,15 @@ namespace grainflow
                         "windows' fluxes kept (a drum's window does not "
                         "balance); 'all': the drums' late windows are left "
                         "out of the chutes' zero-flux balance.");
+      prm.declare_entry("Rheology model",
+                        "local",
+                        dealii::Patterns::Selection("local|nonlocal"),
+                        "'local': mu(I) (R5) fitted to the bulk slabs; "
+                        "'nonlocal': mu(I) and the nonlocal fluidity K4 "
+                        "(A, and the wall fluidity ratio beta at the rough "
+                        "base) fitted together to the chutes' shear rates "
+                        "across the whole depth. The closures then enable "
+                        "Rheology/Nonlocal fluidity.");
       prm.declare_entry("Contact partition",
                         "fitted",
                         dealii::Patterns::Selection("fitted|concentration"),
@@ -164,6 +174,7 @@ namespace grainflow
       prm.leave_subsection();
       p.segregation_runs      = prm.get("Segregation runs");
       p.fit_contact_partition = prm.get("Contact partition") == "fitted";
+      p.nonlocal_rheology     = prm.get("Rheology model") == "nonlocal";
       p.known_drag            = prm.get_double("Drag coefficient");
       p.msd_fit_start         = prm.get_double("MSD fit start");
       p.output_file           = prm.get("Output file");
@@ -257,6 +268,43 @@ namespace grainflow
       }
 
       using Profile = LayerProfile;
+
+      /**
+       * K4's view of a steady chute: its dense slabs from the base up (f
+       * at least 3/4 of the bulk's median, the base's partial slab
+       * included), to the top of the last of them.
+       */
+      FluidityProfile
+      fluidity_profile(const Profile             &profile,
+                       const std::vector<double> &shear_rate)
+      {
+        std::vector<double> bulk_f;
+        for (const unsigned int k : profile.bulk)
+          bulk_f.push_back(profile.f[k]);
+        std::nth_element(bulk_f.begin(),
+                         bulk_f.begin() + bulk_f.size() / 2,
+                         bulk_f.end());
+        const double    dense = 0.75 * bulk_f[bulk_f.size() / 2];
+        FluidityProfile result;
+        for (unsigned int k = 0; k < profile.z.size(); ++k)
+        {
+          if (profile.f[k] < dense)
+          {
+            if (result.z.empty())
+              continue;
+            break;
+          }
+          result.z.push_back(profile.z[k]);
+          result.friction.push_back(std::abs(profile.sigma_xz[k])
+                                    / profile.sigma_zz[k]);
+          result.pressure.push_back(profile.sigma_zz[k]);
+          result.diameter.push_back(profile.d_mix[k]);
+          result.density.push_back(profile.rho_mix[k]);
+          result.shear_rate.push_back(shear_rate[k]);
+          result.top = profile.z[k] + 0.5 * profile.h();
+        }
+        return result;
+      }
 
       double
       largest_diameter(const Run &run)
@@ -541,6 +589,9 @@ namespace grainflow
             {"mu_s", {{"Rheology"}, "mu_s"}},
             {"mu_2", {{"Rheology"}, "mu_2"}},
             {"I_0", {{"Rheology"}, "I_0"}},
+            {"A", {{"Rheology", "Nonlocal fluidity"}, "Amplitude"}},
+            {"beta",
+             {{"Rheology", "Nonlocal fluidity"}, "Wall fluidity ratio"}},
             {"b_k", {{"Segregation", "Kinetic stress partition"}, "b_k"}},
             {"b_c", {{"Segregation", "Kinetic stress partition"}, "b_c"}},
             {"c_D", {{"Segregation", "Kinetic stress partition"}, "c_D"}},
@@ -561,6 +612,8 @@ namespace grainflow
       positive_constants()
       {
         static const std::set<std::string> names{"mu_s",
+                                                 "A",
+                                                 "beta",
                                                  "mu_2",
                                                  "I_0",
                                                  "f_max",
@@ -642,6 +695,8 @@ namespace grainflow
                   << (poorly_determined(c) ? "; POORLY DETERMINED" : "") << '\n'
                   << indent << "set " << it->second.second << " = " << c.value
                   << '\n';
+              if (c.name == "A")
+                out << indent << "set Enabled = true\n";
             }
         move_to({"Mixture"});
         out << "  # the bulk mean; grainflow run's momentum equations are "
@@ -672,6 +727,7 @@ namespace grainflow
         runs.push_back(read_run(directory));
 
       Samples mu, f, local, geometric, psi_k, psi_c, msd, diffusion_scale;
+      std::vector<FluidityProfile> fluidity_profiles;
       /// a bulk slab of a time window: what the S3 flux depends on
       std::vector<FluxDatum>              flux_data;
       double                              f_sum     = 0.;
@@ -722,6 +778,8 @@ namespace grainflow
           integral[k] = sum + 0.5 * layer;
           sum += layer;
         }
+        if (!drum)
+          fluidity_profiles.push_back(fluidity_profile(profile, shear_rate));
         for (const unsigned int k : profile.bulk)
         {
           const double pressure = profile.sigma_zz[k];
@@ -901,39 +959,46 @@ namespace grainflow
       {
         return attempt(what, f, failures);
       };
-      result.fits = {fit("mu(I) (R5)",
-                         [&]
-                         {
-                           return fit_friction_law(mu);
-                         }),
-                     fit("f(I) (R6)",
-                         [&]
-                         {
-                           return fit_dilatancy(f);
-                         }),
-                     fit("K1",
-                         [&]
-                         {
-                           return fit_local_kinetic_stress(local);
-                         }),
-                     fit("K2",
-                         [&]
-                         {
-                           return fit_geometric_kinetic_stress(geometric);
-                         }),
-                     b_k,
-                     b_c,
-                     fit("S3 c_D, d (and c_B)", segregation_flux),
-                     fit("D",
-                         [&]
-                         {
-                           return fit_diffusivity(msd);
-                         }),
-                     fit("D = C gdot d^2",
-                         [&]
-                         {
-                           return fit_shear_rate_diffusion(diffusion_scale);
-                         })};
+      result.fits
+        = {fit("mu(I) (R5)",
+               [&]
+               {
+                 const ClosureFit local = fit_friction_law(mu);
+                 if (!p.nonlocal_rheology)
+                   return local;
+                 std::vector<double> guess;
+                 for (const auto &c : local.constants)
+                   guess.push_back(c.value);
+                 return fit_nonlocal_rheology(fluidity_profiles, guess);
+               }),
+           fit("f(I) (R6)",
+               [&]
+               {
+                 return fit_dilatancy(f);
+               }),
+           fit("K1",
+               [&]
+               {
+                 return fit_local_kinetic_stress(local);
+               }),
+           fit("K2",
+               [&]
+               {
+                 return fit_geometric_kinetic_stress(geometric);
+               }),
+           b_k,
+           b_c,
+           fit("S3 c_D, d (and c_B)", segregation_flux),
+           fit("D",
+               [&]
+               {
+                 return fit_diffusivity(msd);
+               }),
+           fit("D = C gdot d^2",
+               [&]
+               {
+                 return fit_shear_rate_diffusion(diffusion_scale);
+               })};
       // a constant the continuum needs positive is not written when the
       // data give it the wrong sign (e.g. d before the late windows reach
       // the balance)

@@ -87,6 +87,7 @@ namespace grainflow
           pressure.resize(n_q);
           diameter.resize(n_q);
           density.resize(n_q);
+          fluidity.resize(n_q);
           phi_u.resize(n_dofs);
           grad_phi_u.resize(n_dofs);
           sym_grad_phi_u.resize(n_dofs);
@@ -104,10 +105,10 @@ namespace grainflow
         std::vector<dealii::Tensor<1, dim>> velocity, mesh_velocity,
           old_velocity, older_velocity, face_velocity, face_old_velocity,
           face_mesh_velocity;
-        std::vector<double>                          pressure, face_pressure;
-        std::vector<double>                          diameter, density;
-        std::vector<dealii::Tensor<1, dim>>          phi_u;
-        std::vector<dealii::Tensor<2, dim>>          grad_phi_u;
+        std::vector<double>                 pressure, face_pressure;
+        std::vector<double>                 diameter, density, fluidity;
+        std::vector<dealii::Tensor<1, dim>> phi_u;
+        std::vector<dealii::Tensor<2, dim>> grad_phi_u;
         std::vector<dealii::SymmetricTensor<2, dim>> sym_grad_phi_u;
         std::vector<double>                          div_phi_u;
         std::vector<double>                          phi_p;
@@ -191,6 +192,10 @@ namespace grainflow
                                        quadrature,
                                        scratch.diameter,
                                        scratch.density);
+        if (fluidity != nullptr && fluidity->has_solution())
+          fluidity->values(cell, quadrature.get_points(), scratch.fluidity);
+        else
+          scratch.fluidity.assign(n_q, 0.);
         // ALE: convection relative to the moving mesh (this cell on the
         // mesh velocity's DoFHandler, also for the surface faces below)
         const typename DoFHandler<dim>::active_cell_iterator mesh_cell
@@ -227,10 +232,11 @@ namespace grainflow
             eval.viscosity = parameters.initial_viscosity;
           }
           else
-            eval = active_viscosity->evaluate(shear_rate,
-                                              scratch.pressure[q],
-                                              scratch.diameter[q],
-                                              scratch.density[q]);
+            eval = viscosity_at(shear_rate,
+                                scratch.pressure[q],
+                                scratch.diameter[q],
+                                scratch.density[q],
+                                scratch.fluidity[q]);
           const double eta = eval.viscosity;
 
           const Tensor<1, dim> force

@@ -104,12 +104,12 @@ namespace grainflow
                                      dealii::Quadrature<dim>(unit_point),
                                      diameter,
                                      density);
-      const auto   D          = dealii::symmetrize(velocity_gradient);
-      const double shear_rate = std::sqrt(2. * D * D);
-      return active_viscosity->evaluate(shear_rate,
-                                        pressure,
-                                        diameter[0],
-                                        density[0]);
+      const auto          D          = dealii::symmetrize(velocity_gradient);
+      const double        shear_rate = std::sqrt(2. * D * D);
+      std::vector<double> g(1, 0.);
+      if (fluidity != nullptr && fluidity->has_solution())
+        fluidity->values(cell, {unit_point}, g);
+      return viscosity_at(shear_rate, pressure, diameter[0], density[0], g[0]);
     }
 
 

@@ -344,6 +344,7 @@ namespace grainflow
         try
         {
           solve_nonlinear(parameters.nonlinear_tolerance, false, stats);
+          iterate_fluidity(stats);
           return stats;
         }
         catch (const NumericalFailure &failure)
@@ -388,6 +389,7 @@ namespace grainflow
       solve_nonlinear(parameters.nonlinear_tolerance,
                       stats.continuation_stages == 1,
                       stats);
+      iterate_fluidity(stats);
       has_steady_solution = true;
       return stats;
     }
@@ -452,6 +454,11 @@ namespace grainflow
         solution_constraints.distribute(current_solution);
         ghosted_solution = current_solution;
       }
+
+      // K4 in a transient flow: g from the last step's flow (one solve a
+      // step, lagged); the first step takes the local law
+      if (fluidity != nullptr && n_time_steps > 0)
+        update_fluidity();
 
       NonlinearSolveStatistics stats;
       // each step starts near its solution, mostly within the Newton

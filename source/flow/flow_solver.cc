@@ -149,6 +149,37 @@ namespace grainflow
     {
       using namespace dealii;
       dofs.distribute_dofs(fe);
+      if (viscosity.is_nonlocal())
+      {
+        if (fluidity == nullptr)
+        {
+          // K4's rough walls: where the velocity is prescribed in every
+          // component, and the Coulomb walls
+          std::vector<types::boundary_id> walls;
+          for (const auto &bc : conditions.velocity)
+            if (std::all_of(bc.components.begin(),
+                            bc.components.end(),
+                            [](const bool b)
+                            {
+                              return b;
+                            }))
+              walls.push_back(bc.boundary);
+          for (const auto &wall : conditions.friction_wall)
+            walls.push_back(wall.boundary);
+          std::vector<typename rheology::NonlocalFluidity<dim>::PeriodicPair>
+            periodic;
+          for (const auto &pair : conditions.periodic)
+            periodic.push_back({pair.first, pair.second, pair.direction});
+          fluidity = std::make_unique<rheology::NonlocalFluidity<dim>>(
+            viscosity.local_fluidity(),
+            triangulation,
+            mapping_q,
+            fe.degree,
+            periodic,
+            walls);
+        }
+        fluidity->setup();
+      }
       std::vector<unsigned int> block_component(dim + 1, 0);
       block_component[dim] = 1;
       DoFRenumbering::component_wise(dofs, block_component);

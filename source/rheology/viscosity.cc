@@ -62,11 +62,36 @@ namespace grainflow
 
 
 
+    namespace
+    {
+      /// gdot_reg = sqrt(gdot^2 + gdot_min^2) and I (R2) at the floored
+      /// pressure p
+      ViscosityEvaluation
+      regularised_point(const Regularisation &regularisation,
+                        const double          shear_rate,
+                        const double          p,
+                        const double          diameter,
+                        const double          density)
+      {
+        const double        gdot_min = regularisation.minimum_shear_rate;
+        ViscosityEvaluation result{};
+        result.regularised_shear_rate
+          = std::sqrt(shear_rate * shear_rate + gdot_min * gdot_min);
+        result.inertial_number = result.regularised_shear_rate * diameter
+                                 / std::sqrt(p / density); // (R2)
+        return result;
+      }
+    } // namespace
+
+
+
     MixtureViscosity::MixtureViscosity(
       std::shared_ptr<const FrictionLaw> friction_law,
-      const Regularisation              &regularisation)
+      const Regularisation              &regularisation,
+      const NonlocalFluidityParameters  &nonlocal)
         : regularisation(regularisation)
         , law(std::move(friction_law))
+        , fluidity(*law, nonlocal, regularisation.minimum_pressure)
     {
     }
 
@@ -78,17 +103,12 @@ namespace grainflow
                                const double diameter,
                                const double density) const
     {
-      const double gdot_min = regularisation.minimum_shear_rate;
-      const double gdot_reg
-        = std::sqrt(shear_rate * shear_rate + gdot_min * gdot_min);
       const auto [p, dp_dpressure] = regularisation.floored_pressure(pressure);
-
-      ViscosityEvaluation result;
-      result.regularised_shear_rate = gdot_reg;
-      result.inertial_number
-        = gdot_reg * diameter / std::sqrt(p / density); // (R2)
-      result.friction  = law->friction(result.inertial_number);
-      result.viscosity = result.friction * p / gdot_reg; // (R1)
+      ViscosityEvaluation result
+        = regularised_point(regularisation, shear_rate, p, diameter, density);
+      const double gdot_reg = result.regularised_shear_rate;
+      result.friction       = law->friction(result.inertial_number);
+      result.viscosity      = result.friction * p / gdot_reg; // (R1)
 
       if (result.viscosity > regularisation.maximum_viscosity)
       {
@@ -110,6 +130,52 @@ namespace grainflow
       result.viscosity_pressure_derivative
         = result.viscosity * (1. - nu / 2.) / p * dp_dpressure;
       return result;
+    }
+
+
+
+    ViscosityEvaluation
+    MixtureViscosity::evaluate_with_fluidity(const double shear_rate,
+                                             const double pressure,
+                                             const double diameter,
+                                             const double density,
+                                             const double fluidity) const
+    {
+      const auto [p, dp_dpressure] = regularisation.floored_pressure(pressure);
+      ViscosityEvaluation result
+        = regularised_point(regularisation, shear_rate, p, diameter, density);
+      const double gdot_reg = result.regularised_shear_rate;
+      result.viscosity_shear_rate_derivative_over_shear_rate = 0.;
+      // (K4): gdot = mu g, so eta = mu p / gdot = p / g
+      const double eta_max = regularisation.maximum_viscosity;
+      if (!(fluidity * eta_max > p))
+      {
+        result.viscosity                     = eta_max;
+        result.viscosity_pressure_derivative = 0.;
+      }
+      else
+      {
+        result.viscosity                     = p / fluidity;
+        result.viscosity_pressure_derivative = dp_dpressure / fluidity;
+      }
+      result.friction = result.viscosity * gdot_reg / p;
+      return result;
+    }
+
+
+
+    bool
+    MixtureViscosity::is_nonlocal() const
+    {
+      return fluidity.parameters.enabled;
+    }
+
+
+
+    const LocalFluidity &
+    MixtureViscosity::local_fluidity() const
+    {
+      return fluidity;
     }
 
 
@@ -141,6 +207,15 @@ namespace grainflow
       s << "; regularisation: gdot_min = " << regularisation.minimum_shear_rate
         << " 1/s, p_min = " << regularisation.minimum_pressure
         << " Pa, eta_max = " << regularisation.maximum_viscosity << " Pa s";
+      if (is_nonlocal())
+      {
+        const auto &k = fluidity.parameters;
+        s << "; nonlocal fluidity (K4): A = " << k.amplitude << ", walls ";
+        if (k.wall_fluidity_ratio >= 0.)
+          s << "g_w = " << k.wall_fluidity_ratio << " g_loc";
+        else
+          s << "n . grad g = 0";
+      }
       return s.str();
     }
   } // namespace rheology

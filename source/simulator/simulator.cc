@@ -33,6 +33,7 @@ namespace grainflow
       prm.enter_subsection("Rheology");
       rheology::declare_friction_law_parameters(prm);
       rheology::Regularisation::declare_parameters(prm);
+      rheology::NonlocalFluidityParameters::declare_parameters(prm);
       prm.leave_subsection();
       geometry::declare_scene_parameters<2>(prm);
       flow::FlowSolverParameters::declare_parameters(prm);
@@ -65,9 +66,12 @@ namespace grainflow
           = rheology::create_friction_law(prm);
         const auto regularisation
           = rheology::Regularisation::parse_parameters(prm);
+        const auto nonlocal
+          = rheology::NonlocalFluidityParameters::parse_parameters(prm);
         prm.leave_subsection();
         return std::make_unique<rheology::MixtureViscosity>(law,
-                                                            regularisation);
+                                                            regularisation,
+                                                            nonlocal);
       }
 
       unsigned int

@@ -37,6 +37,9 @@ namespace grainflow
       std::string segregation_runs;
       /// false: psi_c = phi (seed 003 section 5), b_c = 0 not fitted
       bool fit_contact_partition;
+      /// mu(I) alone, or with the nonlocal fluidity K4 fitted to the
+      /// chutes' shear-rate profiles
+      bool nonlocal_rheology;
       /// c_D given to a drums-only fit (0: fitted)
       double                known_drag;
       double                msd_fit_start; ///< fraction of the longest lag

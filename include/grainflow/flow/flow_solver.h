@@ -17,6 +17,7 @@
 #include <grainflow/flow/flow_parameters.h>
 #include <grainflow/geometry/scene.h>
 #include <grainflow/rheology/mixture.h>
+#include <grainflow/rheology/nonlocal_fluidity.h>
 #include <grainflow/rheology/viscosity.h>
 
 #include <limits>
@@ -35,6 +36,8 @@ namespace grainflow
       /// stages of the shear-rate-floor continuation (1: none)
       unsigned int continuation_stages = 1;
       unsigned int newton_iterations   = 0;
+      /// steady flow-fluidity iterations (K4)
+      unsigned int fluidity_iterations = 0;
       /// iterations with an earlier iteration's factorisation
       unsigned int chord_iterations = 0;
       /// factorisations made (direct solver)
@@ -188,6 +191,10 @@ namespace grainflow
       dealii::types::global_dof_index
       n_dofs() const;
 
+      /// the fluidity field of the nonlocal rheology (K4); null with the
+      /// local one
+      const rheology::NonlocalFluidity<dim> *
+      nonlocal_fluidity() const;
       /// eta, I, mu and gdot at the support points of a DataOut patch.
       rheology::ViscosityEvaluation
       evaluate_viscosity(
@@ -259,6 +266,19 @@ namespace grainflow
       void
       assemble_inertial_schur();
 
+      /// K4's g from the current iterate; returns its relative change
+      double
+      update_fluidity();
+      /// a steady flow with K4: flow and fluidity in turn to a fixed point
+      void
+      iterate_fluidity(NonlinearSolveStatistics &stats);
+      /// the viscosity at one point, with the fluidity where K4 has one
+      rheology::ViscosityEvaluation
+      viscosity_at(const double shear_rate,
+                   const double pressure,
+                   const double diameter,
+                   const double density,
+                   const double fluidity) const;
       /// a steady solve has converged: the next starts from its solution
       bool has_steady_solution = false;
 
@@ -340,8 +360,9 @@ namespace grainflow
 
       /// The viscosity the assembly uses: `viscosity`, or during the
       /// continuation of a steady solve one with a larger shear-rate floor.
-      const rheology::MixtureViscosity           *active_viscosity;
-      std::unique_ptr<rheology::MixtureViscosity> continuation_viscosity;
+      const rheology::MixtureViscosity                *active_viscosity;
+      std::unique_ptr<rheology::MixtureViscosity>      continuation_viscosity;
+      std::unique_ptr<rheology::NonlocalFluidity<dim>> fluidity;
       /// max gdot over the quadrature points at the last assembly
       /// the ALE mesh velocity, if the mesh moves
       const dealii::DoFHandler<dim> *mesh_dofs          = nullptr;

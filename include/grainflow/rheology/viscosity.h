@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <grainflow/rheology/friction_law.h>
+#include <grainflow/rheology/local_fluidity.h>
 
 #include <memory>
 #include <string>
@@ -58,7 +59,8 @@ namespace grainflow
     {
     public:
       MixtureViscosity(std::shared_ptr<const FrictionLaw> friction_law,
-                       const Regularisation              &regularisation);
+                       const Regularisation              &regularisation,
+                       const NonlocalFluidityParameters  &nonlocal = {});
 
       /**
        * `shear_rate` is gdot = sqrt(2 D:D) of the current velocity, `pressure`
@@ -70,6 +72,24 @@ namespace grainflow
                const double pressure,
                const double diameter,
                const double density) const;
+
+      /**
+       * The nonlocal rheology (K4): eta = p / g with the fluidity g given
+       * (frozen: d eta / d gdot = 0, d eta / dp = 1 / g); `friction` is the
+       * stress ratio eta gdot / p that results.
+       */
+      ViscosityEvaluation
+      evaluate_with_fluidity(const double shear_rate,
+                             const double pressure,
+                             const double diameter,
+                             const double density,
+                             const double fluidity) const;
+
+      /// whether the flow takes the nonlocal fluidity (K4)
+      bool
+      is_nonlocal() const;
+      const LocalFluidity &
+      local_fluidity() const;
 
       const FrictionLaw &
       friction_law() const;
@@ -84,6 +104,7 @@ namespace grainflow
 
     private:
       std::shared_ptr<const FrictionLaw> law;
+      LocalFluidity                      fluidity;
     };
   } // namespace rheology
 } // namespace grainflow

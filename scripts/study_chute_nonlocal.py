@@ -1,0 +1,191 @@
+#!/usr/bin/env python3
+"""C2 closed by the mechanism (VALIDATION.md C2, PHYSICS.md K4): the chute's
+basal layer against the local and the nonlocal rheology.
+
+Both sets of closures are calibrated by `grainflow calibrate` on the stored
+30 mm chutes at 21, 22, 23 and 25 deg (data/chute_loop), leaving 24 deg out;
+the continuum then runs at 24 deg on the 30 mm bed and on the 15 mm and 45
+mm beds (data/chute_depth), whose depths no calibration saw, and is held to
+the DEM of each.
+
+  scripts/study_chute_nonlocal.py calibrate
+  scripts/study_chute_nonlocal.py continuum [--cases 15mm,30mm,45mm]
+  scripts/study_chute_nonlocal.py report
+
+Closures and continuum results go to data/chute_nonlocal/; the report to
+doc/validation/chute_nonlocal.{md,csv}.
+"""
+import argparse
+import glob
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+from grainflow_bench import EXE, ROOT, block
+from study_calibration import PHI_BULK, bed_height, fitted, table
+from study_drum_loop import unpacked
+
+OUT = os.path.join(ROOT, "data", "chute_nonlocal")
+CALIBRATION_ANGLES = (21, 22, 23, 25)
+ANGLE = 24
+CASES = {"15mm": os.path.join(ROOT, "data", "chute_depth",
+                              "chute_24deg_15mm_s1"),
+         "30mm": os.path.join(ROOT, "data", "chute_loop", "chute_24deg_s1"),
+         "45mm": os.path.join(ROOT, "data", "chute_depth",
+                              "chute_24deg_45mm_s1")}
+MODELS = ("local", "nonlocal")
+# C2's targets
+TARGETS = {"velocity": 0.10, "tau_c": 0.30}
+
+
+def calibrate(exe):
+    work = tempfile.mkdtemp(prefix="chute-nonlocal-")
+    runs = [unpacked(os.path.join(ROOT, "data", "chute_loop",
+                                  f"chute_{a}deg_s1"),
+                     os.path.join(work, f"chute_{a}deg"))
+            for a in CALIBRATION_ANGLES]
+    os.makedirs(OUT, exist_ok=True)
+    for model in MODELS:
+        closures = os.path.join(OUT, f"closures_{model}.prm")
+        text = block("Calibration/DEM runs", ", ".join(runs))
+        text += block("Calibration/Rheology model", model)
+        text += block("Calibration/Output file", closures)
+        prm = os.path.join(work, f"calibrate_{model}.prm")
+        open(prm, "w").write(text)
+        log = subprocess.run([exe, "calibrate", prm], capture_output=True,
+                             text=True)
+        open(os.path.join(OUT, f"calibrate_{model}.log"), "w").write(
+            (log.stdout + log.stderr).replace(work, "UNPACKED"))
+        print(log.stdout + log.stderr)
+        if log.returncode:
+            sys.exit("calibrate failed")
+        # the closures name the unpacked runs: name the stored ones
+        text = open(closures).read().replace(
+            work + "/chute_", "data/chute_loop/chute_").replace(
+            "deg (", "deg_s1 (")
+        open(closures, "w").write(text)
+    shutil.rmtree(work)
+
+
+def continuum(exe, cases):
+    for case in cases:
+        dem = table(os.path.join(CASES[case], "dem_profiles.csv"))
+        H = bed_height(dem)
+        for model in MODELS:
+            target = os.path.join(OUT, "continuum", f"{case}_{model}")
+            work = tempfile.mkdtemp(prefix="chute-nonlocal-run-")
+            text = open(os.path.join(ROOT, "prm",
+                                     "size_segregation_chute.prm")).read()
+            text += "include " + os.path.join(OUT, f"closures_{model}.prm") \
+                + "\n"
+            for entry, value in [
+                    ("Scene/Inclined chute/Inclination angle", ANGLE),
+                    ("Scene/Inclined chute/Depth", f"{H:.6g}"),
+                    ("Segregation/Closure", "kinetic stress partition"),
+                    ("Segregation/Kinetic stress/Model", "local"),
+                    ("Time stepping/End time", "12"),
+                    ("Output/Directory", work),
+                    ("Output/VTU", "false")]:
+                text += block(entry, value)
+            prm = os.path.join(work, "chute.prm")
+            open(prm, "w").write(text)
+            log = subprocess.run([exe, "run", prm], capture_output=True,
+                                 text=True)
+            if log.returncode:
+                print(log.stdout[-3000:], log.stderr)
+                sys.exit(f"{case} {model}: grainflow run failed")
+            os.makedirs(target, exist_ok=True)
+            last = sorted(glob.glob(os.path.join(work,
+                                                 "profile-depth-*.csv")))[-1]
+            shutil.copy(last, os.path.join(target, "profile_depth.csv"))
+            shutil.copy(os.path.join(work, "segregation_fit.csv"), target)
+            open(os.path.join(target, "chute.prm"), "w").write(
+                text.replace(work, "OUTPUT"))
+            open(os.path.join(target, "log.txt"), "w").write(
+                log.stdout.replace(work, "OUTPUT"))
+            shutil.rmtree(work)
+            print(case, model, "->", target)
+
+
+def compare(case, model):
+    """velocity and shear rate over the dense slabs, S_f and tau_c"""
+    dem = table(os.path.join(CASES[case], "dem_profiles.csv"))
+    run = os.path.join(OUT, "continuum", f"{case}_{model}")
+    cont = table(os.path.join(run, "profile_depth.csv"))
+    dense = dem["f"] >= PHI_BULK
+    z = dem["z"][dense]
+    u_dem = dem["u_x"][dense]
+    u_cont = np.interp(z, cont["distance"], cont["u0"])
+    gdot_dem = np.gradient(dem["u_x"], dem["z"])[dense]
+    gdot_cont = np.interp(z, cont["distance"], cont["shear_rate"])
+    S_dem, tau_dem = fitted(os.path.join(CASES[case], "dem_segregation.csv"))
+    S_cont, tau_cont = fitted(os.path.join(run, "segregation_fit.csv"))
+    rel = lambda a, b: np.linalg.norm(a - b) / np.linalg.norm(b)
+    return {"velocity": (None, rel(u_cont, u_dem)),
+            "shear_rate": (None, rel(gdot_cont, gdot_dem)),
+            "surface_velocity": (u_dem[-1], u_cont[-1] / u_dem[-1] - 1.),
+            "base_shear_rate": (gdot_dem[0], gdot_cont[0] / gdot_dem[0] - 1.),
+            "S_f": (S_dem, S_cont / S_dem - 1.),
+            "tau_c": (tau_dem, tau_cont / tau_dem - 1.)}
+
+
+def report():
+    rows = []
+    for case in CASES:
+        for model in MODELS:
+            if not os.path.isdir(os.path.join(OUT, "continuum",
+                                              f"{case}_{model}")):
+                continue
+            for quantity, (dem, difference) in compare(case, model).items():
+                target = TARGETS.get(quantity)
+                met = "" if target is None else \
+                    ("yes" if abs(difference) <= target else "no")
+                rows.append([case, model, quantity,
+                             "" if dem is None else f"{dem:.4g}",
+                             f"{difference:.3f}" if dem is None
+                             else f"{difference:+.3f}",
+                             "" if target is None else f"±{target:.0%}", met])
+    header = ["bed", "rheology", "quantity", "dem", "relative_difference",
+              "target", "met"]
+    doc = os.path.join(ROOT, "doc", "validation")
+    with open(os.path.join(doc, "chute_nonlocal.csv"), "w") as f:
+        f.write(",".join(header) + "\n")
+        for r in rows:
+            f.write(",".join(r) + "\n")
+    lines = ["# C2 with the nonlocal fluidity: the chute at 24 deg on three "
+             "depths", "",
+             "Written by `scripts/study_chute_nonlocal.py report`. Both "
+             "rheologies' closures come from `grainflow calibrate` on the "
+             "30 mm chutes at 21, 22, 23 and 25 deg (data/chute_nonlocal/"
+             "closures_*.prm); 24 deg and the 15 and 45 mm depths are "
+             "predictions. Velocity and shear rate: relative l2 difference "
+             "over the DEM's dense slabs (f >= 0.45); the others: relative "
+             "difference from the DEM's value (column dem).", "",
+             "| " + " | ".join(header) + " |",
+             "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    open(os.path.join(doc, "chute_nonlocal.md"), "w").write(
+        "\n".join(lines) + "\n")
+    print("\n".join(lines))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("stage", choices=["calibrate", "continuum", "report"])
+    parser.add_argument("--cases", default=",".join(CASES))
+    parser.add_argument("--exe", default=EXE)
+    args = parser.parse_args()
+    if args.stage == "calibrate":
+        calibrate(args.exe)
+    elif args.stage == "continuum":
+        continuum(args.exe, args.cases.split(","))
+    else:
+        report()
+
+
+if __name__ == "__main__":
+    main()
