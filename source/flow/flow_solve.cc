@@ -404,6 +404,10 @@ namespace grainflow
       require_input(parameters.inertia,
                     "Flow solver/Inertia",
                     "transient flow needs inertia");
+      require_input(fluidity == nullptr,
+                    "Rheology/Nonlocal fluidity/Enabled",
+                    "the nonlocal fluidity is built for steady flows: its "
+                    "transient form is not");
       current_time_step = time_step;
       // what a failed or rejected step goes back to
       step_start.current            = current_solution;
@@ -454,11 +458,6 @@ namespace grainflow
         solution_constraints.distribute(current_solution);
         ghosted_solution = current_solution;
       }
-
-      // K4 in a transient flow: g from the last step's flow (one solve a
-      // step, lagged); the first step takes the local law
-      if (fluidity != nullptr && n_time_steps > 0)
-        update_fluidity();
 
       NonlinearSolveStatistics stats;
       // each step starts near its solution, mostly within the Newton

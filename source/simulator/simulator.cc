@@ -125,6 +125,14 @@ namespace grainflow
         = the_scene->create_mesh_motion(triangulation,
                                         boundary_names,
                                         flow_parameters.free_surface_upwinding);
+      // K4 as a fixed point of the steady flow only: in the drum's
+      // transient flow neither g lagged by a step nor g iterated within it
+      // converged (doc/calibration_c2.md)
+      require_input(!viscosity->is_nonlocal() || time_stepping.steady,
+                    "Rheology/Nonlocal fluidity/Enabled",
+                    "the nonlocal fluidity is built for steady flows "
+                    "(Time stepping/Steady = true); its transient form "
+                    "(Henann & Kamrin's dynamic fluidity) is not");
       if (free_surface)
       {
         require_input(!time_stepping.steady,
