@@ -10,6 +10,7 @@ the DEM of each.
 
   scripts/study_chute_nonlocal.py calibrate
   scripts/study_chute_nonlocal.py continuum [--cases 15mm,30mm,45mm]
+      [--drag "seed 003"]
   scripts/study_chute_nonlocal.py report
 
 Closures and continuum results go to data/chute_nonlocal/; the report to
@@ -38,6 +39,8 @@ CASES = {"15mm": os.path.join(ROOT, "data", "chute_depth",
          "45mm": os.path.join(ROOT, "data", "chute_depth",
                               "chute_24deg_45mm_s1")}
 MODELS = ("local", "nonlocal")
+# the c_D estimators `grainflow calibrate` reports (the default first)
+ESTIMATORS = ("errors in variables", "seed 003", "inverse regression")
 # C2's targets
 TARGETS = {"velocity": 0.10, "tau_c": 0.30}
 
@@ -71,12 +74,28 @@ def calibrate(exe):
     shutil.rmtree(work)
 
 
-def continuum(exe, cases):
+def drag_estimates():
+    """c_D by each estimator, from the note of the nonlocal closures file:
+    {name: value}"""
+    line = [l for l in open(os.path.join(OUT, "closures_nonlocal.prm"))
+            if "c_D by estimator" in l][0]
+    values = {}
+    for name in ESTIMATORS:
+        values[name] = float(line.split(name + " ")[1].split()[0])
+    return values
+
+
+def continuum(exe, cases, drag=None):
+    """each bed with each rheology's closures; with `drag` (an estimator's
+    name), the nonlocal closures with that estimator's c_D"""
+    models = MODELS if drag is None else ("nonlocal",)
     for case in cases:
         dem = table(os.path.join(CASES[case], "dem_profiles.csv"))
         H = bed_height(dem)
-        for model in MODELS:
-            target = os.path.join(OUT, "continuum", f"{case}_{model}")
+        for model in models:
+            label = f"{case}_{model}" if drag is None else \
+                f"{case}_{model}_drag_{drag.replace(' ', '_')}"
+            target = os.path.join(OUT, "continuum", label)
             work = tempfile.mkdtemp(prefix="chute-nonlocal-run-")
             text = open(os.path.join(ROOT, "prm",
                                      "size_segregation_chute.prm")).read()
@@ -91,6 +110,9 @@ def continuum(exe, cases):
                     ("Output/Directory", work),
                     ("Output/VTU", "false")]:
                 text += block(entry, value)
+            if drag is not None:
+                text += block("Segregation/Kinetic stress partition/c_D",
+                              f"{drag_estimates()[drag]:.6g}")
             prm = os.path.join(work, "chute.prm")
             open(prm, "w").write(text)
             log = subprocess.run([exe, "run", prm], capture_output=True,
@@ -108,13 +130,13 @@ def continuum(exe, cases):
             open(os.path.join(target, "log.txt"), "w").write(
                 log.stdout.replace(work, "OUTPUT"))
             shutil.rmtree(work)
-            print(case, model, "->", target)
+            print(label, "->", target)
 
 
-def compare(case, model):
+def compare(case, model, label=None):
     """velocity and shear rate over the dense slabs, S_f and tau_c"""
     dem = table(os.path.join(CASES[case], "dem_profiles.csv"))
-    run = os.path.join(OUT, "continuum", f"{case}_{model}")
+    run = os.path.join(OUT, "continuum", label or f"{case}_{model}")
     cont = table(os.path.join(run, "profile_depth.csv"))
     dense = dem["f"] >= PHI_BULK
     z = dem["z"][dense]
@@ -168,6 +190,24 @@ def report():
              "| " + " | ".join(header) + " |",
              "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
+    drag_rows = []
+    for case in CASES:
+        for name in ESTIMATORS:
+            label = f"{case}_nonlocal_drag_{name.replace(' ', '_')}"
+            if not os.path.isdir(os.path.join(OUT, "continuum", label)):
+                continue
+            c = compare(case, "nonlocal", label)
+            drag_rows.append(f"| {case} | {name} | "
+                             f"{drag_estimates()[name]:.4g} | "
+                             f"{c['S_f'][1]:+.3f} | {c['tau_c'][1]:+.3f} |")
+    if drag_rows:
+        lines += ["", "## tau_c and S_f by the c_D estimator", "",
+                  "The nonlocal closures with c_D from each estimator "
+                  "`grainflow calibrate` reports on the same chutes "
+                  "(`continuum --drag NAME`); relative differences from the "
+                  "DEM.", "",
+                  "| bed | estimator | c_D [1/s] | S_f | tau_c |",
+                  "|---|---|---|---|---|"] + drag_rows
     open(os.path.join(doc, "chute_nonlocal.md"), "w").write(
         "\n".join(lines) + "\n")
     print("\n".join(lines))
@@ -177,12 +217,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("stage", choices=["calibrate", "continuum", "report"])
     parser.add_argument("--cases", default=",".join(CASES))
+    parser.add_argument("--drag", choices=ESTIMATORS,
+                        help="continuum: the nonlocal closures with this "
+                        "estimator's c_D")
     parser.add_argument("--exe", default=EXE)
     args = parser.parse_args()
     if args.stage == "calibrate":
         calibrate(args.exe)
     elif args.stage == "continuum":
-        continuum(args.exe, args.cases.split(","))
+        continuum(args.exe, args.cases.split(","), args.drag)
     else:
         report()
 
