@@ -155,6 +155,29 @@ def compare(case, model, label=None):
             "tau_c": (tau_dem, tau_cont / tau_dem - 1.)}
 
 
+def loop_rows():
+    """the nonlocal chutes as rows of doc/validation/dem_vs_continuum.csv:
+    (case, quantity, dem, dem_spread, continuum, relative_difference,
+    target, met); one DEM seed per bed, so no spread"""
+    rows = []
+    for case in CASES:
+        if not os.path.isdir(os.path.join(OUT, "continuum",
+                                          f"{case}_nonlocal")):
+            continue
+        for quantity, (dem, difference) in compare(case,
+                                                   "nonlocal").items():
+            target = TARGETS.get(quantity)
+            rows.append((f"chute_24deg_{case}", quantity + (
+                "_l2" if dem is None else ""),
+                "" if dem is None else f"{dem:.4g}", "nan",
+                "" if dem is None else f"{dem * (1. + difference):.4g}",
+                f"{difference:+.3g}",
+                "" if target is None else f"±{target:.0%}",
+                "" if target is None else
+                ("yes" if abs(difference) <= target else "no")))
+    return rows
+
+
 def report():
     rows = []
     for case in CASES:

@@ -351,18 +351,27 @@ def report():
                 "yes" if abs(difference) <= tolerance else "no")
             rows.append((case, name, f"{mean:.4g}", f"{spread:.2g}",
                          f"{c:.4g}", f"{difference:+.3g}", target, met))
+    # C2: the chutes with the nonlocal rheology (scripts/study_chute_nonlocal.py)
+    import study_chute_nonlocal
+    chute_rows = study_chute_nonlocal.loop_rows()
+    rows += chute_rows
     out = os.path.join(ROOT, "doc", "validation")
     os.makedirs(out, exist_ok=True)
     with open(os.path.join(out, "dem_vs_continuum.csv"), "w") as f:
         f.write("\n".join(",".join(r) for r in rows) + "\n")
-    lines = ["# The calibrated continuum against the DEM (VALIDATION.md C3)", "",
+    lines = ["# The calibrated continuum against the DEM (VALIDATION.md C2, C3)", "",
              "Written by `scripts/study_drum_loop.py report` from the stored "
              "DEM runs (data/drum_loop, the mean and standard deviation over "
              "their random seeds) and the continuum's (data/drum_loop_continuum, "
              "the full mode with the calibrated closures). Relative "
              "differences, except the angle's (degrees). The definitions are "
              "in scripts/drum_measures.py; S(t) and its fit are the same C++ "
-             "code on both sides (doc/dem.md, \"One S(t)\").", "",
+             "code on both sides (doc/dem.md, \"One S(t)\"). The "
+             "chute_24deg_* rows are C2's 24 deg chute with the nonlocal "
+             "rheology, calibrated on 21-25 deg without 24 "
+             "(scripts/study_chute_nonlocal.py, doc/calibration_c2.md): "
+             "velocity_l2 and shear_rate_l2 are relative l2 differences "
+             "over the DEM's dense slabs.", "",
              "| " + " | ".join(rows[0]) + " |",
              "|" + "---|" * len(rows[0])]
     lines += ["| " + " | ".join(r) + " |" for r in rows[1:]]
