@@ -97,20 +97,25 @@ namespace grainflow
         }
         const double friction = stress / pressure;
 
-        // the pressure and mixture at the points asked for
+        // the pressure and mixture at the points asked for: the cell's own
+        // quadrature's values, or (a wall face) evaluated there
+        input.friction.assign(quadrature.size(), friction);
+        if (quadrature.get_points() == cell_quadrature.get_points())
+        {
+          input.pressure = pressures;
+          input.diameter = diameter;
+          input.density  = density;
+          return;
+        }
         FEValues<dim> values(mapping_q, fe, quadrature, update_values);
         values.reinit(flow_cell);
-        std::vector<double> p(quadrature.size());
-        values[pressure_extractor].get_function_values(ghosted_solution, p);
+        input.pressure.resize(quadrature.size());
+        values[pressure_extractor].get_function_values(ghosted_solution,
+                                                       input.pressure);
         composition.mixture_properties(cell,
                                        quadrature,
                                        input.diameter,
                                        input.density);
-        for (unsigned int q = 0; q < quadrature.size(); ++q)
-        {
-          input.friction[q] = friction;
-          input.pressure[q] = p[q];
-        }
       };
       return fluidity->solve(state);
     }
