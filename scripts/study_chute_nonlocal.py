@@ -12,6 +12,8 @@ the DEM of each.
   scripts/study_chute_nonlocal.py continuum [--cases 15mm,30mm,45mm]
       [--drag "seed 003"]
   scripts/study_chute_nonlocal.py report
+  scripts/study_chute_nonlocal.py continuum --tag NAME --set ENTRY=VALUE
+      (a run that changes one entry; the report lists it beside the base)
 
 Closures and continuum results go to data/chute_nonlocal/; the report to
 doc/validation/chute_nonlocal.{md,csv}.
@@ -25,12 +27,15 @@ import sys
 import tempfile
 
 import numpy as np
+from scipy.optimize import brentq, minimize_scalar
 
 from grainflow_bench import EXE, ROOT, block
 from study_calibration import PHI_BULK, bed_height, fitted, table
 from study_drum_loop import unpacked
 
 OUT = os.path.join(ROOT, "data", "chute_nonlocal")
+RHO_P = 2500.  # the chutes' grains (data/chute_loop/*/dem_parameters.prm)
+GRAVITY = 9.81
 CALIBRATION_ANGLES = (21, 22, 23, 25)
 ANGLE = 24
 CASES = {"15mm": os.path.join(ROOT, "data", "chute_depth",
@@ -85,9 +90,11 @@ def drag_estimates():
     return values
 
 
-def continuum(exe, cases, drag=None):
+def continuum(exe, cases, drag=None, sets=(), tag=None):
     """each bed with each rheology's closures; with `drag` (an estimator's
-    name), the nonlocal closures with that estimator's c_D"""
+    name), the nonlocal closures with that estimator's c_D; `sets`
+    (ENTRY=VALUE) change single entries for a run that isolates one term,
+    stored under the label's suffix `tag`"""
     models = MODELS if drag is None else ("nonlocal",)
     for case in cases:
         dem = table(os.path.join(CASES[case], "dem_profiles.csv"))
@@ -95,6 +102,8 @@ def continuum(exe, cases, drag=None):
         for model in models:
             label = f"{case}_{model}" if drag is None else \
                 f"{case}_{model}_drag_{drag.replace(' ', '_')}"
+            if tag:
+                label += "_" + tag
             target = os.path.join(OUT, "continuum", label)
             work = tempfile.mkdtemp(prefix="chute-nonlocal-run-")
             text = open(os.path.join(ROOT, "prm",
@@ -113,6 +122,8 @@ def continuum(exe, cases, drag=None):
             if drag is not None:
                 text += block("Segregation/Kinetic stress partition/c_D",
                               f"{drag_estimates()[drag]:.6g}")
+            for entry, value in (s.split("=", 1) for s in sets):
+                text += block(entry.strip(), value.strip())
             prm = os.path.join(work, "chute.prm")
             open(prm, "w").write(text)
             log = subprocess.run([exe, "run", prm], capture_output=True,
@@ -129,6 +140,9 @@ def continuum(exe, cases, drag=None):
                 text.replace(work, "OUTPUT"))
             open(os.path.join(target, "log.txt"), "w").write(
                 log.stdout.replace(work, "OUTPUT"))
+            if sets:
+                open(os.path.join(target, "changes.txt"), "w").write(
+                    "\n".join(sets) + "\n")
             shutil.rmtree(work)
             print(label, "->", target)
 
@@ -176,6 +190,86 @@ def loop_rows():
                 "" if target is None else
                 ("yes" if abs(difference) <= target else "no")))
     return rows
+
+
+def closure_constant(model, name):
+    """`set NAME = value` in the stored closures of `model` (the names used
+    here occur once in the file)"""
+    for line in open(os.path.join(OUT, f"closures_{model}.prm")):
+        entry, _, value = line.strip().partition("=")
+        if entry.split()[:1] == ["set"] and entry[3:].strip() == name:
+            return float(value)
+    raise KeyError(name)
+
+
+def s3_steady_profile(z, sigma_k, f, phi_mean, b_c, b_k, d):
+    """The zero-flux state of S3 across the chute (PHYSICS.md S3, equal
+    densities): phi_L phi_S [(b_c - b_k) dsigma_k/dz / (f rho_p)
+    + b_c g cos(theta)] = d dphi_L/dz, i.e. the logit of phi_L grows by
+    the drive over d. c_D drops out. The constant of integration holds the
+    f-weighted mean of phi_L at the DEM's."""
+    drive = (b_c - b_k) * np.gradient(sigma_k, z) / (f * RHO_P) \
+        + b_c * GRAVITY * np.cos(np.radians(ANGLE))
+    logit = np.concatenate([[0.], np.cumsum(
+        0.5 * (drive[1:] + drive[:-1]) * np.diff(z))]) / d
+    mean = lambda l0: np.sum(f / (1. + np.exp(-(l0 + logit)))) / np.sum(f) \
+        - phi_mean
+    return 1. / (1. + np.exp(-(brentq(mean, -50., 50.) + logit)))
+
+
+def k1_kinetic_stress(profile, f):
+    """K1 (PHYSICS.md): sigma_k = f rho_p <v'v'> = f p a_k I^n_k on a
+    continuum depth profile, with the stored closures' a_k, n_k"""
+    return f * profile["p"] * closure_constant("nonlocal", "a_k") \
+        * profile["inertial_number"] ** closure_constant("nonlocal", "n_k")
+
+
+def steady_rows():
+    """S3's steady profile fed the DEM's own sigma_k, f and mean phi_L,
+    against the DEM's profile (steady where tau_c is well below the
+    averaging start), and fed each continuum's K1 sigma_k: the closure held
+    apart from the flow. Contrast: phi_L of the top dense slab minus the
+    bottom's."""
+    b_c = closure_constant("nonlocal", "b_c")
+    b_k = closure_constant("nonlocal", "b_k")
+    d = closure_constant("nonlocal", "d")
+    mixture_f = closure_constant("nonlocal", "Solids fraction")
+    rows = []
+    for case in CASES:
+        dem = table(os.path.join(CASES[case], "dem_profiles.csv"))
+        dense = dem["f"] >= PHI_BULK
+        z, f, phi = dem["z"][dense], dem["f"][dense], dem["phi_0"][dense]
+        phi_mean = np.sum(phi * f) / np.sum(f)
+        contrast = lambda p: p[-1] - p[0]
+        sigma_k_misses = {}
+        profiles = {"DEM": phi,
+                    "S3, DEM sigma_k": s3_steady_profile(
+                        z, dem["sigma_k_zz"][dense], f, phi_mean, b_c, b_k,
+                        d)}
+        for model in MODELS:
+            run = os.path.join(OUT, "continuum", f"{case}_{model}",
+                               "profile_depth.csv")
+            if os.path.exists(run):
+                cont = table(run)
+                sigma_k = np.interp(z, cont["distance"],
+                                    k1_kinetic_stress(cont, mixture_f))
+                profiles[f"S3, {model} K1 sigma_k"] = s3_steady_profile(
+                    z, sigma_k, np.full_like(z, mixture_f), phi_mean, b_c,
+                    b_k, d)
+                sigma_k_misses[model] = np.linalg.norm(
+                    sigma_k - dem["sigma_k_zz"][dense]) / np.linalg.norm(
+                    dem["sigma_k_zz"][dense])
+        # the d with which S3 on the DEM's sigma_k comes closest to the
+        # DEM's profile
+        misfit = lambda log_d: np.sum((s3_steady_profile(
+            z, dem["sigma_k_zz"][dense], f, phi_mean, b_c, b_k,
+            np.exp(log_d)) - phi) ** 2)
+        best = minimize_scalar(misfit, bounds=(np.log(d) - 5., np.log(d) + 3.),
+                               method="bounded")
+        rows.append((case, {k: contrast(v) for k, v in profiles.items()},
+                     np.exp(best.x), np.sqrt(best.fun / len(z)),
+                     sigma_k_misses))
+    return rows, d
 
 
 def report():
@@ -231,6 +325,46 @@ def report():
                   "DEM.", "",
                   "| bed | estimator | c_D [1/s] | S_f | tau_c |",
                   "|---|---|---|---|---|"] + drag_rows
+    steady, d = steady_rows()
+    names = list(steady[0][1])
+    lines += ["", "## S3 held apart from the flow: its steady state", "",
+              "`steady_rows()`: the zero-flux profile of S3 with the "
+              "calibrated b_c, b_k and d (c_D drops out), fed the DEM's own "
+              "sigma_k, f and mean phi_L, and fed each continuum's K1 "
+              "sigma_k (relative l2 miss of that sigma_k from the DEM's "
+              "over the dense slabs in the last columns). The contrast is phi_L of the top dense slab minus "
+              "the bottom's. The DEM's profile is steady only where tau_c is "
+              "well below its averaging start (8 s): the 15 mm bed. The last "
+              "columns: the d with which S3 on the DEM's sigma_k comes "
+              "closest to the DEM's profile, and the rms of phi_L there. "
+              f"Calibrated d = {d:.3g} m^2/s^2.", "",
+              "| bed | " + " | ".join(f"contrast, {n}" for n in names)
+              + " | d closest to the DEM | rms | "
+              + " | ".join(f"sigma_k miss, {m}" for m in MODELS) + " |",
+              "|---|" + "---|" * (len(names) + 2 + len(MODELS))]
+    lines += [f"| {case} | " + " | ".join(f"{c[n]:.3f}" for n in names)
+              + f" | {best:.3g} | {rms:.3f} | "
+              + " | ".join(f"{misses[m]:.2f}" for m in MODELS) + " |"
+              for case, c, best, rms, misses in steady]
+    isolated = []
+    for case in CASES:
+        for model in MODELS:
+            for run in sorted(glob.glob(os.path.join(
+                    OUT, "continuum", f"{case}_{model}_*", "changes.txt"))):
+                label = os.path.basename(os.path.dirname(run))
+                c = compare(case, model, label)
+                changes = "; ".join(open(run).read().split("\n")).strip("; ")
+                isolated.append(
+                    f"| {case} | {model} | {changes} | "
+                    f"{c['velocity'][1]:.3f} | {c['S_f'][1]:+.3f} | "
+                    f"{c['tau_c'][1]:+.3f} |")
+    if isolated:
+        lines += ["", "## Runs that change one thing", "",
+                  "`continuum --tag NAME --set ENTRY=VALUE`: the closures of "
+                  "the rheology with the entries named changed; relative "
+                  "differences from the DEM.", "",
+                  "| bed | rheology | changed | velocity | S_f | tau_c |",
+                  "|---|---|---|---|---|---|"] + isolated
     open(os.path.join(doc, "chute_nonlocal.md"), "w").write(
         "\n".join(lines) + "\n")
     print("\n".join(lines))
@@ -243,12 +377,21 @@ def main():
     parser.add_argument("--drag", choices=ESTIMATORS,
                         help="continuum: the nonlocal closures with this "
                         "estimator's c_D")
+    parser.add_argument("--set", action="append", default=[],
+                        metavar="ENTRY=VALUE",
+                        help="continuum: change one entry (a run that "
+                        "isolates a term); needs --tag")
+    parser.add_argument("--tag", help="continuum: the label suffix of the "
+                        "runs made with --set")
     parser.add_argument("--exe", default=EXE)
     args = parser.parse_args()
     if args.stage == "calibrate":
         calibrate(args.exe)
     elif args.stage == "continuum":
-        continuum(args.exe, args.cases.split(","), args.drag)
+        if args.set and not args.tag:
+            sys.exit("--set needs --tag: the runs are stored under it")
+        continuum(args.exe, args.cases.split(","), args.drag, args.set,
+                  args.tag)
     else:
         report()
 
