@@ -46,8 +46,9 @@ read_data data.chute
 group mobile type 1 2
 fix integrate mobile nve/sphere
 thermo 1000000
-run {steps_before}
+# LIGGGHTS wants the per-contact compute defined before the first run
 compute pl all pair/gran/local pos id force
+run {steps_before}
 dump grains all custom {every} dump.grains id type radius x y z vx vy vz
 dump_modify grains sort id
 dump contacts all local {every} dump.contacts c_pl[1] c_pl[2] c_pl[3] c_pl[4] c_pl[5] c_pl[6] c_pl[7] c_pl[8] c_pl[9] c_pl[10] c_pl[11] c_pl[12]
