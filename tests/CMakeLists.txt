@@ -151,6 +151,7 @@ set_tests_properties(calibration_C2Nonlocal PROPERTIES LABELS regression)
 grainflow_gtest(drum_tests drum/test_drum_kinematic.cc
   drum/test_free_surface_mesh.cc drum/test_drum_flow.cc
   drum/test_drum_full_segregation.cc drum/test_drum_loop.cc
+  drum/test_drum_whole_loop.cc
   drum/drum_case.cc common/run_case.cc
   common/transport_case.cc common/prescribed_flow_cases.cc)
 foreach(_case D1 D2 D3 D2Full D3Full DrumALE DrumAdaptiveSteps CoulombWall
@@ -160,6 +161,9 @@ foreach(_case D1 D2 D3 D2Full D3Full DrumALE DrumAdaptiveSteps CoulombWall
 endforeach()
 add_test(NAME drum_D1_slow COMMAND drum_tests --gtest_filter=D1Slow.*)
 set_tests_properties(drum_D1_slow PROPERTIES LABELS slow)
+add_test(NAME drum_C3WholeLoop
+  COMMAND drum_tests --gtest_filter=C3WholeLoop.*)
+set_tests_properties(drum_C3WholeLoop PROPERTIES LABELS regression)
 add_test(NAME drum_FreeSurfaceMesh
   COMMAND drum_tests --gtest_filter=FreeSurfaceMesh.*:AleTransport.*)
 set_tests_properties(drum_FreeSurfaceMesh PROPERTIES LABELS unit)
