@@ -23,8 +23,11 @@ import subprocess
 import sys
 import tempfile
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from grainflow_bench import EXE, ROOT, block  # noqa: E402
+from study_calibration import fitted, table  # noqa: E402
 from study_drum_loop import copy_kept, unpacked  # noqa: E402
 
 OUT = os.path.join(ROOT, "data", "liggghts_chutes")
@@ -82,12 +85,16 @@ def stored_angles():
                   key=float)
 
 
-def calibrate(exe):
+def calibrate(exe, angles):
+    """both codes' closures from the stored runs at `angles` (all stored
+    ones if None)"""
     work = tempfile.mkdtemp(prefix="liggghts-calibrate-")
+    open(os.path.join(OUT, "calibration_angles.txt"), "w").write(
+        ",".join(angles or stored_angles()) + "\n")
     for code in CODES:
         runs = [unpacked(os.path.join(OUT, f"{code}_{a}deg"),
                          os.path.join(work, f"{code}_{a}deg"))
-                for a in stored_angles()]
+                for a in angles or stored_angles()]
         closures = os.path.join(OUT, f"closures_{code}.prm")
         text = block("Calibration/DEM runs", ", ".join(runs))
         text += block("Calibration/Output file", closures)
@@ -124,6 +131,35 @@ def fitted_values(path):
     return out
 
 
+def undetermined(path):
+    """the closures file's 'not determined' notes"""
+    return [line.split("not determined:", 1)[1].strip()
+            for line in open(path) if "not determined:" in line]
+
+
+def flow_rows():
+    """per angle: the two codes' steady profiles over the dense slabs
+    (f >= 0.45 in both): relative l2 difference of u_x, sigma_zz and
+    sigma_xz (LIGGGHTS from grainflow's), and each code's surface speed,
+    S_f and tau_c"""
+    rows = []
+    for angle in stored_angles():
+        p = {code: table(os.path.join(OUT, f"{code}_{angle}deg",
+                                      "dem_profiles.csv")) for code in CODES}
+        dense = (p["grainflow"]["f"] >= 0.45) & (p["liggghts"]["f"] >= 0.45)
+        rel = lambda name: np.linalg.norm(
+            p["liggghts"][name][dense] - p["grainflow"][name][dense]) / \
+            np.linalg.norm(p["grainflow"][name][dense])
+        fits = {code: fitted(os.path.join(OUT, f"{code}_{angle}deg",
+                                          "dem_segregation.csv"))
+                for code in CODES}
+        rows.append((angle, rel("u_x"), rel("sigma_zz"), rel("sigma_xz"),
+                     [p[c]["u_x"][dense][-1] for c in CODES],
+                     [fits[c][0] for c in CODES],
+                     [fits[c][1] for c in CODES]))
+    return rows
+
+
 def report():
     values = {code: fitted_values(os.path.join(OUT, f"closures_{code}.prm"))
               for code in CODES}
@@ -145,11 +181,13 @@ def report():
             f.write(f"{label},{a:.6g},{'' if ea is None else f'{ea:.3g}'},"
                     f"{b:.6g},{'' if eb is None else f'{eb:.3g}'},"
                     f"{'' if z is None else f'{z:.2f}'}\n")
-    angles = ", ".join(stored_angles())
+    angles = open(os.path.join(OUT, "calibration_angles.txt")).read() \
+        .strip().replace(",", ", ")
     lines = ["# One chute, two DEM codes, two calibrations", "",
              "Written by `scripts/study_liggghts_calibration.py report`. The "
              f"periodic chute (20 x 12 mm, 20 mm deep, 507 grains) at {angles}"
-             f" deg, {END_TIME:g} s from the same inserted grains, run by "
+             f" deg (calibrated; the flows table has every stored angle), "
+             f"{END_TIME:g} s from the same inserted grains, run by "
              "grainflow's DEM and by LIGGGHTS 3.8 (Debian's `liggghts`) with "
              "the same Hertz-Mindlin contact law, parameters and time step "
              "(scripts/liggghts_chute.py). LIGGGHTS's dumps are sampled by "
@@ -163,6 +201,35 @@ def report():
     lines += [f"| {label} | {fmt(a, ea)} | {fmt(b, eb)} | "
               f"{'' if z is None else f'{z:+.1f}'} |"
               for label, a, ea, b, eb, z in rows]
+    if all("mu_s" in values[c] for c in CODES):
+        law = {c: [values[c][k][0] for k in ("mu_s", "mu_2", "I_0")]
+               for c in CODES}
+        mu = lambda k, I: k[0] + (k[1] - k[0]) * I / (k[2] + I)
+        points = (0.15, 0.2, 0.25, 0.3)
+        lines += ["", "The fitted mu(I) curves, where the bulk slabs lie "
+                  "(the parameters trade off against each other; the curves "
+                  "are what the data fix):", "",
+                  "| I | " + " | ".join(f"{I:g}" for I in points) + " |",
+                  "|---|" + "---|" * len(points)]
+        lines += [f"| mu, {c} | " + " | ".join(
+            f"{mu(law[c], I):.4f}" for I in points) + " |" for c in CODES]
+    for code in CODES:
+        for note in undetermined(os.path.join(OUT, f"closures_{code}.prm")):
+            lines += ["", f"Not determined from the {code} runs: {note}"]
+    lines += ["", "## The two codes' flows", "",
+              "Per angle, over the slabs dense (f >= 0.45) in both runs: the "
+              "relative l2 difference of LIGGGHTS's steady profile from "
+              "grainflow's, the surface speed of the top dense slab, and "
+              "each run's S(t) fit (seed 003 (4.2)). Two realisations of a "
+              "chaotic flow from the same grains, not one.", "",
+              "| angle | u_x | sigma_zz | sigma_xz | surface speed "
+              "grainflow / LIGGGHTS [m/s] | S_f | tau_c [s] |",
+              "|---|---|---|---|---|---|---|"]
+    # a run that stopped has no speed to be relative to
+    speed = lambda du, u: f"{du:.3f}" if min(u) > 0.01 else "one run stopped"
+    lines += [f"| {a} | {speed(du, u)} | {dp:.3f} | {dt:.3f} | {u[0]:.3f} / "
+              f"{u[1]:.3f} | {S[0]:.3f} / {S[1]:.3f} | {t[0]:.2f} / "
+              f"{t[1]:.2f} |" for a, du, dp, dt, u, S, t in flow_rows()]
     open(os.path.join(doc, "liggghts_calibration.md"), "w").write(
         "\n".join(lines) + "\n")
     print("\n".join(lines))
@@ -171,13 +238,15 @@ def report():
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("stage", choices=["run", "calibrate", "report"])
-    parser.add_argument("--angles", default="22,23,24,25")
+    parser.add_argument("--angles", help="run: the angles to make "
+                        "(default 21-26); calibrate: the stored angles to "
+                        "fit on (default all)")
     parser.add_argument("--exe", default=EXE)
     args = parser.parse_args()
     if args.stage == "run":
-        run(args.angles.split(","), args.exe)
+        run((args.angles or "21,22,23,24,25,26").split(","), args.exe)
     elif args.stage == "calibrate":
-        calibrate(args.exe)
+        calibrate(args.exe, args.angles.split(",") if args.angles else None)
     else:
         report()
 
