@@ -25,9 +25,11 @@ import os
 import sys
 
 import numpy as np
+from scipy.optimize import least_squares
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import drum_measures as dm  # noqa: E402
+from study_calibration import table  # noqa: E402
 from study_drum_loop import CASES, DATA, ROOT  # noqa: E402
 
 STEP = 0.5e-3  # m between the samples along the normal
@@ -42,6 +44,15 @@ CLOSURES = {
     "chutes' K4": os.path.join(ROOT, "data", "chute_nonlocal",
                                "closures_nonlocal.prm")}
 MINIMUM_FRICTION_EXCESS = 1e-3  # Rheology/Nonlocal fluidity's default
+
+
+def wall_ratio(path):
+    """K4's Wall fluidity ratio beta in a closures file"""
+    for line in open(path):
+        entry, _, value = line.strip().partition("=")
+        if entry.strip() == "set Wall fluidity ratio":
+            return float(value)
+    raise KeyError("Wall fluidity ratio")
 
 
 def constants(path):
@@ -137,9 +148,12 @@ def local_shear_rate(mu, p, d, rho, k):
     return np.minimum(I, 1.) * np.sqrt(np.maximum(p, 1e-3) / rho) / d
 
 
-def k4_shear_rate(s, mu, p, d, rho, k):
-    """xi^2 g'' = g - g_loc by second-order differences on the samples, g'
-    = 0 at both ends; gdot = mu g"""
+def k4_shear_rate(s, mu, p, d, rho, k, wall_ratio=None):
+    """xi^2 g'' = g - g_loc by second-order differences on the uniformly
+    spaced samples s, g' = 0 at the last one (the free surface of a chute,
+    whose s runs up from its base) and at the first, or there the rough
+    wall's g = wall_ratio g_loc (K4 with Henann & Kamrin's boundary-layer
+    law, as grainflow's); gdot = mu g"""
     g_loc = np.where(mu > 0., local_shear_rate(mu, p, d, rho, k)
                      / np.maximum(mu, 1e-12), 0.)
     xi2 = (k["A"] * d) ** 2 / np.maximum(np.abs(mu - k["mu_s"]),
@@ -156,7 +170,141 @@ def k4_shear_rate(s, mu, p, d, rho, k):
             right = m - 2
         M[i, left] -= xi2[i] / h ** 2
         M[i, right] -= xi2[i] / h ** 2
-    return mu * np.linalg.solve(M, g_loc)
+    rhs = g_loc.copy()
+    if wall_ratio is not None:
+        M[0, :] = 0.
+        M[0, 0] = 1.
+        rhs[0] = wall_ratio * g_loc[0]
+    return mu * np.linalg.solve(M, rhs)
+
+
+# the joint K4 fit: the chutes calibrate used (data/chute_nonlocal), with
+# seed 003's 50/50 drum (its three seeds)
+JOINT_CHUTES = (21, 22, 23, 25)
+JOINT_DRUMS = ("cal_5050",)
+CHUTE_DATA = os.path.join(ROOT, "data", "chute_loop")
+CHUTE_NODES = 200
+
+
+def chute_profile(angle):
+    """a stored 30 mm chute's dense slabs (f >= 0.75 of the bed's median,
+    as calibrate takes them): z, mu = |sigma_xz|/sigma_zz, p = sigma_zz,
+    d, rho_p and gdot, and the bed's top"""
+    t = table(os.path.join(CHUTE_DATA, f"chute_{angle}deg_s1",
+                           "dem_profiles.csv"))
+    f = t["f"]
+    dense = f >= 0.75 * np.median(f[f > 0.3])
+    z = t["z"][dense]
+    fs = [t[f"f_{k}"][dense] for k in (0, 1)]
+    d = (fs[0] * 3e-3 + fs[1] * 2e-3) / (fs[0] + fs[1])
+    return {"chute": True, "z": z,
+            "mu": np.abs(t["sigma_xz"][dense]) / t["sigma_zz"][dense],
+            "p": t["sigma_zz"][dense], "d": d,
+            "rho": np.full_like(z, 2500.),
+            "gdot": np.gradient(t["u_x"], t["z"])[dense],
+            "top": z[-1] + 0.5 * (z[1] - z[0])}
+
+
+def drum_normal(case, seed):
+    """the dense part of a drum's normal from its first dense sample down,
+    with the flowing layer marked"""
+    s, f, u, p, tau, d, rho = normal_profile(
+        os.path.join(DATA, f"{case}_s{seed}")).T
+    mu = tau / np.maximum(p, 1e-12)
+    ok = (f > 0.45) & np.isfinite(mu) & np.isfinite(d)
+    rest = np.arange(np.argmax(ok), len(s))
+    rest = rest[ok[rest]]
+    return {"chute": False, "s": s[rest], "mu": mu[rest], "p": p[rest],
+            "d": d[rest], "rho": rho[rest],
+            "gdot": -np.gradient(u, s)[rest],
+            "layer": u[rest] > LAYER_CUT * np.nanmax(u)}
+
+
+def predicted(profile, k):
+    """K4's shear rate on a chute (on CHUTE_NODES nodes from the base, the
+    wall law there) or along a drum's normal (g' = 0 at both ends), over
+    the samples held to the DEM"""
+    if profile["chute"]:
+        z = np.linspace(0., profile["top"], CHUTE_NODES)
+        at = {name: np.interp(z, profile["z"], profile[name])
+              for name in ("mu", "p", "d", "rho")}
+        gdot = k4_shear_rate(z, at["mu"], at["p"], at["d"], at["rho"], k,
+                             k["beta"])
+        return np.interp(profile["z"], z, gdot), profile["gdot"]
+    gdot = k4_shear_rate(profile["s"], profile["mu"], profile["p"],
+                         profile["d"], profile["rho"], k)
+    return gdot[profile["layer"]], profile["gdot"][profile["layer"]]
+
+
+def joint_fit(chutes, drums, start):
+    """mu_s, mu_2, I_0, A and beta fitted to the chutes' and the drums'
+    shear rates together, each profile relative to its own mean (as
+    calibrate fits the chutes)"""
+    names = ("mu_s", "mu_2", "I_0", "A", "beta")
+
+    def residuals(x):
+        k = dict(zip(names, x))
+        out = []
+        for profile in chutes + drums:
+            model, dem = predicted(profile, k)
+            out.append((model - dem) / np.mean(dem))
+        return np.concatenate(out)
+
+    fit = least_squares(residuals, [start[n] for n in names],
+                        bounds=([0.1, 0.4, 0.01, 0.05, 0.],
+                                [0.6, 2., 3., 5., 20.]))
+    return dict(zip(names, fit.x)), np.sqrt(np.mean(fit.fun ** 2))
+
+
+def miss(profile, k):
+    model, dem = predicted(profile, k)
+    return np.linalg.norm(model - dem) / np.linalg.norm(dem)
+
+
+def joint_fit_lines(seeds):
+    """the table of the chutes' K4 constants against the joint fit's"""
+    chutes = {a: chute_profile(a) for a in (21, 22, 23, 24, 25)}
+    drums = {}
+    for case in CASES:
+        for seed in seeds:
+            directory = os.path.join(DATA, f"{case}_s{seed}")
+            if os.path.isdir(directory) and "sigma_c_xx" in dm.read_csv(
+                    dm.find(directory, "dem_grid.csv"))[0]:
+                drums[(case, seed)] = drum_normal(case, seed)
+    chutes_k4 = constants(CLOSURES["chutes' K4"])
+    chutes_k4["beta"] = wall_ratio(CLOSURES["chutes' K4"])
+    joint, rms = joint_fit([chutes[a] for a in JOINT_CHUTES],
+                           [p for (c, _), p in drums.items()
+                            if c in JOINT_DRUMS], chutes_k4)
+    lines = ["", "## One K4 for the chutes and the drum", "",
+             "mu_s, mu_2, I_0, A and beta fitted together (scipy "
+             "least_squares, each profile's shear rate relative to its "
+             "mean) to the 30 mm chutes at "
+             + ", ".join(str(a) for a in JOINT_CHUTES)
+             + " deg and to the normals of " + ", ".join(JOINT_DRUMS)
+             + f" (every stored seed): rms {rms:.3f}. Beside it the chutes' "
+             "own K4 (data/chute_nonlocal, the same chutes alone). Relative "
+             "l2 miss of the shear rate: a chute over its dense slabs, a "
+             "drum over its flowing layer; (fitted) marks the data of the "
+             "fit.", "",
+             "| constants | " + " | ".join(
+                 ("mu_s", "mu_2", "I_0", "A", "beta")) + " |",
+             "|---|---|---|---|---|---|"]
+    for name, k in (("chutes' K4", chutes_k4), ("joint", joint)):
+        lines.append(f"| {name} | " + " | ".join(
+            f"{k[n]:.3f}" for n in ("mu_s", "mu_2", "I_0", "A", "beta"))
+            + " |")
+    lines += ["", "| profile | chutes' K4 | joint |", "|---|---|---|"]
+    for a, profile in chutes.items():
+        mark = " (fitted)" if a in JOINT_CHUTES else ""
+        lines.append(f"| chute {a} deg{mark} | {miss(profile, chutes_k4):.3f}"
+                     f" | {miss(profile, joint):.3f} |")
+    for (case, seed), profile in drums.items():
+        mark = " (fitted)" if case in JOINT_DRUMS else ""
+        lines.append(f"| {case} s{seed}{mark} | "
+                     f"{miss(profile, chutes_k4):.3f} | "
+                     f"{miss(profile, joint):.3f} |")
+    return lines
 
 
 def compare(case, seed, laws):
@@ -271,6 +419,7 @@ def main():
              "dem_vs_continuum.csv.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
+    lines += joint_fit_lines(args.seeds.split(","))
     open(os.path.join(doc, "drum_layer_rheology.md"), "w").write(
         "\n".join(lines) + "\n")
     print("\n".join(lines))
