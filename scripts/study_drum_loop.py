@@ -315,6 +315,68 @@ def continuum_measures(directory):
             "r2_1_ratio": r2[-1][1] / r2[0][1]}
 
 
+# Each miss of the report and the run that isolated its mechanism
+# (doc/calibration.md, "The prediction"; doc/calibration_c2.md): (cases, or
+# None for every case; quantity; text). The first match serves.
+MISS_MECHANISMS = [
+    (None, "angle",
+     "mu(I) lacks the drum's friction at low I. Held to the DEM's own layer "
+     "(drum_layer_rheology.md), the pooled mu(I) misses 0.3-1.7 deg of "
+     "friction at the DEM's I, most at 8 rpm (I 0.115), least at 24 rpm "
+     "(I 0.22), the order of the continuum's misses. The continuum's slower "
+     "top lowers its I and its friction further. K4 fitted to the chutes and "
+     "the drum together carries the layer's shear rate within 11-19 % where "
+     "the local law misses 24-58 %; the transient drum cannot run K4 yet."),
+    (None, "surface_speed",
+     "The pressure floor's skin and mu(I) at low I: Minimum pressure 3 Pa "
+     "instead of 10 Pa took cal_5050's surface from 0.131 to 0.200 m/s "
+     "(DEM 0.172) with the angle and layer unchanged; on cal_1090_dense "
+     "only from 0.117 to 0.125 m/s."),
+    (("cal_5050", "pred_7525", "cal_1090_dense"), "tau_c",
+     "K2's kinetic stress on the continuum's slower layer: sigma_k,nn along "
+     "the middle normal reaches 0.47-0.56 Pa under the top against the "
+     "DEM's 0.81-0.84 (cal_5050, pred_7525) and 0.5 against 1.25 "
+     "(cal_1090_dense), and falls 1.3-3x less steeply. Raised to the DEM's "
+     "(xi_v x1.34, x1.52), cal_5050's tau_c went from 8.35 to 4.24 s (DEM "
+     "5.30, S_f 0.413 against 0.409) and cal_1090_dense's from 71 to 15 s "
+     "(S(10 s) 0.063 to 0.131, DEM 0.157); c_B two standard errors lower "
+     "moved the latter's S(10 s) only to 0.083."),
+    (("cal_1090_dense",), "S_f",
+     "No plateau by 20 s (S still rising), so S_f is extrapolated; the same "
+     "kinetic-stress deficit as its tau_c."),
+    (("pred_5050_24rpm",), "tau_c",
+     "K2's kinetic stress at the top: the continuum's sigma_k,nn is 1.66 Pa "
+     "at the surface and falls to 0.68 Pa 4 mm down, where the DEM's "
+     "rises from 0.86 to 1.15 Pa, peaking 2-4 mm under the surface. K2 "
+     "accumulates fluctuations up to the surface; the DEM's fade in the "
+     "sparse top. The steep top gradient segregates the continuum 2.2x "
+     "faster."),
+    (("pred_5050_8rpm",), None,
+     "The continuum's layer kinematics with the rotation rate: its peak "
+     "shear rate grows 3.7x from 8 to 24 rpm against the DEM's 1.9x "
+     "(drum_normal_profiles.csv), and K2's sigma_k (gdot^2) 14x against "
+     "3.5x; each drum's own xi_v moves tau_c by 15-25 % only. The layer "
+     "at 8 rpm stays 14 mm where the DEM's thins to 11.9 mm: mu(I) at "
+     "low I again."),
+    (("chute_24deg_15mm", "chute_24deg_45mm"), "velocity_l2",
+     "K4's fit: its rms residual is 0.125 of each chute's mean shear rate; "
+     "on the 15 mm bed the 1D K4 with the DEM's own mu, p and d gives 11 %, "
+     "the rest is the continuum's composition and pressure."),
+    (("chute_24deg_15mm", "chute_24deg_30mm"), "tau_c",
+     "c_D, which the chutes' early fluxes fix only to a factor 3 (106-346 "
+     "1/s by estimator; with seed 003's the 30 mm bed meets 30 %), and S3's "
+     "calibrated d, three times the 15 mm bed's steady one "
+     "(chute_nonlocal.md: S3 fed the DEM's own sigma_k)."),
+]
+
+
+def miss_mechanism(case, quantity):
+    for cases, q, text in MISS_MECHANISMS:
+        if (cases is None or case in cases) and (q is None or q == quantity):
+            return text
+    return "not isolated"
+
+
 def report():
     """doc/validation/dem_vs_continuum.md and .csv: each case's DEM (mean
     and spread over its seeds) beside the continuum with the calibrated
@@ -375,6 +437,18 @@ def report():
              "| " + " | ".join(rows[0]) + " |",
              "|" + "---|" * len(rows[0])]
     lines += ["| " + " | ".join(r) + " |" for r in rows[1:]]
+    misses = [r for r in rows[1:] if r[7] == "no"]
+    if misses:
+        lines += ["", "## What misses, by how much, and why", "",
+                  f"{len(misses)} of "
+                  f"{sum(1 for r in rows[1:] if r[7])} targets missed. "
+                  "Each mechanism was found by a run or a measurement that "
+                  "isolates it; the runs are in doc/calibration.md (\"The "
+                  "prediction\") and doc/calibration_c2.md.", "",
+                  "| case | quantity | miss | target | mechanism |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {r[0]} | {r[1]} | {r[5]} | {r[6]} | "
+                  f"{miss_mechanism(r[0], r[1])} |" for r in misses]
     pictures = [c for c in CASES if os.path.exists(
         os.path.join(out, f"drum_pattern_{c}.png"))]
     if pictures:
