@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <grainflow/calibration/calibration.h>
+#include <grainflow/core/input_check.h>
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/version.h>
 #include <grainflow/dem/dem_run.h>
@@ -33,6 +34,11 @@ namespace
            "  grainflow calibrate FILE.prm  fit the continuum closures to the\n"
            "                                DEM runs FILE.prm names; writes\n"
            "                                a closures .prm for `run`\n"
+           "  grainflow check [run|dem|calibrate] FILE.prm\n"
+           "                                check FILE.prm as that command\n"
+           "                                reads it (for run: the scene and\n"
+           "                                its mesh built too); solves and\n"
+           "                                writes nothing\n"
            "  grainflow print-parameters    every entry with its default,\n"
            "                                range and documentation\n"
            "  grainflow print-parameters --prm   the same as a parameter file\n"
@@ -91,6 +97,9 @@ namespace
 
     try
     {
+      // deal.II's patterns pass numbers (1e-320, 1e400) its get_double
+      // refuses: every numeric entry is checked once, before any is read
+      grainflow::check_numeric_entries(prm);
       body(prm);
     }
     catch (const grainflow::InputError &e)
@@ -166,28 +175,47 @@ main(int argc, char **argv)
                    | dealii::ParameterHandler::KeepDeclarationOrder));
       return 0;
     }
-    if (command == "run" || command == "dem" || command == "calibrate")
+    const bool check = command == "check";
+    if (command == "run" || command == "dem" || command == "calibrate" || check)
     {
-      if (argc != 3)
+      // `check [run|dem|calibrate] FILE.prm`: the input as that command
+      // reads it, without the work
+      const std::string what
+        = check ? (argc == 4 ? std::string(argv[2]) : "run") : command;
+      const int n_arguments = check ? (argc == 4 ? 4 : 3) : 3;
+      if (argc != n_arguments
+          || (what != "run" && what != "dem" && what != "calibrate"))
       {
         if (is_root(comm))
-          std::cerr << "grainflow: error: usage: grainflow " << command
+          std::cerr << "grainflow: error: usage: grainflow "
+                    << (check ? "check [run|dem|calibrate]" : command)
                     << " FILE.prm" << std::endl;
         return exit_bad_input;
       }
-      if (command == "run")
+      const std::string file  = argv[argc - 1];
+      const auto        valid = [&](const std::string &what_was_built)
+      {
+        if (is_root(comm))
+          std::cout << "grainflow check: " << file << ": valid input for `"
+                    << what << "`" << what_was_built << "; nothing written"
+                    << std::endl;
+      };
+      if (what == "run")
         return run_parameter_file(
-          argv[2],
+          file,
           comm,
           grainflow::simulator::declare_parameters,
           [&](dealii::ParameterHandler &prm)
           {
-            grainflow::simulator::Simulator<2> simulator(prm, comm);
-            simulator.run();
+            grainflow::simulator::Simulator<2> simulator(prm, comm, !check);
+            if (check)
+              valid(" (the scene and its mesh built)");
+            else
+              simulator.run();
           });
-      if (command == "calibrate")
+      if (what == "calibrate")
         return run_parameter_file(
-          argv[2],
+          file,
           comm,
           grainflow::calibration::CalibrationParameters::declare_parameters,
           [&](dealii::ParameterHandler &prm)
@@ -195,19 +223,23 @@ main(int argc, char **argv)
             const auto parameters
               = grainflow::calibration::CalibrationParameters::parse_parameters(
                 prm);
-            if (is_root(comm))
+            if (check)
+              valid("");
+            else if (is_root(comm))
               grainflow::calibration::calibrate(parameters, true);
           });
       // the DEM module runs on one process (threads later)
       return run_parameter_file(
-        argv[2],
+        file,
         comm,
         grainflow::dem::DemParameters::declare_parameters,
         [&](dealii::ParameterHandler &prm)
         {
           const auto parameters
             = grainflow::dem::DemParameters::parse_parameters(prm);
-          if (is_root(comm))
+          if (check)
+            valid("");
+          else if (is_root(comm))
             grainflow::dem::run_dem(parameters, true);
         });
     }

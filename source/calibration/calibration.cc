@@ -178,6 +178,12 @@ namespace grainflow
       p.known_drag            = prm.get_double("Drag coefficient");
       p.msd_fit_start         = prm.get_double("MSD fit start");
       p.output_file           = prm.get("Output file");
+      {
+        const auto parent
+          = std::filesystem::path(p.output_file).parent_path().string();
+        io::require_writable_directory(parent.empty() ? "." : parent,
+                                       "Calibration/Output file");
+      }
       p.drag_estimator
         = proportional_estimator_from_name(prm.get("Drag estimator"));
       prm.leave_subsection();

@@ -58,7 +58,8 @@ namespace grainflow
     {
       prm.enter_subsection("Output");
       OutputParameters p;
-      p.directory         = prm.get("Directory");
+      p.directory = prm.get("Directory");
+      require_writable_directory(p.directory, "Output/Directory");
       p.write_vtu         = prm.get_bool("VTU");
       p.write_hdf5        = prm.get_bool("HDF5");
       p.write_profiles    = prm.get_bool("Profiles");

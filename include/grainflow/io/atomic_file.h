@@ -29,6 +29,15 @@ namespace grainflow
     /// Create a directory and its parents (like mkdir -p).
     void
     create_directories(const std::string &path);
+
+    /**
+     * Throw InputError(`entry`, ...) unless create_directories(`path`)
+     * could succeed: `path` is a writable directory, or its nearest
+     * existing ancestor is. Checked with the input, before any work.
+     */
+    void
+    require_writable_directory(const std::string &path,
+                               const std::string &entry);
   } // namespace io
 } // namespace grainflow
 
