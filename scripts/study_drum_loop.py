@@ -157,10 +157,13 @@ def run_dem(case, seed, exe, threads):
     print(f"{case} seed {seed}: {wall:.0f} s -> {target}", flush=True)
 
 
-def run_continuum(case, closures, exe, ranks, end_time=None):
+def run_continuum(case, closures, exe, ranks, end_time=None, sets=(),
+                  tag=None):
     """`grainflow run` of the case's continuum drum with `closures`
     included; the small outputs and the log stored in
-    data/drum_loop_continuum/CASE (its closures file beside them)."""
+    data/drum_loop_continuum/CASE (its closures file beside them). `sets`
+    (ENTRY=VALUE, after the closures) change single entries for a run that
+    isolates one term, stored in CASE_TAG instead."""
     out = tempfile.mkdtemp(prefix=f"continuum-{case}-")
     text = open(os.path.join(ROOT, CONTINUUM_BASE)).read()
     for path, value in CONTINUUM[case].items():
@@ -174,6 +177,8 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
     text += block("Output/Interval", "1000000")
     for path in closures.split(","):
         text += f"include {os.path.abspath(path)}\n"
+    for entry, value in (s.split("=", 1) for s in sets):
+        text += block(entry.strip(), value.strip())
     prm = os.path.join(out, "case.prm")
     open(prm, "w").write(text)
     mpi = (["mpirun", "--allow-run-as-root", "--oversubscribe", "-np",
@@ -186,7 +191,7 @@ def run_continuum(case, closures, exe, ranks, end_time=None):
         log.stdout + log.stderr + f"# wall {wall:.0f} s, {ranks} ranks\n")
     if log.returncode != 0:
         sys.exit(f"continuum {case} failed:\n{log.stdout}{log.stderr}")
-    target = os.path.join(CONTINUUM_DATA, case)
+    target = os.path.join(CONTINUUM_DATA, case + (f"_{tag}" if tag else ""))
     staging = target + ".partial"
     shutil.rmtree(staging, ignore_errors=True)
     os.makedirs(staging)
@@ -468,12 +473,16 @@ def main():
     parser.add_argument("--from", dest="source",
                         help="store-chutes: calibrate_from_dem.py's output")
     parser.add_argument("--set", action="append", default=[],
-                        help="ENTRY=VALUE of the Calibration section")
+                        metavar="ENTRY=VALUE",
+                        help="calibrate: an entry of the Calibration "
+                        "section; continuum: any entry, changed after the "
+                        "closures (a run that isolates a term; needs --tag)")
     parser.add_argument("--name", default="default",
                         help="the calibration's name (its folder)")
     parser.add_argument("--drums", default="",
                         help="calibrate: the drum cases it reads (default: "
                              "every cal_*)")
+    parser.add_argument("--tag", help="continuum: stored as CASE_TAG")
     parser.add_argument("--closures",
                         help="the closures .prm files the continuum "
                              "includes, in order (comma-separated)")
@@ -501,9 +510,11 @@ def main():
     if args.stage == "continuum":
         if not args.closures:
             sys.exit("the continuum stage needs --closures FILE")
+        if args.set and not args.tag:
+            sys.exit("--set needs --tag: the runs are stored under it")
         for case in cases:
             run_continuum(case, args.closures, args.exe, args.ranks,
-                          args.end_time)
+                          args.end_time, args.set, args.tag)
         return
     for seed in args.seeds.split(","):
         for case in cases:
