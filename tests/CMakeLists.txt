@@ -74,6 +74,15 @@ add_test(NAME bad_input_missing_parameter_file
     -P ${CMAKE_SOURCE_DIR}/tests/bad_input/check_bad_input.cmake)
 set_tests_properties(bad_input_missing_parameter_file PROPERTIES LABELS bad_input)
 
+# Every shipped prm file mutated (fixed seed): `grainflow check` exits 0 or
+# 2 only, with a message for every 2, and writes nothing.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME input_fuzz
+  COMMAND ${Python3_EXECUTABLE}
+    ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_parameter_files.py
+    $<TARGET_FILE:grainflow-app> --mutants 240 --seed 1 --jobs 2)
+set_tests_properties(input_fuzz PROPERTIES LABELS bad_input PROCESSORS 2)
+
 # The command line: --version, --help and print-parameters answer with 0.
 add_test(NAME cli_print_parameters
   COMMAND ${CMAKE_COMMAND} -DGRAINFLOW=$<TARGET_FILE:grainflow-app>

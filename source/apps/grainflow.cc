@@ -49,6 +49,28 @@ namespace
            "and entry; nothing is written), 1 numerical failure.\n";
   }
 
+  /**
+   * deal.II's message on a line it cannot parse, as "FILE:LINE: ...": a
+   * line that is no statement is named, not echoed (it may come from a
+   * file that is no parameter file at all, an `include` gone wrong).
+   */
+  std::string
+  parse_error_message(const std::string &info)
+  {
+    const auto line_at = info.find("Line <"), file_at = info.find("of file <");
+    if (line_at == std::string::npos || file_at == std::string::npos
+        || info.find("could not be parsed") == std::string::npos)
+      return info;
+    const auto line_end = info.find('>', line_at);
+    const auto file_end = info.find('>', file_at);
+    if (line_end == std::string::npos || file_end == std::string::npos)
+      return info;
+    return info.substr(file_at + 9, file_end - file_at - 9) + ":"
+           + info.substr(line_at + 6, line_end - line_at - 6)
+           + ": not a parameter file statement ('set', 'include', "
+             "'subsection' or 'end' expected); is it a parameter file?";
+  }
+
   bool
   is_root(MPI_Comm comm)
   {
@@ -91,7 +113,7 @@ namespace
       // deal.II names the line, the file and the entry
       std::ostringstream info;
       e.print_info(info);
-      error(info.str());
+      error(parse_error_message(info.str()));
       return exit_bad_input;
     }
 

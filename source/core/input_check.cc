@@ -85,8 +85,15 @@ namespace grainflow
   {
     std::stringstream json;
     prm.print_parameters(json, dealii::ParameterHandler::JSON);
+    // a text entry may hold any bytes, which the JSON reader refuses as
+    // UTF-8; only the numeric entries are read here, and those are ASCII
+    std::string text = json.str();
+    for (char &c : text)
+      if (static_cast<unsigned char>(c) >= 0x80)
+        c = '?';
+    std::istringstream          in(text);
     boost::property_tree::ptree tree;
-    boost::property_tree::read_json(json, tree);
+    boost::property_tree::read_json(in, tree);
     check_tree(tree, "");
   }
 } // namespace grainflow

@@ -2,6 +2,7 @@
 #include <deal.II/base/numbers.h>
 
 #include <grainflow/core/input_error.h>
+#include <grainflow/core/resource_limits.h>
 #include <grainflow/flow/free_surface_mesh.h>
 #include <grainflow/geometry/mesh.h>
 #include <grainflow/geometry/rotating_drum.h>
@@ -262,6 +263,9 @@ namespace grainflow
           attach_circular_boundary(triangulation,
                                    names.at("wall"),
                                    dealii::Point<2>());
+          require_mesh_fits_memory(triangulation.n_global_active_cells()
+                                     * std::pow(4., level),
+                                   "Scene/Refinement level");
           triangulation.refine_global(level);
           return names;
         }

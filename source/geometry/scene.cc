@@ -1,5 +1,6 @@
 #include <deal.II/grid/grid_tools.h>
 
+#include <grainflow/core/resource_limits.h>
 #include <grainflow/flow/free_surface_mesh.h>
 #include <grainflow/geometry/mesh.h>
 #include <grainflow/geometry/scene.h>
@@ -176,10 +177,14 @@ namespace grainflow
     {
       BoundaryNames names;
       if (mesh_file.empty())
+      {
+        require_mesh_fits_memory(n_cells * std::pow(2., level),
+                                 "Scene/Refinement level");
         names = make_strip(height,
                            n_cells << level,
                            triangulation,
                            cell_aspect_ratio);
+      }
       else
       {
         // Read into a serial mesh first so that a bad file is reported
@@ -198,7 +203,12 @@ namespace grainflow
                              mesh_file_entry);
       add_periodicity(triangulation, conditions(names));
       if (!mesh_file.empty())
+      {
+        require_mesh_fits_memory(triangulation.n_global_active_cells()
+                                   * std::pow(2., dim * level),
+                                 "Scene/Refinement level");
         triangulation.refine_global(level);
+      }
       return names;
     }
 
