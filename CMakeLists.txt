@@ -40,14 +40,39 @@ target_include_directories(grainflow PUBLIC
 if(GRAINFLOW_LINEAR_ALGEBRA STREQUAL "PETSc")
   target_compile_definitions(grainflow PUBLIC GRAINFLOW_USE_PETSC)
 endif()
-target_compile_definitions(grainflow PRIVATE
-  GRAINFLOW_DATA_DIR="${CMAKE_SOURCE_DIR}/meshes")
 deal_ii_setup_target(grainflow)
+
+# grainflow's data files (the meshes' .geo) are found beside the library:
+# share/grainflow in the build tree, PREFIX/share/grainflow once installed
+# (source/core/data_files.cc); never a source path compiled in
+add_custom_target(grainflow-data ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_SOURCE_DIR}/meshes
+    ${CMAKE_BINARY_DIR}/share/grainflow/meshes
+  COMMENT "grainflow's meshes into the build tree's share/grainflow")
+add_dependencies(grainflow grainflow-data)
 
 add_executable(grainflow-app ${CMAKE_SOURCE_DIR}/source/apps/grainflow.cc)
 set_target_properties(grainflow-app PROPERTIES OUTPUT_NAME grainflow)
 target_link_libraries(grainflow-app grainflow)
 deal_ii_setup_target(grainflow-app)
+
+# `cmake --install build --prefix P`: P/bin/grainflow finds P/lib's library
+# by its run path and P/share/grainflow's meshes beside it
+include(GNUInstallDirs)
+set_target_properties(grainflow-app PROPERTIES
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+set_target_properties(grainflow PROPERTIES
+  INSTALL_RPATH "$ORIGIN")
+install(TARGETS grainflow grainflow-app
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/meshes/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/grainflow/meshes)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/prm/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/grainflow/prm)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/scripts/
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/grainflow/scripts
+  USE_SOURCE_PERMISSIONS)
 
 enable_testing()
 add_subdirectory(tests)

@@ -83,6 +83,14 @@ add_test(NAME input_fuzz
     $<TARGET_FILE:grainflow-app> --mutants 240 --seed 1 --jobs 2)
 set_tests_properties(input_fuzz PROPERTIES LABELS bad_input PROCESSORS 2)
 
+# The installed binary (cmake --install into a fresh prefix) from an
+# unrelated directory: the drum, a chute and the DEM.
+add_test(NAME install_smoke
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+    -DWORKDIR=${CMAKE_BINARY_DIR}/tests/install_smoke
+    -P ${CMAKE_SOURCE_DIR}/tests/install/check_installed.cmake)
+set_tests_properties(install_smoke PROPERTIES LABELS regression)
+
 # The command line: --version, --help and print-parameters answer with 0.
 add_test(NAME cli_print_parameters
   COMMAND ${CMAKE_COMMAND} -DGRAINFLOW=$<TARGET_FILE:grainflow-app>

@@ -4,6 +4,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <grainflow/calibration/calibration.h>
+#include <grainflow/core/data_files.h>
 #include <grainflow/core/input_check.h>
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/version.h>
@@ -102,6 +103,8 @@ namespace
       return exit_bad_input;
     }
 
+    // grainflow's data files may also sit beside the parameter file
+    grainflow::set_parameter_file(file);
     dealii::ParameterHandler prm;
     declare(prm);
     try

@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/numbers.h>
 
+#include <grainflow/core/data_files.h>
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/resource_limits.h>
 #include <grainflow/flow/free_surface_mesh.h>
@@ -11,7 +12,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace grainflow
@@ -407,11 +410,21 @@ namespace grainflow
         }
 
       private:
-        /// gmsh on rank 0 into a temporary file that every rank reads
+        /// gmsh on rank 0 into a temporary file that every rank reads;
+        /// the .geo from grainflow's data directories, gmsh from PATH
         std::string
         generate_mesh(const MPI_Comm comm) const
         {
-          std::string file;
+          const std::string entry = "Scene/Rotating drum/Mesh file";
+          const std::string geo
+            = find_data_file("meshes/rotating_drum.geo", entry);
+          const std::string gmsh = find_on_path("gmsh");
+          require_input(!gmsh.empty(),
+                        entry,
+                        "the drum's mesh is made by gmsh from " + geo
+                          + ", and gmsh is not on PATH (apt-get install "
+                            "gmsh), or give a mesh file here");
+          std::string file, output;
           int         status = 0;
           if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
           {
@@ -419,26 +432,38 @@ namespace grainflow
             const int fd     = mkstemp(name);
             if (fd >= 0)
               close(fd);
-            file = std::string(name) + ".msh";
+            file                  = std::string(name) + ".msh";
+            const std::string log = std::string(name) + ".log";
             std::remove(name);
             std::ostringstream command;
             command.precision(17);
-            command << "gmsh -2 -v 0 -setnumber R " << geometry.radius
-                    << " -setnumber c " << geometry.surface_offset
-                    << " -setnumber theta " << geometry.angle * 180. / PI
-                    << " -setnumber n " << cells_along_radius << " '"
-                    << GRAINFLOW_DATA_DIR
-                    << "/rotating_drum.geo' -format msh41 -o '" << file
-                    << "' > /dev/null 2>&1";
+            command << "'" << gmsh << "' -2 -v 0 -setnumber R "
+                    << geometry.radius << " -setnumber c "
+                    << geometry.surface_offset << " -setnumber theta "
+                    << geometry.angle * 180. / PI << " -setnumber n "
+                    << cells_along_radius << " '" << geo
+                    << "' -format msh41 -o '" << file << "' > '" << log
+                    << "' 2>&1";
             status = fd >= 0 ? std::system(command.str().c_str()) : -1;
+            std::ifstream     in(log);
+            std::stringstream text;
+            text << in.rdbuf();
+            output = text.str();
+            std::remove(log.c_str());
+            if (output.size() > 400)
+              output = "..." + output.substr(output.size() - 400);
           }
           status = dealii::Utilities::MPI::max(status, comm);
           file   = dealii::Utilities::MPI::broadcast(comm, file, 0);
-          if (status != 0)
-            throw std::runtime_error(
-              "gmsh failed to mesh " + std::string(GRAINFLOW_DATA_DIR)
-              + "/rotating_drum.geo (is gmsh installed? scripts/setup "
-                "installs it)");
+          output = dealii::Utilities::MPI::broadcast(comm, output, 0);
+          require_input(status == 0,
+                        entry,
+                        gmsh + " failed to mesh " + geo + " ("
+                          + (WIFEXITED(status)
+                               ? "exit status "
+                                   + std::to_string(WEXITSTATUS(status))
+                               : "status " + std::to_string(status))
+                          + ")" + (output.empty() ? "" : ": " + output));
           return file;
         }
 
