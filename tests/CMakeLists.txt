@@ -83,6 +83,15 @@ add_test(NAME input_fuzz
     $<TARGET_FILE:grainflow-app> --mutants 240 --seed 1 --jobs 2)
 set_tests_properties(input_fuzz PROPERTIES LABELS bad_input PROCESSORS 2)
 
+# A run that fails numerically: exit 1, the time and the steps named, the
+# last good fields and the statistics kept.
+add_test(NAME numerical_failure_drum
+  COMMAND ${CMAKE_COMMAND} -DGRAINFLOW=$<TARGET_FILE:grainflow-app>
+    -DPRM=${CMAKE_SOURCE_DIR}/tests/numerical_failure/drum_flow_fails.prm
+    -DWORKDIR=${CMAKE_BINARY_DIR}/tests/numerical_failure/drum_flow_fails
+    -P ${CMAKE_SOURCE_DIR}/tests/numerical_failure/check_numerical_failure.cmake)
+set_tests_properties(numerical_failure_drum PROPERTIES LABELS bad_input)
+
 # The installed binary (cmake --install into a fresh prefix) from an
 # unrelated directory: the drum, a chute and the DEM.
 add_test(NAME install_smoke

@@ -12,6 +12,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <sstream>
 
 namespace grainflow
 {
@@ -331,13 +332,25 @@ namespace grainflow
             advance_transport(summary, state, coupling, start);
         }
       }
-      catch (const NumericalFailure &)
+      catch (const NumericalFailure &failure)
       {
-        // keep the history up to the failure, which shows how it came about
+        // keep the history up to the failure, which shows how it came
+        // about, and the last good fields: the flow and the mesh are back
+        // at the start of the step that failed
         for (const auto &p : postprocessors)
           p->failure(state);
         write_statistics(statistics);
-        throw;
+        std::ostringstream where;
+        where << failure.what() << "; the step from t = " << state.time
+              << " s failed after " << state.flow_steps << " flow and "
+              << state.transport_steps
+              << " transport steps; the fields at that time and the "
+                 "statistics so far are in "
+              << output_parameters.directory;
+        // the timer summarises over MPI as it goes; here, with the failure
+        // caught, rather than while it unwinds the stack
+        timer.reset();
+        throw NumericalFailure(where.str());
       }
 
       if (coupling.transient() && !transport)

@@ -48,6 +48,14 @@ namespace grainflow
             write(state);
         }
 
+        /// the last good fields: the state the failed step started from
+        void
+        failure(RunState<dim> &state) override
+        {
+          if (state.time != last_time)
+            write(state);
+        }
+
       private:
         void
         write(const RunState<dim> &state)
