@@ -29,15 +29,40 @@ namespace grainflow
 
 
 
+  namespace
+  {
+    /// `count` things of `bytes_each` against the available memory
+    void
+    require_fits(const double       count,
+                 const double       bytes_each,
+                 const std::string &what,
+                 const std::string &entry)
+    {
+      const double needed = count * bytes_each, have = available_memory();
+      std::ostringstream message;
+      message.precision(3);
+      message << "the " << what << " would have about " << count
+              << ", which need about " << needed / 1e9
+              << " GB; this machine has " << have / 1e9 << " GB available";
+      require_input(std::isfinite(count) && needed <= have,
+                    entry,
+                    message.str());
+    }
+  } // namespace
+
+
+
   void
   require_mesh_fits_memory(const double cells, const std::string &entry)
   {
-    const double needed = cells * bytes_per_cell, have = available_memory();
-    std::ostringstream message;
-    message.precision(3);
-    message << "the mesh would have about " << cells
-            << " cells, which need about " << needed / 1e9
-            << " GB; this machine has " << have / 1e9 << " GB available";
-    require_input(std::isfinite(cells) && needed <= have, entry, message.str());
+    require_fits(cells, bytes_per_cell, "mesh cells", entry);
+  }
+
+
+
+  void
+  require_grains_fit_memory(const double grains, const std::string &entry)
+  {
+    require_fits(grains, bytes_per_grain, "DEM grains", entry);
   }
 } // namespace grainflow

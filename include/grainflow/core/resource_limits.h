@@ -12,6 +12,13 @@ namespace grainflow
    */
   constexpr double bytes_per_cell = 40e3;
 
+  /**
+   * The memory the DEM needs per grain: 0.33 kB measured (1209 and 19247
+   * grains of the periodic chute, peak memory 164.9 and 170.9 MB), taken
+   * three times for the contacts of a dense bed and the samples' copies.
+   */
+  constexpr double bytes_per_grain = 1e3;
+
   /// What the machine has for a new run: MemAvailable of /proc/meminfo,
   /// else the physical memory.
   double
@@ -25,6 +32,10 @@ namespace grainflow
    */
   void
   require_mesh_fits_memory(double cells, const std::string &entry);
+
+  /// The same for a DEM of `grains` grains, before they are drawn.
+  void
+  require_grains_fit_memory(double grains, const std::string &entry);
 } // namespace grainflow
 
 #endif
