@@ -143,7 +143,7 @@ grainflow_gtest(dem_tests dem/test_dem_contact.cc dem/test_dem_coarse_graining.c
   common/dem_case.cc)
 foreach(_case M1 M2 M3 M4 M6 CellList PartialStress KineticStress
     MeanSquareDisplacement Threads NeighbourSkin SpatialSort
-    GridAverage VerticalChute Drum DumpReader)
+    GridAverage VerticalChute Drum DumpReader DemState)
   add_test(NAME dem_${_case} COMMAND dem_tests --gtest_filter=${_case}.*)
   set_tests_properties(dem_${_case} PROPERTIES LABELS unit)
 endforeach()

@@ -76,6 +76,57 @@ namespace grainflow
 
 
 
+    void
+    check_dem_state(const DemSystem   &system,
+                    const double       time,
+                    const unsigned int step,
+                    const std::string &directory,
+                    const std::string &scene,
+                    double            &largest)
+    {
+      const Particles &g    = system.particles();
+      const auto       fail = [&](const std::string &what)
+      {
+        write_grains(directory + "/dem_failed.csv", g, scene);
+        std::ostringstream message;
+        message << "DEM: " << what << " at t = " << time << " s (step " << step
+                << "); the grains' state is in " << directory
+                << "/dem_failed.csv";
+        throw NumericalFailure(message.str());
+      };
+      const auto finite = [](const Vector3 &v)
+      {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+      };
+      for (unsigned int i = 0; i < g.size(); ++i)
+        if (!g.frozen[i] && !(finite(g.position[i]) && finite(g.velocity[i])))
+          fail("grain " + std::to_string(g.id[i])
+               + "'s position or velocity is not finite");
+      for (const Contact &c : system.contacts())
+      {
+        if (c.j < 0)
+          continue;
+        const double r_i = g.radius[c.i], r_j = g.radius[c.j];
+        const double overlap
+          = (r_i + r_j - norm(c.branch)) / std::min(r_i, r_j);
+        largest = std::max(largest, overlap);
+        if (!(overlap <= overlap_bound))
+        {
+          std::ostringstream what;
+          what.precision(3);
+          what << "grains " << g.id[c.i] << " and " << g.id[c.j]
+               << " overlap by " << overlap << " of the smaller radius (bound "
+               << overlap_bound
+               << "): the time step is too large for the contacts' "
+                  "stiffness, or the grains were driven through each "
+                  "other";
+          fail(what.str());
+        }
+      }
+    }
+
+
+
     DemRunSummary
     run_dem(const DemParameters &p, const bool verbose)
     {
@@ -239,6 +290,13 @@ namespace grainflow
           break;
         if (!dumps && summary.n_steps % sample_every != 0)
           continue;
+        if (!dumps)
+          check_dem_state(system,
+                          time,
+                          summary.n_steps,
+                          p.directory,
+                          scene.str(),
+                          summary.largest_overlap);
         if (drum)
         {
           drum_observer->add_sample(system, time);
@@ -307,6 +365,10 @@ namespace grainflow
                             / summary.averaging_seconds
                         : 0.)
                   << " grain-steps/s)" << std::endl;
+        if (!dumps)
+          std::cout << "  the largest overlap at the samples: "
+                    << summary.largest_overlap
+                    << " of the smaller grain's radius" << std::endl;
       }
       // the final configuration: the pattern the run ends in
       write_grains(p.directory + "/dem_final.csv", grains, scene.str());

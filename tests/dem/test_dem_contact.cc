@@ -1,10 +1,13 @@
 // DEM contact law and integrator (VALIDATION.md M1, M2) and the cell-list
 // search against all pairs.
+#include <grainflow/core/input_error.h>
+#include <grainflow/dem/dem_run.h>
 #include <grainflow/dem/dem_system.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <random>
 #include <set>
@@ -356,4 +359,51 @@ TEST(M3, RotatingCylinderDragsAGrain)
             << std::endl;
   EXPECT_LT(norm(slip), 0.01 * omega * R);
   EXPECT_NEAR(p.velocity[0].x, 2. / 7. * wall.x, 0.01 * omega * R);
+}
+
+
+
+TEST(DemState, ABlowUpStopsNamingTheGrains)
+{
+  // two grains pressed into each other by 0.6 of their radius (beyond
+  // overlap_bound, 0.5), then a grain whose velocity is NaN: each stops
+  // the run with NumericalFailure naming the grains, and writes their state
+  const std::string directory
+    = std::string(GRAINFLOW_TEST_OUTPUT) + "/dem_state_check";
+  std::filesystem::create_directories(directory);
+  const double radius = 1e-3;
+  DemSystem    system({{glass, radius}},
+                   glass,
+                   {0.9, 0.4, 0.9, 0.4},
+                   {},
+                   {0., 0., 0.});
+  system.particles().add(0, radius, glass.density, {0., 0., 0.});
+  system.particles().add(0, radius, glass.density, {1.4 * radius, 0., 0.});
+  system.set_contact_recording(true);
+  system.step(1e-9);
+  double largest = 0.;
+  try
+  {
+    check_dem_state(system, 0.5, 7, directory, "two grains", largest);
+    ADD_FAILURE() << "an overlap of 0.6 r passed";
+  }
+  catch (const grainflow::NumericalFailure &e)
+  {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("grains 0 and 1 overlap by 0.6"), std::string::npos)
+      << what;
+    EXPECT_NE(what.find("at t = 0.5 s (step 7)"), std::string::npos) << what;
+  }
+  EXPECT_NEAR(largest, 0.6, 1e-6);
+  EXPECT_TRUE(std::filesystem::exists(directory + "/dem_failed.csv"));
+
+  // apart: within the bound, then a velocity that is not finite
+  system.particles().position[1] = {2.5 * radius, 0., 0.};
+  system.step(1e-9);
+  EXPECT_NO_THROW(
+    check_dem_state(system, 0.5, 8, directory, "two grains", largest));
+  system.particles().velocity[1].y = std::nan("");
+  EXPECT_THROW(
+    check_dem_state(system, 0.5, 9, directory, "two grains", largest),
+    grainflow::NumericalFailure);
 }

@@ -11,6 +11,7 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 namespace grainflow
@@ -19,6 +20,9 @@ namespace grainflow
   {
     struct DemRunSummary
     {
+      /// the largest grain-grain overlap at the samples, relative to the
+      /// smaller radius (a run stops past 0.5)
+      double       largest_overlap = 0.;
       unsigned int n_grains;
       unsigned int n_steps;
       double       time_step;
@@ -68,6 +72,26 @@ namespace grainflow
      * (mean z of each species, alpha(t) of a layered start) and
      * dem_profiles.h5; for the drum the DrumObserver's files.
      */
+    /// a contact whose overlap passes this fraction of the smaller radius
+    /// is a blow-up, far beyond where Hertz's law holds
+    constexpr double overlap_bound = 0.5;
+
+    /**
+     * The state at a sample: every mobile grain's position and velocity
+     * finite, and every grain-grain contact the last step recorded within
+     * overlap_bound; `largest` keeps the largest relative overlap seen. A
+     * failure writes the grains to `directory`/dem_failed.csv and throws
+     * NumericalFailure naming the time, the step, the grain (its id) and
+     * the quantity.
+     */
+    void
+    check_dem_state(const DemSystem   &system,
+                    double             time,
+                    unsigned int       step,
+                    const std::string &directory,
+                    const std::string &scene,
+                    double            &largest);
+
     DemRunSummary
     run_dem(const DemParameters &parameters, const bool verbose);
   } // namespace dem
