@@ -59,17 +59,38 @@ namespace
   parse_error_message(const std::string &info)
   {
     const auto line_at = info.find("Line <"), file_at = info.find("of file <");
-    if (line_at == std::string::npos || file_at == std::string::npos
-        || info.find("could not be parsed") == std::string::npos)
+    if (line_at == std::string::npos || file_at == std::string::npos)
       return info;
     const auto line_end = info.find('>', line_at);
     const auto file_end = info.find('>', file_at);
-    if (line_end == std::string::npos || file_end == std::string::npos)
+    const auto colon    = info.find(':', file_end);
+    if (line_end == std::string::npos || file_end == std::string::npos
+        || colon == std::string::npos)
       return info;
-    return info.substr(file_at + 9, file_end - file_at - 9) + ":"
-           + info.substr(line_at + 6, line_end - line_at - 6)
-           + ": not a parameter file statement ('set', 'include', "
-             "'subsection' or 'end' expected); is it a parameter file?";
+    const std::string where
+      = info.substr(file_at + 9, file_end - file_at - 9) + ":"
+        + info.substr(line_at + 6, line_end - line_at - 6) + ": ";
+    if (info.find("could not be parsed") != std::string::npos)
+      return where
+             + "not a parameter file statement ('set', 'include', "
+               "'subsection' or 'end' expected); is it a parameter file?";
+    // deal.II's own words, on one line
+    std::string rest;
+    bool        blank = false;
+    for (const char c : info.substr(colon + 1))
+    {
+      const bool space = c == ' ' || c == '\n' || c == '\t';
+      if (space && !rest.empty())
+        blank = true;
+      else if (!space)
+      {
+        if (blank)
+          rest += ' ';
+        rest += c;
+        blank = false;
+      }
+    }
+    return where + rest;
   }
 
   bool
