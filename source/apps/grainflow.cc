@@ -9,6 +9,7 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/version.h>
 #include <grainflow/dem/dem_run.h>
+#include <grainflow/io/atomic_file.h>
 #include <grainflow/simulator/simulator.h>
 
 #include <fstream>
@@ -284,7 +285,11 @@ main(int argc, char **argv)
           const auto parameters
             = grainflow::dem::DemParameters::parse_parameters(prm);
           if (check)
+          {
+            grainflow::io::require_writable_directory(parameters.directory,
+                                                      "DEM/Output/Directory");
             valid("");
+          }
           else if (is_root(comm))
             grainflow::dem::run_dem(parameters, true);
         });

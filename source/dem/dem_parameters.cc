@@ -1,7 +1,6 @@
 #include <grainflow/core/input_error.h>
 #include <grainflow/core/resource_limits.h>
 #include <grainflow/dem/dem_parameters.h>
-#include <grainflow/io/atomic_file.h>
 
 #include <deal.II/base/patterns.h>
 #include <deal.II/base/utilities.h>
@@ -442,8 +441,7 @@ namespace grainflow
                     "DEM/Dumps/Time step",
                     "the dumps need the time step they count steps in");
       prm.enter_subsection("Output");
-      p.directory = prm.get("Directory");
-      io::require_writable_directory(p.directory, "DEM/Output/Directory");
+      p.directory       = prm.get("Directory");
       p.slabs           = prm.get_integer("Slabs");
       p.window          = prm.get_double("Window");
       p.contact_split   = contact_split_from_name(prm.get("Contact split"));

@@ -130,6 +130,10 @@ namespace grainflow
     DemRunSummary
     run_dem(const DemParameters &p, const bool verbose)
     {
+      // checked here rather than with the parameters: calibrate reads the
+      // parameters of runs made elsewhere, whose directories need not be
+      // writable here
+      io::require_writable_directory(p.directory, "DEM/Output/Directory");
       DemSystem        system = build_scene(p);
       const Particles &grains = system.particles();
       DemRunSummary    summary;
