@@ -288,6 +288,8 @@ main(int argc, char **argv)
           {
             grainflow::io::require_writable_directory(parameters.directory,
                                                       "DEM/Output/Directory");
+            if (parameters.grains_dump.empty())
+              grainflow::dem::require_scene_fits_memory(parameters);
             valid("");
           }
           else if (is_root(comm))

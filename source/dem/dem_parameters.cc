@@ -258,6 +258,38 @@ namespace grainflow
 
 
 
+    void
+    require_scene_fits_memory(const DemParameters &p)
+    {
+      // one smallest grain per d^2 of the rough base (two walls for the
+      // vertical chute)
+      double per_volume = 0., smallest = p.species.front().diameter;
+      for (const auto &s : p.species)
+      {
+        per_volume += s.volume_fraction
+                      / (pi / 6. * s.diameter * s.diameter * s.diameter);
+        smallest = std::min(smallest, s.diameter);
+      }
+      const double base = p.length * p.width / (smallest * smallest);
+      if (p.scene == DemScene::inclined_chute)
+        require_grains_fit_memory(0.6 * p.length * p.width * p.depth
+                                      * per_volume
+                                    + base,
+                                  "DEM/Chute/Length");
+      else if (p.scene == DemScene::vertical_chute)
+        require_grains_fit_memory(p.mean_solids_fraction * p.length * p.width
+                                      * p.gap * per_volume
+                                    + 2. * base,
+                                  "DEM/Vertical chute/Gap");
+      else
+        require_grains_fit_memory(0.6 * p.drum.fill_fraction * pi
+                                    * p.drum.radius * p.drum.radius
+                                    * p.drum.thickness * per_volume,
+                                  "DEM/Drum/Radius");
+    }
+
+
+
     DemParameters
     DemParameters::parse_parameters(dealii::ParameterHandler &prm)
     {
@@ -381,34 +413,6 @@ namespace grainflow
         require_input(p.width > 3. * largest,
                       "DEM/Chute/Width",
                       "the periodic width must exceed 3 grain diameters");
-      }
-      // the grains the scene will hold, before any is made: its solids
-      // volume over the grains' volumes, and a rough base of a smallest
-      // grain per d^2 (two for the vertical chute)
-      {
-        double per_volume = 0., smallest = largest;
-        for (const auto &s : p.species)
-        {
-          per_volume += s.volume_fraction
-                        / (pi / 6. * s.diameter * s.diameter * s.diameter);
-          smallest = std::min(smallest, s.diameter);
-        }
-        const double base = p.length * p.width / (smallest * smallest);
-        if (p.scene == DemScene::inclined_chute)
-          require_grains_fit_memory(0.6 * p.length * p.width * p.depth
-                                        * per_volume
-                                      + base,
-                                    "DEM/Chute/Length");
-        else if (p.scene == DemScene::vertical_chute)
-          require_grains_fit_memory(p.mean_solids_fraction * p.length * p.width
-                                        * p.gap * per_volume
-                                      + 2. * base,
-                                    "DEM/Vertical chute/Gap");
-        else
-          require_grains_fit_memory(0.6 * p.drum.fill_fraction * pi
-                                      * p.drum.radius * p.drum.radius
-                                      * p.drum.thickness * per_volume,
-                                    "DEM/Drum/Radius");
       }
       prm.enter_subsection("Time stepping");
       p.time_step_fraction = prm.get_double("Time step");

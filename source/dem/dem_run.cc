@@ -134,6 +134,8 @@ namespace grainflow
       // parameters of runs made elsewhere, whose directories need not be
       // writable here
       io::require_writable_directory(p.directory, "DEM/Output/Directory");
+      if (p.grains_dump.empty())
+        require_scene_fits_memory(p);
       DemSystem        system = build_scene(p);
       const Particles &grains = system.particles();
       DemRunSummary    summary;

@@ -111,6 +111,16 @@ namespace grainflow
     /// "inclined chute", "vertical chute", "rotating drum"
     std::string
     scene_name(const DemScene scene);
+    /**
+     * Throw InputError on the scene's size entry when its grains (the
+     * solids volume over the grains' volumes, plus the rough base) would
+     * exceed the machine's available memory (core/resource_limits.h).
+     * Called when a DEM runs or is checked, before any grain is made; not
+     * when a run's parameters are read back (calibrate reads runs made on
+     * other machines).
+     */
+    void
+    require_scene_fits_memory(const DemParameters &p);
   } // namespace dem
 } // namespace grainflow
 
