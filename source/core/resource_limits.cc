@@ -38,7 +38,7 @@ namespace grainflow
                  const std::string &what,
                  const std::string &entry)
     {
-      const double needed = count * bytes_each, have = available_memory();
+      const double       needed = count * bytes_each, have = available_memory();
       std::ostringstream message;
       message.precision(3);
       message << "the " << what << " would have about " << count
